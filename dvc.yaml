@@ -1,0 +1,27 @@
+# The pipeline, in order. Each stage names the params keys it reads, so a change reruns only what it touches.
+stages:
+  convert:  # HuRIC .hrc XML -> one JSON record per command, with its gold command
+    cmd: python stages/convert.py
+    params: [convert.huric_dir]
+    deps: [stages/convert.py, robocmd/huric.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark,
+           "${convert.huric_dir}"]
+    outs: [data/huric.jsonl]
+    metrics: [metrics/corpus.json: {cache: false}]
+
+  split:  # seeded 90/10 split (and optional k folds)
+    cmd: python stages/split.py
+    params: [base.seed, split.test_size, split.folds]
+    deps: [stages/split.py, robocmd/splitting.py, data/huric.jsonl]
+    outs: [data/split]
+
+  evaluate:  # exact match, JSON similarity, success rate per method; plots across methods
+    cmd: python stages/evaluate.py
+    params: [evaluate.methods]
+    deps: [stages/evaluate.py, robocmd/metrics.py, robocmd/evaluation.py, robocmd/plots.py, data/split/test.jsonl]
+    outs: [data/scores]
+    plots:
+      - plots/similarity.png: {cache: false}
+      - plots/outcomes.png: {cache: false}
+      - plots/outcomes.csv: {cache: false}
+      - plots/similarity.csv: {cache: false, x: share_of_commands, title: JSON similarity per command (sorted),
+                               y_label: similarity, x_label: share of test commands}

@@ -1,0 +1,55 @@
+"""Shared test helpers: HuRIC-format files written by the tests themselves (never copied from HuRIC)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SHARED_HURIC = ROOT.parent / "shared" / "huric" / "en"
+
+
+def hrc(example_id: str, sentence: str, frames: list[tuple[str, list[int], list[tuple[str, list[int], int]]]]) -> str:
+    """A .hrc document: frames as (name, lexical-unit token ids, [(element type, token ids, head id)])."""
+    tokens = "\n".join(f'        <token id="{i}" lemma="{w}" pos="NN" surface="{w}"/>'
+                       for i, w in enumerate(sentence.split(), start=1))
+    frame_xml = []
+    for name, lu, elements in frames:
+        lu_xml = "".join(f'<token id="{i}"/>' for i in lu)
+        el_xml = "".join(f'<frameElement type="{t}" semanticHead="{h}">' + "".join(f'<token id="{i}"/>' for i in ids)
+                         + "</frameElement>" for t, ids, h in elements)
+        frame_xml.append(f'<frame name="{name}"><lexicalUnit>{lu_xml}</lexicalUnit>'
+                         f"<frameElements>{el_xml}</frameElements></frame>")
+    return (f'<?xml version="1.0" encoding="UTF-8"?>\n<huricExample id="{example_id}">\n  <commands>\n    <command>\n'
+            f"      <sentence>{sentence}</sentence>\n      <tokens>\n{tokens}\n      </tokens>\n"
+            f"      <semantics><frames>{''.join(frame_xml)}</frames></semantics>\n"
+            "    </command>\n  </commands>\n</huricExample>\n")
+
+
+# A small corpus in two subsets: single frames, a two-frame command listed out of sentence order,
+# a repeated element, and an element whose head lies outside its span.
+FIXTURE_FILES = {
+    "A/1.hrc": hrc("1", "bring the book to the kitchen",
+                   [("Bringing", [1], [("Goal", [4, 5, 6], 6), ("Theme", [2, 3], 3)])]),
+    "A/2.hrc": hrc("2", "take the mug and go to the bedroom",
+                   [("Motion", [5], [("Goal", [6, 7, 8], 8)]), ("Taking", [1], [("Theme", [2, 3], 3)])]),
+    "B/3.hrc": hrc("3", "go to the kitchen and then in the bathroom",
+                   [("Motion", [1], [("Goal", [2, 3, 4], 4), ("Goal", [7, 8, 9], 9)])]),
+    "B/4.hrc": hrc("4", "find the remote", [("Locating", [1], [("Sought_entity", [2, 3], 3)])]),
+    "B/5.hrc": hrc("5", "turn on the tv", [("Change_operational_state", [1],
+                                             [("Operational_state", [2], 2), ("Device", [3, 4], 4)])]),
+}
+
+
+def write_corpus(folder: Path, files: dict[str, str] = FIXTURE_FILES) -> Path:
+    for name, text in files.items():
+        path = folder / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+    return folder
+
+
+@pytest.fixture
+def corpus_dir(tmp_path: Path) -> Path:
+    return write_corpus(tmp_path / "huric")

@@ -1,0 +1,93 @@
+import json
+
+import pytest
+
+from robocmd.command import CommandError, canonical, canonical_text, is_valid, load_action_list, validate
+
+ACTIONS = load_action_list()
+
+
+@pytest.mark.parametrize("text, expected", [
+    ('{"frames": []}', {"frames": []}),
+    ('{"frames":[{"frame":"Motion","elements":{}}]}', {"frames": [{"frame": "Motion", "elements": {}}]}),
+    # elements come back in action-list order, whitespace in values collapsed
+    ('{ "frames" : [ { "frame" : "Bringing", "elements" : { "Goal" : "to the  kitchen", "Theme" : "the book" } } ] }',
+     {"frames": [{"frame": "Bringing", "elements": {"Theme": "the book", "Goal": "to the kitchen"}}]}),
+    ('{"frames":[{"frame":"Motion","elements":{"Goal":["to the kitchen","in the bathroom"]}}]}',
+     {"frames": [{"frame": "Motion", "elements": {"Goal": ["to the kitchen", "in the bathroom"]}}]}),
+    ('{"frames":[{"frame":"Motion","elements":{"Goal":["to the kitchen"]}}]}',
+     {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}),
+    ('{"frames":[{"frame":"Taking","elements":{"Theme":"the \\"red\\" mug \\u00e9"}}]}',
+     {"frames": [{"frame": "Taking", "elements": {"Theme": 'the "red" mug é'}}]}),
+])
+def test_valid(text, expected):
+    assert validate(text) == expected
+
+
+@pytest.mark.parametrize("text, message, position", [
+    ("", "ends too early", 0),
+    ("sure! here it is", "unexpected 'sure! here it is'", 0),
+    ('{"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}', "ends too early", 70),
+    ('{"frames": [{"frame": "Flying", "elements": {}}]}', "unknown frame 'Flying'", None),
+    ('{"frames": [{"frame": "Motion", "elements": {"Beneficiary": "me"}}]}', "frame Motion has no element 'Beneficiary'", 45),
+    ('{"frames": [{"frame": "Motion", "elements": {"Goal": "a", "Goal": "b"}}]}', "appears twice", 58),
+    ('{"frames": [{"frame": "Motion", "elements": {"Goal": " "}}]}', "empty value", 45),
+    ('{"frames": [{"elements": {}, "frame": "Motion"}]}', "unexpected", 13),
+    ('{"frames": [{"frame": "Motion", "elements": {"Goal": 3}}]}', "unexpected '3}}]}'", 53),
+])
+def test_invalid(text, message, position):
+    with pytest.raises(CommandError, match=message) as err:
+        validate(text)
+    assert err.value.position == position
+
+
+def test_error_lists_what_was_expected():
+    with pytest.raises(CommandError) as err:
+        validate('{"frames": [{"frame": "Motion", "elements": {"Beneficiary": "me"}}]}')
+    assert err.value.expected == ACTIONS.element_rules["Motion"]
+    assert "expected one of: Theme, Source, Goal" in err.value.feedback()
+
+
+@pytest.mark.parametrize("name, frame", [("Bringing", "Bringing"), ("bringing", "Bringing"), ("Bring", "Bringing"),
+                                         ("pick up", "Taking"), ("change-operational state", "Change_operational_state"),
+                                         ("Teleport", None)])
+def test_frame_synonyms(name, frame):
+    assert ACTIONS.canonical_frame(name) == frame
+
+
+@pytest.mark.parametrize("frame, name, element", [("Bringing", "object", "Theme"), ("Bringing", "Destination", "Goal"),
+                                                  ("Motion", "destination", "Goal"), ("Motion", "Object", "Theme"),
+                                                  ("Taking", "Goal", None), ("Taking", "Destination", None)])
+def test_element_synonyms_only_where_allowed(frame, name, element):
+    assert ACTIONS.canonical_element(frame, name) == element
+
+
+def test_canonical_is_idempotent_and_text_round_trips():
+    cmd = {"frames": [{"frame": "Bringing", "elements": {"Goal": " to the kitchen ", "Theme": ["the book"]}},
+                      {"frame": "Motion", "elements": {"Goal": ["a", "b"]}}]}
+    once = canonical(cmd)
+    assert canonical(once) == once
+    assert validate(canonical_text(once)) == once
+    assert canonical_text(once) == ('{"frames":[{"frame":"Bringing","elements":{"Theme":"the book","Goal":"to the kitchen"}},'
+                                    '{"frame":"Motion","elements":{"Goal":["a","b"]}}]}')
+    assert json.loads(canonical_text(once)) == once
+
+
+def test_is_valid():
+    assert is_valid({"frames": []})
+    assert not is_valid(None)
+    assert not is_valid({"frames": [{"frame": "Motion", "elements": {"Recipient": "x"}}]})
+    assert not is_valid({"frames": [{"frame": "Motion"}]})
+
+
+def test_action_list_covers_every_frame_once():
+    assert len(ACTIONS.frames) == 18
+    for frame, elements in ACTIONS.element_rules.items():
+        assert len(set(elements)) == len(elements), frame
+
+
+def test_bad_action_list(tmp_path):
+    bad = tmp_path / "actions.yaml"
+    bad.write_text("ELEMENT_RULES: {Motion: [Goal]}\nFRAME_SYNONYMS: {Go: Moving}\n")
+    with pytest.raises(ValueError, match="'Moving'"):
+        load_action_list(bad)
