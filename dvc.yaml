@@ -3,8 +3,8 @@ stages:
   convert:  # HuRIC .hrc XML -> one JSON record per command, with its gold command
     cmd: python stages/convert.py
     params: [convert.huric_dir]
-    deps: [stages/convert.py, robocmd/huric.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark,
-           "${convert.huric_dir}"]
+    # the corpus folder is not a DVC dep: $HURIC_DIR may point elsewhere; after changing the corpus, `dvc repro -f convert`
+    deps: [stages/convert.py, robocmd/huric.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark]
     outs: [data/huric.jsonl]
     metrics: [metrics/corpus.json: {cache: false}]
 
