@@ -10,7 +10,7 @@ stages:
 
   split:  # seeded 90/10 split (and optional k folds)
     cmd: python stages/split.py
-    params: [base.seed, split.test_size, split.folds]
+    params: [base.seed, split.test_size, split.folds, split.max_commands]
     deps: [stages/split.py, robocmd/splitting.py, data/huric.jsonl]
     outs: [data/split]
 

@@ -8,6 +8,7 @@ convert:
 split:
   test_size: 0.1   # 656 commands -> 590 train / 66 test
   folds: 0         # 0 = off; k >= 2 also writes data/split/folds/<i>/{train,test}.jsonl
+  max_commands: null  # null = the whole corpus; a number = a seeded sample of that size (reduced CI runs)
 
 evaluate:
   methods: []      # the methods scored by `evaluate`, each with an infer stage

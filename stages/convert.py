@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from _params import ROOT, load_params
 
 from robocmd.command import CommandError
-from robocmd.huric import corpus_counts, gold_command, read_corpus, resolve_corpus_dir
+from robocmd.huric import HuricError, corpus_counts, gold_command, read_corpus, resolve_corpus_dir
 from robocmd.jsonl import write_json, write_jsonl
 
 
@@ -23,10 +23,13 @@ class ConvertParams:
 
 def main() -> None:
     params = load_params("convert", ConvertParams)
-    folder = resolve_corpus_dir(ROOT / params.huric_dir)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        records = read_corpus(folder)
+    try:
+        folder = resolve_corpus_dir(ROOT / params.huric_dir)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            records = read_corpus(folder)
+    except HuricError as err:
+        sys.exit(f"convert: {err}")
     if caught:  # one line, not one per element: the corpus has a dozen of these
         print(f"convert: {len(caught)} warning(s); the first: {caught[0].message}")
     for record in records:  # every gold reference must be a valid command, or the action list is wrong

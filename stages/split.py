@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from _params import ROOT, load_params
 
 from robocmd.jsonl import read_jsonl, write_jsonl
-from robocmd.splitting import k_folds, train_test_split
+from robocmd.splitting import k_folds, shuffled_ids, train_test_split
 
 
 @dataclass
@@ -16,6 +16,7 @@ class SplitParams:
     test_size: float
     folds: int
     seed: int
+    max_commands: int | None = None
 
 
 def main() -> None:
@@ -23,6 +24,9 @@ def main() -> None:
     records = read_jsonl(ROOT / "data/huric.jsonl", required=("id", "sentence", "frames", "command"))
     if not records:
         raise SystemExit(f"{ROOT / 'data/huric.jsonl'}: no commands; rerun `dvc repro convert` on a non-empty corpus")
+    if params.max_commands:  # a reduced pipeline (CI): a seeded sample of the corpus
+        keep = set(shuffled_ids(records, params.seed + 1)[: params.max_commands])
+        records = [r for r in records if r["id"] in keep]
     out = ROOT / "data/split"
     train, test = train_test_split(records, params.test_size, params.seed)
     write_jsonl(out / "train.jsonl", train)
