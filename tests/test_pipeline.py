@@ -77,3 +77,16 @@ def test_score_cli_reports_broken_file(tmp_path, capsys):
     broken.write_text("{oops\n")
     assert cli(["score", str(broken), "--reference", str(ref)]) == 1
     assert "p.jsonl, line 1: not valid JSON" in capsys.readouterr().err
+
+
+def test_outputs_shared_through_a_local_remote(project, tmp_path):
+    """What a team does with adapters and data: dvc push to a remote, dvc pull in another checkout."""
+    dvc = [sys.executable, "-m", "dvc"]
+    _run([*dvc, "repro"], project)
+    _run([*dvc, "remote", "add", "-d", "team", str(tmp_path / "remote")], project)
+    _run([*dvc, "push"], project)
+    before = (project / "data/split/train.jsonl").read_bytes()
+    shutil.rmtree(project / "data")
+    _run([*dvc, "pull"], project)
+    assert (project / "data/split/train.jsonl").read_bytes() == before
+    assert "up to date" in _run([*dvc, "status"], project)
