@@ -14,11 +14,27 @@ stages:
     deps: [stages/split.py, robocmd/splitting.py, data/huric.jsonl]
     outs: [data/split]
 
+  lexicon:  # the grammar NLU's lexicon (verbs -> frames, phrase shapes -> elements), from the training split only
+    cmd: python stages/lexicon.py
+    params: [lexicon.train, lexicon.output]
+    deps: [stages/lexicon.py, robocmd/lexicon.py, "${lexicon.train}"]
+    outs: ["${lexicon.output}"]
+
+  infer_grammar_nlu:  # method grammar_nlu: Lark Earley grammar over the sentence -> frames
+    cmd: python stages/infer.py grammar_nlu
+    params: [infer.grammar_nlu]
+    deps: [stages/infer.py, robocmd/parser.py, robocmd/nlu.py, robocmd/lexicon.py, robocmd/command.py,
+           grammars/nlu.lark, grammars/actions.yaml, "${infer.grammar_nlu.lexicon}", data/split/test.jsonl]
+    outs: [data/predictions/grammar_nlu.jsonl]
+
   evaluate:  # exact match, JSON similarity, success rate per method; plots across methods
     cmd: python stages/evaluate.py
     params: [evaluate.methods]
-    deps: [stages/evaluate.py, robocmd/metrics.py, robocmd/evaluation.py, robocmd/plots.py, data/split/test.jsonl]
+    deps: [stages/evaluate.py, robocmd/metrics.py, robocmd/evaluation.py, robocmd/plots.py, data/split/test.jsonl,
+           data/predictions/grammar_nlu.jsonl]
     outs: [data/scores]
+    metrics:
+      - metrics/grammar_nlu.json: {cache: false}
     plots:
       - plots/similarity.png: {cache: false}
       - plots/outcomes.png: {cache: false}

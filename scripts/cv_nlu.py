@@ -1,0 +1,46 @@
+"""k-fold cross-validation of the grammar NLU inside the TRAINING split (for tuning nlu params).
+
+    PYTHONPATH=. python scripts/cv_nlu.py --folds 5 --param alpha=0.25
+Each fold counts a lexicon on the other folds and scores the held-out one (EM, similarity,
+failed), so a setting is judged on commands its lexicon never saw. Never reads the test split.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import random
+
+from robocmd.jsonl import read_jsonl
+from robocmd.lexicon import build_lexicon
+from robocmd.metrics import aggregate, score_predictions
+from robocmd.nlu import GrammarNLU, NLUParams
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--train", default="data/split/train.jsonl")
+    ap.add_argument("--folds", type=int, default=5)
+    ap.add_argument("--seed", type=int, default=42)
+    ap.add_argument("--param", action="append", default=[], help="NAME=VALUE (an NLU param, JSON value)")
+    args = ap.parse_args()
+    if "test" in args.train:
+        raise SystemExit("cross-validate on the training split only")
+    params = NLUParams(**{k: json.loads(v) for k, v in (p.split("=", 1) for p in args.param)})
+    records = read_jsonl(args.train, required=("id", "sentence", "tokens", "frames", "command"))
+    order = list(range(len(records)))
+    random.Random(args.seed).shuffle(order)
+    rows = []
+    for k in range(args.folds):
+        held = [records[i] for i in order[k::args.folds]]
+        rest = [records[i] for j, i in enumerate(order) if j % args.folds != k]
+        nlu = GrammarNLU(build_lexicon(rest), params)
+        preds = [{"id": r["id"], **res} for r, res in zip(held, nlu.predict_many([r["sentence"] for r in held]))]
+        rows += score_predictions(preds, held)
+    agg = aggregate(rows)
+    print(f"cv{args.folds} {' '.join(args.param) or 'defaults'}: EM={agg['exact_match']:.3f} "
+          f"sim={agg['json_similarity']:.3f} failed={agg['failed_rate']:.3f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,47 @@
+"""Accuracy of the grammar NLU on a split (EM, JSON similarity, failed) and a dump of the misses.
+
+    PYTHONPATH=. python scripts/eval_nlu.py --input data/split/train.jsonl --out /tmp/nlu/train.jsonl
+The lexicon is data/lexicon.json (counted on the training split); score the test split for
+reporting only, tune on the training split.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+from robocmd.jsonl import read_jsonl
+from robocmd.metrics import aggregate, score_predictions
+from robocmd.nlu import load_grammar_nlu
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--lexicon", default="data/lexicon.json")
+    ap.add_argument("--input", default="data/split/test.jsonl")
+    ap.add_argument("--out", default=None, help="write per-command predictions and scores (JSONL)")
+    ap.add_argument("--param", action="append", default=[], help="NAME=VALUE (an NLU param, JSON value)")
+    args = ap.parse_args()
+    params = {k: json.loads(v) for k, v in (p.split("=", 1) for p in args.param)}
+    nlu = load_grammar_nlu(args.lexicon, **params)
+    records = read_jsonl(args.input, required=("id", "sentence", "command"))
+    t0 = time.perf_counter()
+    results = nlu.predict_many([r["sentence"] for r in records])
+    elapsed = time.perf_counter() - t0
+    preds = [{"id": r["id"], **res} for r, res in zip(records, results)]
+    rows = score_predictions(preds, records)
+    agg = aggregate(rows)
+    print(f"{args.input}: n={agg['n']} EM={agg['exact_match']:.3f} sim={agg['json_similarity']:.3f} "
+          f"failed={agg['failed_rate']:.3f} empty={sum(1 for r in results if not r['command']['frames'])} "
+          f"({len(records) / elapsed:.1f} commands/s)")
+    if args.out:
+        with open(args.out, "w", encoding="utf-8") as f:
+            for r, res, s in zip(records, results, rows):
+                f.write(json.dumps({"id": r["id"], "sentence": r["sentence"], "gold": r["command"],
+                                    "pred": res["command"], "error": res["attempts"][0]["error"],
+                                    "exact": s["exact"], "similarity": s["similarity"]}) + "\n")
+
+
+if __name__ == "__main__":
+    main()

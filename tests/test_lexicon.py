@@ -1,0 +1,143 @@
+"""The lexicon builder: known counts on hand-written records, and it never reads the test split."""
+
+from __future__ import annotations
+
+import builtins
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+from robocmd.lexicon import build_lexicon, head_word, load_lexicon, prepositions_view, save_lexicon, signature
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def record(rid, words, frames):
+    """frames: [(frame, lu_ids, [(element, ids)])] over 1-based word ids."""
+    tokens = [{"id": i, "surface": w, "lemma": w, "pos": ""} for i, w in enumerate(words, start=1)]
+    text = lambda ids: " ".join(words[i - 1] for i in ids)  # noqa: E731
+    return {"id": rid, "sentence": " ".join(words), "tokens": tokens, "frames": [
+        {"frame": f, "lexical_unit": {"tokens": lu, "text": text(lu)},
+         "elements": [{"type": e, "tokens": ids, "text": text(ids), "head": words[ids[-1] - 1]} for e, ids in els]}
+        for f, lu, els in frames]}
+
+
+RECORDS = [
+    record("a", "carry the mug to the porch".split(), [("Bringing", [1], [("Theme", [2, 3]), ("Goal", [4, 5, 6])])]),
+    record("b", "could you carry me the lamp".split(),
+           [("Bringing", [3], [("Agent", [2]), ("Beneficiary", [4]), ("Theme", [5, 6])])]),
+    record("c", "switch the heater off".split(),
+           [("Change_operational_state", [1], [("Device", [2, 3]), ("Operational_state", [4])])]),
+]
+
+
+@pytest.mark.parametrize("words, before, expected", [
+    (["to", "the", "porch"], False, "pp:to"),          # opened by a preposition
+    (["the", "mug", "on", "the", "shelf"], False, "np+on"),  # the inner preposition, by name
+    (["the", "cup", "on", "the", "shelf", "in", "the", "den"], False, "np+on+2"),  # two or more
+    (["to", "the", "table", "in", "the", "kitchen"], False, "pp:to+in"),
+    (["the", "top", "of", "the", "shelf"], False, "np"),  # "of" does not count
+    (["off"], False, "w:off"),                           # a closed-class word alone
+    (["me"], False, "w:me"),
+    (["lamp"], False, "np"),                             # a bare noun is a noun phrase
+    (["the", "bed"], True, "pre:np"),                    # before the verb
+])
+def test_signature(words, before, expected):
+    assert signature(words, before) == expected
+
+
+@pytest.mark.parametrize("words, expected", [
+    (["to", "the", "kitchen"], "kitchen"), (["the", "box", "on", "the", "left"], "box"), (["on"], "on"),
+    (["me"], "me"), (["the", "red", "cup", "that", "is", "here"], "cup"), (["the", "top", "of", "it"], "top"),
+])
+def test_head_word(words, expected):
+    assert head_word(words) == expected
+
+
+def test_heads_counted_per_frame():
+    lex = build_lexicon(RECORDS)
+    assert lex["heads"]["Bringing"]["porch"] == {"Goal": 1}
+    assert lex["heads"]["Bringing"]["me"] == {"Beneficiary": 1}
+    assert lex["heads"]["Change_operational_state"]["off"] == {"Operational_state": 1}
+
+
+def test_known_counts():
+    lex = build_lexicon(RECORDS)
+    # "carry" evokes Bringing twice (a, b); "switch" once.
+    assert lex["verbs"] == {"carry": {"Bringing": 2}, "switch": {"Change_operational_state": 1}}
+    assert lex["slots"]["Bringing"]["Theme"] == {"np": 2}
+    assert lex["slots"]["Bringing"]["Goal"] == {"pp:to": 1}
+    assert lex["slots"]["Bringing"]["Beneficiary"] == {"w:me": 1}
+    # "you" before the verb is the addressee, not a slot
+    assert lex["addressee"] == {"Bringing": {"Agent": 1}}
+    assert "Agent" not in lex["slots"]["Bringing"]
+    assert lex["element_sets"]["Bringing"] == {"Beneficiary|Theme": 1, "Goal|Theme": 1}
+    assert prepositions_view(lex) == {"to": {"Bringing.Goal": 1}}
+
+
+def test_pure_and_deterministic():
+    assert build_lexicon(RECORDS) == build_lexicon(list(RECORDS))
+    assert json.dumps(build_lexicon(RECORDS)) == json.dumps(build_lexicon(RECORDS))
+
+
+def test_save_load_round_trip(tmp_path):
+    lex = build_lexicon(RECORDS)
+    save_lexicon(lex, tmp_path / "lex.json")
+    loaded = load_lexicon(tmp_path / "lex.json")
+    assert {k: v for k, v in loaded.items() if k != "prepositions"} == json.loads(json.dumps(lex))
+
+
+def test_load_missing_says_what_to_do(tmp_path):
+    with pytest.raises(FileNotFoundError, match="dvc repro lexicon"):
+        load_lexicon(tmp_path / "nope.json")
+
+
+def test_stage_never_reads_the_test_split(tmp_path, monkeypatch):
+    """The stage opens only lexicon.train; a test split beside it is never opened."""
+    split = tmp_path / "data" / "split"
+    split.mkdir(parents=True)
+    with (split / "train.jsonl").open("w") as f:
+        for r in RECORDS:
+            f.write(json.dumps(r) + "\n")
+    (split / "test.jsonl").write_text("this file must not be read\n")
+    params = tmp_path / "params.yaml"
+    params.write_text(f"lexicon:\n  train: {split / 'train.jsonl'}\n  output: {tmp_path / 'lexicon.json'}\n")
+    opened = []
+    real_open, real_path_open = builtins.open, Path.open
+
+    def spy_open(file, *a, **k):
+        opened.append(str(file))
+        return real_open(file, *a, **k)
+
+    def spy_path_open(self, *a, **k):
+        opened.append(str(self))
+        return real_path_open(self, *a, **k)
+
+    monkeypatch.setattr(builtins, "open", spy_open)
+    monkeypatch.setattr(Path, "open", spy_path_open)
+    sys.path.insert(0, str(ROOT / "stages"))
+    try:
+        import importlib
+        stage = importlib.import_module("lexicon")
+        stage.main(str(params))
+    finally:
+        sys.path.remove(str(ROOT / "stages"))
+        sys.modules.pop("lexicon", None)
+    assert not any("test" in Path(p).name for p in opened), opened
+    assert load_lexicon(tmp_path / "lexicon.json")["records"] == len(RECORDS)
+
+
+def test_stage_refuses_a_test_split(tmp_path):
+    params = tmp_path / "params.yaml"
+    params.write_text(f"lexicon:\n  train: {tmp_path / 'test.jsonl'}\n  output: {tmp_path / 'l.json'}\n")
+    sys.path.insert(0, str(ROOT / "stages"))
+    try:
+        import importlib
+        stage = importlib.import_module("lexicon")
+        with pytest.raises(SystemExit, match="training split only"):
+            stage.main(str(params))
+    finally:
+        sys.path.remove(str(ROOT / "stages"))
+        sys.modules.pop("lexicon", None)

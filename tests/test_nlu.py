@@ -1,0 +1,253 @@
+"""The grammar NLU on a lexicon counted from hand-written training records (no HuRIC text)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from robocmd.command import canonical_text, is_valid
+from robocmd.lexicon import build_lexicon
+from robocmd.nlu import GrammarNLU, _Readings, load_grammar_nlu, tokenize
+
+HURIC = Path(__file__).resolve().parent.parent.parent / "shared" / "huric" / "en"
+
+
+def rec(sentence: str, *frames: tuple) -> dict:
+    """frames: (frame, verb, [(element, phrase), ...]); phrases are found in the sentence, left to right."""
+    words = sentence.split()
+    tokens = [{"id": i, "surface": w, "lemma": w, "pos": ""} for i, w in enumerate(words, start=1)]
+    cursor, out = 0, []
+
+    def find(phrase):
+        nonlocal cursor
+        p = phrase.split()
+        for i in range(len(words)):
+            j = (cursor + i) % len(words)
+            if words[j:j + len(p)] == p:
+                return list(range(j + 1, j + len(p) + 1))
+        raise AssertionError(f"{phrase!r} not in {sentence!r}")
+
+    for frame, verb, elements in frames:
+        lu = find(verb)
+        cursor = lu[0] - 1
+        els = [{"type": e, "tokens": find(t), "text": t, "head": t.split()[-1]} for e, t in elements]
+        out.append({"frame": frame, "lexical_unit": {"tokens": lu, "text": verb}, "elements": els})
+    return {"id": sentence, "sentence": sentence, "tokens": tokens, "frames": out}
+
+
+TRAIN = [
+    rec("carry the mug to the porch", ("Bringing", "carry", [("Theme", "the mug"), ("Goal", "to the porch")])),
+    rec("carry me the lamp", ("Bringing", "carry", [("Beneficiary", "me"), ("Theme", "the lamp")])),
+    rec("carry the pen from the desk to the shelf",
+        ("Bringing", "carry", [("Theme", "the pen"), ("Source", "from the desk"), ("Goal", "to the shelf")])),
+    rec("could you carry the cup to the sink", ("Bringing", "carry", [("Agent", "you"), ("Theme", "the cup"), ("Goal", "to the sink")])),
+    rec("grab the spoon", ("Taking", "grab", [("Theme", "the spoon")])),
+    rec("grab the fork from the drawer", ("Taking", "grab", [("Theme", "the fork"), ("Source", "from the drawer")])),
+    rec("walk to the hall", ("Motion", "walk", [("Goal", "to the hall")])),
+    rec("walk into the garage", ("Motion", "walk", [("Goal", "into the garage")])),
+    rec("locate the keys", ("Locating", "locate", [("Sought_entity", "the keys")])),
+    rec("locate the keys in the den", ("Locating", "locate", [("Sought_entity", "the keys"), ("Ground", "in the den")])),
+    rec("set the vase on the shelf", ("Placing", "set", [("Theme", "the vase"), ("Goal", "on the shelf")])),
+    rec("switch on the heater", ("Change_operational_state", "switch", [("Operational_state", "on"), ("Device", "the heater")])),
+    rec("switch the fan off", ("Change_operational_state", "switch", [("Device", "the fan"), ("Operational_state", "off")])),
+    rec("escort me", ("Cotheme", "escort", [("Cotheme", "me")])),
+    rec("examine the oven", ("Inspecting", "examine", [("Ground", "the oven")])),
+    rec("shut the gate", ("Closure", "shut", [("Containing_object", "the gate")])),
+    rec("reach the attic", ("Arriving", "reach", [("Goal", "the attic")])),
+    rec("plug the cable to the socket", ("Attaching", "plug", [("Item", "the cable"), ("Goal", "to the socket")])),
+    rec("hand me the towel", ("Giving", "hand", [("Recipient", "me"), ("Theme", "the towel")])),
+    rec("drop the bag on the floor", ("Releasing", "drop", [("Theme", "the bag"), ("Goal", "on the floor")])),
+    rec("veer left", ("Change_direction", "veer", [("Direction", "left")])),
+    rec("observe the door", ("Perception_active", "observe", [("Phenomenon", "the door")])),
+    rec("squeeze the ball", ("Manipulation", "squeeze", [("Entity", "the ball")])),
+    rec("the lamp is on the desk", ("Being_located", "is", [("Theme", "the lamp"), ("Location", "on the desk")])),
+    rec("grab the mug and walk to the hall",
+        ("Taking", "grab", [("Theme", "the mug")]), ("Motion", "walk", [("Goal", "to the hall")])),
+]
+
+
+@pytest.fixture(scope="module")
+def nlu() -> GrammarNLU:
+    return GrammarNLU(build_lexicon(TRAIN))
+
+
+def frames(result: dict) -> list:
+    return [(f["frame"], f["elements"]) for f in result["command"]["frames"]]
+
+
+@pytest.mark.parametrize("sentence, expected", [
+    ("carry the book to the kitchen", [("Bringing", {"Theme": "the book", "Goal": "to the kitchen"})]),
+    ("carry me the plate", [("Bringing", {"Theme": "the plate", "Beneficiary": "me"})]),
+    ("grab the knife", [("Taking", {"Theme": "the knife"})]),
+    ("grab the cup from the cupboard", [("Taking", {"Theme": "the cup", "Source": "from the cupboard"})]),
+    ("walk to the bedroom", [("Motion", {"Goal": "to the bedroom"})]),
+    ("locate the wallet in the kitchen", [("Locating", {"Sought_entity": "the wallet", "Ground": "in the kitchen"})]),
+    ("set the plate on the table", [("Placing", {"Theme": "the plate", "Goal": "on the table"})]),
+    ("switch off the radio", [("Change_operational_state", {"Device": "the radio", "Operational_state": "off"})]),
+    ("escort me", [("Cotheme", {"Cotheme": "me"})]),
+    ("examine the sink", [("Inspecting", {"Ground": "the sink"})]),
+    ("shut the window", [("Closure", {"Containing_object": "the window"})]),
+    ("reach the kitchen", [("Arriving", {"Goal": "the kitchen"})]),
+    ("plug the charger to the wall", [("Attaching", {"Item": "the charger", "Goal": "to the wall"})]),
+    ("hand me the phone", [("Giving", {"Recipient": "me", "Theme": "the phone"})]),
+    ("drop the box on the bed", [("Releasing", {"Theme": "the box", "Goal": "on the bed"})]),
+    ("veer left", [("Change_direction", {"Direction": "left"})]),
+    ("observe the window", [("Perception_active", {"Phenomenon": "the window"})]),
+    ("squeeze the toy", [("Manipulation", {"Entity": "the toy"})]),
+    ("the book is on the chair", [("Being_located", {"Theme": "the book", "Location": "on the chair"})]),
+    # multi-clause, pronoun "it", polite forms and the addressee
+    ("grab the cup and carry it to the sink", [("Taking", {"Theme": "the cup"}),
+                                               ("Bringing", {"Theme": "it", "Goal": "to the sink"})]),
+    ("walk to the hall then locate the keys", [("Motion", {"Goal": "to the hall"}),
+                                              ("Locating", {"Sought_entity": "the keys"})]),
+    ("robot please walk to the porch", [("Motion", {"Goal": "to the porch"})]),
+    ("can you grab the spoon please", [("Taking", {"Theme": "the spoon"})]),
+    ("could you carry the pan to the sink", [("Bringing", {"Agent": "you", "Theme": "the pan", "Goal": "to the sink"})]),
+])
+def test_known_parses(nlu, sentence, expected):
+    result = nlu.predict(sentence)
+    assert result["attempts"][0]["error"] is None
+    got = frames(result)
+    assert [(f, dict(sorted(e.items()))) for f, e in got] == [(f, dict(sorted(e.items()))) for f, e in expected]
+
+
+def test_unknown_words_do_not_sink_the_parse(nlu):
+    # "zorblax" and "quuxy" were never seen: the open-class word terminal takes them.
+    assert frames(nlu.predict("carry the quuxy zorblax to the flurbington")) == [
+        ("Bringing", {"Theme": "the quuxy zorblax", "Goal": "to the flurbington"})]
+
+
+def test_result_shape(nlu):
+    r = nlu.predict("walk to the hall")
+    assert set(r) == {"output", "command", "attempts"}
+    assert r["output"] == canonical_text(r["command"]) and is_valid(r["command"])
+    assert r["attempts"] == [{"kind": "grammar", "output": r["output"], "error": None}]
+
+
+def test_deterministic(nlu):
+    sentences = ["carry the mug on the desk to the porch", "grab the spoon and walk to the hall", "the lamp is on the desk"]
+    first = nlu.predict_many(sentences)
+    again = GrammarNLU(build_lexicon(TRAIN)).predict_many(sentences)
+    assert first == again == nlu.predict_many(sentences)
+
+
+@pytest.mark.parametrize("bad", ["", "   ", "?!...,,", "x " * 5000, "a" * 10000, "Möchtest du Kaffee trinken",
+                                 "这是什么", "what time is it?", "\x00\x01", None])
+def test_bad_input_never_raises(nlu, bad):
+    r = nlu.predict(bad)
+    assert is_valid(r["command"]) and r["output"] == canonical_text(r["command"])
+    if not r["command"]["frames"]:
+        assert r["attempts"][0]["error"]  # a reason is given
+
+
+def test_partial_parse_gives_reason(nlu):
+    r = nlu.predict("i am hungry so grab the spoon")
+    assert frames(r) == [("Taking", {"Theme": "the spoon"})]
+    assert "parsed only" in r["attempts"][0]["error"]
+
+
+def test_tokenize():
+    assert tokenize("Take Vittorio's phone, please!") == ["take", "vittorio", "'s", "phone", ",", "please"]
+
+
+def test_load_grammar_nlu(tmp_path):
+    from robocmd.lexicon import save_lexicon
+    save_lexicon(build_lexicon(TRAIN), tmp_path / "lexicon.json")
+    nlu = load_grammar_nlu(tmp_path / "lexicon.json", beam=8)
+    assert nlu.params.beam == 8
+    assert frames(nlu.predict("walk to the hall")) == [("Motion", {"Goal": "to the hall"})]
+    with pytest.raises(TypeError):
+        load_grammar_nlu(tmp_path / "lexicon.json", no_such_param=1)
+
+
+@pytest.mark.skipif(not HURIC.is_dir(), reason="HuRIC corpus not present")
+def test_real_corpus_smoke():
+    from robocmd.huric import read_corpus
+    records = read_corpus(HURIC)[:60]
+    nlu = GrammarNLU(build_lexicon(records))
+    results = nlu.predict_many(r["sentence"] for r in records[:10])
+    assert all(is_valid(r["command"]) for r in results)
+    assert sum(1 for r in results if r["command"]["frames"]) >= 8
+    json.dumps(results)
+
+
+# Training records for the fixed bugs (the fixture above stays as it was).
+EXTRA = [
+    rec("take the spoon", ("Taking", "take", [("Theme", "the spoon")])),
+    rec("take the fork on the table", ("Taking", "take", [("Theme", "the fork on the table")])),
+    rec("take the cup in the sink", ("Taking", "take", [("Theme", "the cup in the sink")])),
+    rec("take the mug to the porch", ("Bringing", "take", [("Theme", "the mug"), ("Goal", "to the porch")])),
+    rec("walk to the hall by the stairs", ("Motion", "walk", [("Goal", "to the hall"), ("Path", "by the stairs")])),
+    rec("check whether the lights are switched off",
+        ("Inspecting", "check", [("Ground", "the lights"), ("Desired_state", "off")])),
+    rec("check the oven", ("Inspecting", "check", [("Ground", "the oven")])),
+]
+
+
+@pytest.fixture(scope="module")
+def nlu2() -> GrammarNLU:
+    return GrammarNLU(build_lexicon(TRAIN + EXTRA))
+
+
+@pytest.mark.parametrize("sentence, expected", [
+    # PP attachment: a Theme of "take" never had "to ..." inside it in training; a Bringing Goal did
+    ("take my phone to the bedroom", [("Bringing", {"Theme": "my phone", "Goal": "to the bedroom"})]),
+    ("take the book on the shelf", [("Taking", {"Theme": "the book on the shelf"})]),
+    # a copula + participle and a complementizer fill no element; "on" is allowed because "off" was seen
+    ("check if the radio is turned on please", [("Inspecting", {"Ground": "the radio", "Desired_state": "on"})]),
+    ("check whether the lights are switched off", [("Inspecting", {"Ground": "the lights", "Desired_state": "off"})]),
+])
+def test_fixed_parses(nlu2, sentence, expected):
+    result = nlu2.predict(sentence)
+    assert result["attempts"][0]["error"] is None
+    assert frames(result) == expected
+
+
+@pytest.mark.parametrize("sentence", ["walk to the kitchen by crossing the bathroom door", "walk to the den by the door",
+                                      "carry the mug to the porch", "take the cup to the sink"])
+def test_no_lone_article_element(nlu2, sentence):
+    """A determiner alone is not a noun phrase: no element ends in "the" / "a" ("to the")."""
+    for _, elements in frames(nlu2.predict(sentence)):
+        for value in elements.values():
+            for v in value if isinstance(value, list) else [value]:
+                assert v.split()[-1] not in {"the", "a", "an", "my", "this"}, (sentence, elements)
+    assert frames(nlu2.predict("walk to the kitchen by crossing the bathroom door"))[0][1]["Goal"] == "to the kitchen"
+
+
+def test_tagger_chunks_noun_phrases(nlu):
+    words = tokenize("carry the quuxy zorblax to the porch")
+    assert [t.value for t in nlu.tagger.tokens(words)] == ["carry", "the quuxy zorblax", "to", "the porch"]
+    # a keyword that may be a noun heads a phrase after a determiner, and alone keeps its own terminals
+    assert [t.value for t in nlu.tagger.tokens(tokenize("veer to the left"))] == ["veer", "to", "the left"]
+    left = nlu.tagger.tokens(["veer", "left"])[1]
+    assert {"NP", "NOUN", "LEFT"} <= left.type
+    # and it does not extend a phrase: "the mug left" is a phrase, then "left" (a slot word or a noun)
+    assert [t.value for t in nlu.tagger.tokens(tokenize("the mug left"))] == ["the mug", "left"]
+
+
+@pytest.mark.parametrize("sentence", ["carry the mug on the desk to the porch", "grab the cup and carry it to the sink",
+                                      "could you carry the pan to the sink", "the lamp is on the desk"])
+def test_pruned_predictions_change_no_parse(nlu, sentence):
+    """Leaving out the rules that cannot match the sentence gives the same best reading."""
+    words = tokenize(sentence)
+    tokens = nlu.tagger.tokens(words)
+    full = _Readings(nlu, words, tokens).readings(nlu.parser.parse(tokens, start="start"))
+    pruned = _Readings(nlu, words, tokens).readings(nlu.pruner.parse(nlu.parser, tokens, "start"))
+    assert full == pruned and full
+
+
+def test_memo_returns_copies(nlu):
+    first = nlu.predict("walk to the hall")
+    first["command"]["frames"].clear()
+    assert frames(nlu.predict("walk to the hall")) == [("Motion", {"Goal": "to the hall"})]
+
+
+def test_command_parser_passes_lexicon_and_params(tmp_path):
+    from robocmd.lexicon import save_lexicon
+    from robocmd.parser import CommandParser
+    save_lexicon(build_lexicon(TRAIN), tmp_path / "lexicon.json")
+    parser = CommandParser("grammar_nlu", lexicon=str(tmp_path / "lexicon.json"), beam=16, alpha=0.5)
+    assert parser.method.params.beam == 16
+    assert parser.parse("walk to the hall") == {"frames": [{"frame": "Motion", "elements": {"Goal": "to the hall"}}]}
