@@ -20,6 +20,24 @@ stages:
     deps: [stages/lexicon.py, robocmd/lexicon.py, "${lexicon.train}"]
     outs: ["${lexicon.output}"]
 
+  base_model:  # base.model (embedded GGUF, hub id or local dir) -> a plain safetensors model directory
+    cmd: python stages/base_model.py --out models/base
+    params: [base.model]
+    deps: [stages/base_model.py, robocmd/models.py]
+    outs: [models/base]
+
+  train:  # LoRA SFT with TRL: only the adapter is written
+    cmd: >-
+      python stages/train.py --train data/split/train.jsonl --base models/base
+      --out models/adapters/${train.name} --metrics metrics/train.json --plot plots/train_loss.tsv
+    params: [base.seed, train]
+    deps: [stages/train.py, robocmd/training.py, robocmd/prompts.py, robocmd/models.py, robocmd/command.py,
+           data/split/train.jsonl, models/base]
+    outs: [models/adapters/${train.name}]
+    metrics: [metrics/train.json: {cache: false}]
+    plots:
+      - plots/train_loss.tsv: {cache: false, x: step, y: loss, title: training loss}
+
   infer_grammar_nlu:  # method grammar_nlu: Lark Earley grammar over the sentence -> frames
     cmd: python stages/infer.py grammar_nlu
     params: [infer.grammar_nlu]

@@ -1,0 +1,251 @@
+"""LoRA fine-tuning with TRL SFT: sentence -> canonical command text, loss on the reply only.
+
+Each training example is a conversational prompt-completion pair: the prompt is
+``prompts.chat_messages(sentence)`` (the same turns inference sends), the completion the
+assistant turn ``prompts.target_text(gold_command(record))``. TRL masks the prompt in the
+labels from that form alone (SmolLM2's chat template has no generation markers, so
+``assistant_only_loss`` cannot be used).
+
+The CPU defaults are the measured fast ones (scripts/bench_train_cpu.py): bf16 autocast,
+a short system prompt (tokens per step are the cost),
+no gradient checkpointing (TRL turns it on by default), batches grouped by length so
+little is spent on padding, no eval, no dataloader workers. On CUDA, ``quantize_4bit``,
+``gradient_checkpointing`` and ``optim: paged_adamw_8bit`` make Llama-3-8B fit in 10 GB
+(params/llama3-8b.yaml).
+
+Run it through DVC (``dvc repro train``) or directly:
+
+    PYTHONPATH=. python stages/train.py                          # the params.yaml run
+    dvc exp run -S train.lora.r=8 -S train.lora.target_modules=[q_proj,k_proj,v_proj]
+
+Example:
+    >>> config = TrainConfig.from_params({"epochs": 1, "lora": {"r": 8}})
+    >>> (config.epochs, config.lora_r, config.lora_alpha)
+    (1.0, 8, 32)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import resource
+import shutil
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import torch
+
+from robocmd.huric import gold_command
+from robocmd.models import configure_threads
+from robocmd.prompts import chat_messages, target_text
+
+OOM_ADVICE = ("out of GPU memory. Lower, in params.yaml (train section): batch_size (raise grad_accum to keep the "
+              "effective batch), max_length, lora.r; or set quantize_4bit: true, gradient_checkpointing: true, "
+              "optim: paged_adamw_8bit (see params/llama3-8b.yaml)")
+
+
+@dataclass
+class TrainConfig:
+    """Every setting of one LoRA training run (params.yaml ``train:``; ``lora:`` keys nest as ``lora_*``)."""
+
+    base_model: str = "models/base"       # materialized base model directory (stage base_model)
+    # LoRA
+    lora_r: int = 16                      # adapter rank; 4..64
+    lora_alpha: int = 32                  # scale = alpha / r; usually 2 r
+    lora_dropout: float = 0.05            # 0..0.1
+    target_modules: str | list[str] = "all-linear"  # "all-linear" or module names, e.g. [q_proj, k_proj, v_proj]
+    # optimisation
+    learning_rate: float = 1e-3           # LoRA on a 135M model: 2e-4..2e-3
+    epochs: float = 2.0                   # passes over the training commands; 2 at lr 1e-3 reach test EM ~0.56 (135M)
+    max_steps: int = -1                   # > 0 stops early (tests, benchmarks); -1: epochs decide
+    batch_size: int = 8                   # commands per device step
+    grad_accum: int = 1                   # steps per optimizer update (effective batch = batch_size * grad_accum)
+    warmup: float = 0.05                  # linear warmup, fraction of all steps (or whole steps when >= 1)
+    lr_scheduler: str = "cosine"          # transformers scheduler name: cosine, linear, constant, ...
+    weight_decay: float = 0.0
+    max_length: int = 256                 # tokens per example (prompt + reply); longer ones are truncated
+    seed: int = 42
+    # speed and memory
+    precision: str = "bf16"               # "bf16" (autocast; CPU with AVX512-BF16/AMX, or CUDA) or "fp32";
+                                          # bf16 measured 1.36-1.41x fp32 here (scripts/bench_train_cpu.py)
+    threads: int | None = None            # CPU intra-op threads; null = one per core. On a shared 2-core
+                                          # machine 1 thread ran 3-4x faster than 2 (params.yaml sets 1)
+    group_by_length: bool = True          # batch commands of similar length: less padding
+    gradient_checkpointing: bool = False  # recompute activations in backward: less memory, ~30 % slower
+    quantize_4bit: bool = False           # QLoRA: NF4 base weights via bitsandbytes (CUDA only)
+    optim: str = "adamw_torch"            # or "paged_adamw_8bit" (CUDA, bitsandbytes) for big models
+    # faults and logging
+    save_steps: int = 50                  # checkpoint every N optimizer steps (kept beside the adapter, last one only)
+    resume: bool = False                  # continue from the last checkpoint of an interrupted run
+    logging_steps: int = 1                # loss recorded every N steps
+
+    @classmethod
+    def from_params(cls, params: dict) -> "TrainConfig":
+        """From the params.yaml ``train`` section; an unknown key is an error, not a silent default."""
+        flat = {}
+        for key, value in params.items():
+            if key == "lora":
+                flat.update({f"lora_{k}" if k != "target_modules" else k: v for k, v in value.items()})
+            else:
+                flat[key] = value
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(flat) - names)
+        if unknown:
+            raise ValueError(f"unknown train params {unknown}; known: {sorted(names)}")
+        config = cls(**flat)
+        config.epochs = float(config.epochs)
+        if config.precision not in ("bf16", "fp32"):
+            raise ValueError(f"train.precision must be bf16 or fp32, got {config.precision!r}")
+        return config
+
+
+def lora_config(config: TrainConfig):
+    """The PEFT ``LoraConfig`` of a run."""
+    from peft import LoraConfig
+
+    return LoraConfig(r=config.lora_r, lora_alpha=config.lora_alpha, lora_dropout=config.lora_dropout,
+                      target_modules=config.target_modules, bias="none", task_type="CAUSAL_LM")
+
+
+def sft_examples(records: list[dict]) -> list[dict]:
+    """Records -> TRL conversational prompt-completion examples.
+
+    Example:
+        >>> ex = sft_examples([{"sentence": "go to the kitchen", "frames": [{"frame": "Motion",
+        ...     "elements": [{"type": "Goal", "text": "to the kitchen"}]}]}])[0]
+        >>> ex["completion"][0]["content"]
+        '{"frames":[{"frame":"Motion","elements":{"Goal":"to the kitchen"}}]}'
+    """
+    return [{"prompt": chat_messages(r["sentence"]),
+             "completion": [{"role": "assistant", "content": target_text(gold_command(r))}]} for r in records]
+
+
+def _checkpoint_dir(out_dir: Path) -> Path:
+    # Beside the adapter, not in it: DVC tracks out_dir only, and `dvc repro` deletes it before a run.
+    return out_dir.with_name(f".{out_dir.name}.checkpoints")
+
+
+class _History:
+    """A TrainerCallback collecting the logged loss per step (built lazily: transformers imports late)."""
+
+    def __new__(cls):
+        from transformers import TrainerCallback
+
+        class History(TrainerCallback):
+            def __init__(self):
+                self.rows: list[dict] = []
+
+            def on_log(self, args, state, control, logs=None, **kwargs):
+                if logs and "loss" in logs:
+                    self.rows.append({"step": state.global_step, "epoch": round(state.epoch or 0.0, 4),
+                                      "loss": round(float(logs["loss"]), 5),
+                                      "learning_rate": float(logs.get("learning_rate", 0.0))})
+
+        return History()
+
+
+def build_trainer(config: TrainConfig, train_records: list[dict], checkpoint_dir: Path, callbacks=()):
+    """The ``SFTTrainer`` of a run (model loaded, LoRA attached, dataset tokenized)."""
+    from datasets import Dataset
+    from transformers import AutoModelForCausalLM, AutoTokenizer
+    from trl import SFTConfig, SFTTrainer
+
+    cuda = torch.cuda.is_available()
+    if not cuda:
+        configure_threads(config.threads)
+    if (config.quantize_4bit or "paged" in config.optim or "8bit" in config.optim) and not cuda:
+        raise RuntimeError("train.quantize_4bit and 8-bit/paged optimizers need a CUDA GPU with bitsandbytes; "
+                           "set quantize_4bit: false and optim: adamw_torch for CPU training")
+    bf16 = config.precision == "bf16"
+    if bf16 and cuda and not torch.cuda.is_bf16_supported():
+        raise RuntimeError("this GPU has no bf16; set train.precision: fp32")
+
+    tokenizer = AutoTokenizer.from_pretrained(config.base_model)
+    tokenizer.padding_side = "right"
+    if tokenizer.pad_token is None:
+        tokenizer.pad_token = tokenizer.eos_token
+    load_kwargs: dict = {"dtype": torch.bfloat16 if (cuda and bf16) else torch.float32}
+    if config.quantize_4bit:
+        from transformers import BitsAndBytesConfig
+
+        load_kwargs["quantization_config"] = BitsAndBytesConfig(
+            load_in_4bit=True, bnb_4bit_quant_type="nf4", bnb_4bit_use_double_quant=True,
+            bnb_4bit_compute_dtype=torch.bfloat16 if bf16 else torch.float32)
+        load_kwargs["device_map"] = {"": int(os.environ.get("LOCAL_RANK", 0))}
+    model = AutoModelForCausalLM.from_pretrained(config.base_model, **load_kwargs)
+
+    args = SFTConfig(
+        output_dir=str(checkpoint_dir),
+        num_train_epochs=config.epochs, max_steps=config.max_steps,
+        per_device_train_batch_size=config.batch_size, gradient_accumulation_steps=config.grad_accum,
+        learning_rate=config.learning_rate, lr_scheduler_type=config.lr_scheduler, warmup_steps=config.warmup,
+        weight_decay=config.weight_decay, optim=config.optim, seed=config.seed, data_seed=config.seed,
+        max_length=config.max_length, completion_only_loss=True, packing=False,
+        bf16=bf16, use_cpu=not cuda,
+        gradient_checkpointing=config.gradient_checkpointing,
+        gradient_checkpointing_kwargs={"use_reentrant": False} if config.gradient_checkpointing else None,
+        train_sampling_strategy="group_by_length" if config.group_by_length else "random",
+        logging_steps=config.logging_steps, logging_first_step=True, report_to="none",
+        save_strategy="steps", save_steps=config.save_steps, save_total_limit=1,
+        eval_strategy="no", dataloader_num_workers=0, dataloader_pin_memory=cuda,
+        disable_tqdm=False,
+    )
+    return SFTTrainer(model=model, args=args, train_dataset=Dataset.from_list(sft_examples(train_records)),
+                      processing_class=tokenizer, peft_config=lora_config(config), callbacks=list(callbacks))
+
+
+def train(config: TrainConfig, train_records: list[dict], out_dir: Path) -> dict:
+    """Train a LoRA adapter and save it (adapter only) to ``out_dir``; returns the run's metrics.
+
+    The adapter is written to a temporary sibling and renamed at the end: an interrupted
+    run leaves no adapter at all. Checkpoints go to ``.<name>.checkpoints`` beside it;
+    ``config.resume`` continues from the last one. The returned dict holds ``metrics``
+    (for metrics/train.json) and ``history`` (loss per step, for the plot).
+    """
+    out_dir = Path(out_dir)
+    checkpoints = _checkpoint_dir(out_dir)
+    history = _History()
+    trainer = build_trainer(config, train_records, checkpoints, callbacks=[history])
+    resume = config.resume and any(checkpoints.glob("checkpoint-*"))
+    if config.resume and not resume:
+        print(f"train.resume is set but {checkpoints} holds no checkpoint: starting from scratch", flush=True)
+    if torch.cuda.is_available():
+        torch.cuda.reset_peak_memory_stats()
+    start = time.perf_counter()
+    try:
+        result = trainer.train(resume_from_checkpoint=True if resume else None)
+    except torch.cuda.OutOfMemoryError as err:
+        raise RuntimeError(f"{OOM_ADVICE} ({err})".replace("\n", " ")) from None
+    seconds = time.perf_counter() - start
+
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out_dir.with_name(f".{out_dir.name}.tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    try:
+        trainer.model.save_pretrained(tmp)   # a PeftModel: the adapter weights and config only
+        (tmp / "train_config.json").write_text(json.dumps(dataclasses.asdict(config), indent=2) + "\n")
+        shutil.rmtree(out_dir, ignore_errors=True)
+        os.replace(tmp, out_dir)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    shutil.rmtree(checkpoints, ignore_errors=True)
+
+    tokens = int(getattr(trainer, "_total_train_tokens", 0))
+    trainable = sum(p.numel() for p in trainer.model.parameters() if p.requires_grad)
+    peak_mb = (torch.cuda.max_memory_allocated() if torch.cuda.is_available()
+               else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024) / 2**20
+    losses = [row["loss"] for row in history.rows]
+    metrics = {
+        "train_loss": round(float(result.training_loss), 5),
+        "final_loss": losses[-1] if losses else None,
+        "last10_loss": round(sum(losses[-10:]) / len(losses[-10:]), 5) if losses else None,
+        "steps": int(result.global_step), "epochs": config.epochs, "examples": len(train_records),
+        "train_time_s": round(seconds, 1), "tokens": tokens,
+        "tokens_per_s": round(tokens / seconds, 1) if seconds > 0 and not resume else None,
+        "peak_memory_mb": round(peak_mb, 1), "peak_memory_kind": "cuda_allocated" if torch.cuda.is_available() else "cpu_max_rss",
+        "trainable_params": trainable, "resumed": bool(resume),
+    }
+    return {"metrics": metrics, "history": history.rows}
