@@ -33,7 +33,7 @@ stages:
     params: [base.seed, train]
     deps: [stages/train.py, robocmd/training.py, robocmd/prompts.py, robocmd/models.py, robocmd/command.py,
            data/split/train.jsonl, models/base]
-    outs: [models/adapters/${train.name}]
+    outs: ["models/adapters/${train.name}"]
     metrics: [metrics/train.json: {cache: false}]
     plots:
       - plots/train_loss.tsv: {cache: false, x: step, y: loss, title: training loss}
@@ -45,14 +45,51 @@ stages:
            grammars/nlu.lark, grammars/actions.yaml, "${infer.grammar_nlu.lexicon}", data/split/test.jsonl]
     outs: [data/predictions/grammar_nlu.jsonl]
 
+  infer_zero_shot:  # method zero_shot: the base instruct model with the shared two-role prompt
+    cmd: python stages/infer.py zero_shot
+    params: [infer.zero_shot]
+    deps: [stages/infer.py, robocmd/parser.py, robocmd/llm.py, robocmd/generate.py, robocmd/canonicalize.py,
+           robocmd/prompts.py, robocmd/models.py, robocmd/command.py, grammars/command.lark, grammars/actions.yaml,
+           models/base, data/split/test.jsonl]
+    outs: [data/predictions/zero_shot.jsonl]
+
+  infer_finetuned:  # method finetuned: base + adapter; the raw reply parsed and validated, nothing more
+    cmd: python stages/infer.py finetuned adapter=models/adapters/${train.name}
+    params: [infer.finetuned]
+    deps: [stages/infer.py, robocmd/parser.py, robocmd/llm.py, robocmd/generate.py, robocmd/canonicalize.py,
+           robocmd/prompts.py, robocmd/models.py, robocmd/command.py, grammars/command.lark, grammars/actions.yaml,
+           models/base, data/split/test.jsonl, "models/adapters/${train.name}"]
+    outs: [data/predictions/finetuned.jsonl]
+
+  infer_hybrid:  # method hybrid: finetuned -> canonicalizer -> grammar validation -> feedback re-prompts
+    cmd: python stages/infer.py hybrid adapter=models/adapters/${train.name}
+    params: [infer.hybrid]
+    deps: [stages/infer.py, robocmd/parser.py, robocmd/llm.py, robocmd/generate.py, robocmd/canonicalize.py,
+           robocmd/prompts.py, robocmd/models.py, robocmd/command.py, grammars/command.lark, grammars/actions.yaml,
+           models/base, data/split/test.jsonl, robocmd/constrained.py, "models/adapters/${train.name}"]
+    outs: [data/predictions/hybrid.jsonl]
+
+  infer_constrained:  # method constrained: token-level grammar; valid by construction, values are spans of the command
+    cmd: python stages/infer.py constrained adapter=models/adapters/${train.name}
+    params: [infer.constrained]
+    deps: [stages/infer.py, robocmd/parser.py, robocmd/constrained.py, robocmd/prompts.py, robocmd/models.py,
+           robocmd/command.py, grammars/command.lark, grammars/actions.yaml, models/base, data/split/test.jsonl,
+           "models/adapters/${train.name}"]
+    outs: [data/predictions/constrained.jsonl]
+
   evaluate:  # exact match, JSON similarity, success rate per method; plots across methods
     cmd: python stages/evaluate.py
     params: [evaluate.methods]
     deps: [stages/evaluate.py, robocmd/metrics.py, robocmd/evaluation.py, robocmd/plots.py, data/split/test.jsonl,
-           data/predictions/grammar_nlu.jsonl]
+           data/predictions/grammar_nlu.jsonl, data/predictions/zero_shot.jsonl, data/predictions/finetuned.jsonl,
+           data/predictions/hybrid.jsonl, data/predictions/constrained.jsonl]
     outs: [data/scores]
     metrics:
       - metrics/grammar_nlu.json: {cache: false}
+      - metrics/zero_shot.json: {cache: false}
+      - metrics/finetuned.json: {cache: false}
+      - metrics/hybrid.json: {cache: false}
+      - metrics/constrained.json: {cache: false}
     plots:
       - plots/similarity.png: {cache: false}
       - plots/outcomes.png: {cache: false}

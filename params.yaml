@@ -50,6 +50,28 @@ infer:
     head_weight: 1.0    # weight of P(element | frame, head word); 0 = off (chosen by 5-fold CV on train)
     max_words: 60       # longer inputs -> {"frames": []} with a reason
     memo_size: 4096     # per-sentence result cache
+  # The LLM methods share one set of decoding options (robocmd.llm.LLMOptions; unknown keys fail loudly).
+  # Their adapter is models/adapters/<train.name>, passed by dvc.yaml.
+  zero_shot: &llm
+    base_model: models/base
+    batch_size: 22           # 66 test commands = 3 x 22; 16 and 32 were slower
+    max_new_tokens: 80       # the longest gold command is 68 tokens
+    temperature: 0.0         # greedy: reproducible runs
+    top_p: 1.0               # used only when temperature > 0
+    repetition_penalty: 1.0  # 1 = off
+    threads: 1               # torch threads; 1 is safest on a shared 2-core CPU, 2 is faster when it is idle
+    dtype: bfloat16          # float32 is ~2x slower, EM within one command
+  finetuned: *llm
+  hybrid:
+    <<: *llm
+    max_feedback_rounds: 2   # feedback re-prompts after the first reply; then {"frames": []}
+    feedback_temperature: 0.0
+    constrained_first: false # true: the first reply is decoded under robocmd.constrained's grammar
+  constrained:
+    base_model: models/base
+    batch_size: 8            # rows per generate call
+    max_new_tokens: 128      # the grammar bounds a command at 3 frames; a cut reply keeps its complete frames
+    threads: 1
 
 evaluate:
-  methods: [grammar_nlu]   # the methods scored by `evaluate`, each with an infer stage
+  methods: [grammar_nlu, zero_shot, finetuned, hybrid, constrained]   # each has an infer_<method> stage

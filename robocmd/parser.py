@@ -20,6 +20,10 @@ from robocmd.command import EMPTY_COMMAND, canonical_text, is_valid
 # method id -> "module:loader"; a loader takes the method's options and returns a method.
 METHODS = {
     "grammar_nlu": "robocmd.nlu:load_grammar_nlu",
+    "constrained": "robocmd.constrained:load_constrained",
+    "zero_shot": "robocmd.llm:load_zero_shot",   # options: robocmd.llm.LLMOptions (base_model, batch_size, ...)
+    "finetuned": "robocmd.llm:load_finetuned",   # ... plus adapter
+    "hybrid": "robocmd.llm:load_hybrid",         # ... plus max_feedback_rounds, constrained_first
 }
 
 MAX_CHARS = 1000  # HuRIC's longest command has ~150 characters; beyond this, refuse rather than guess
@@ -38,9 +42,21 @@ def clean_text(text: str) -> str:
     return " ".join(text.split())
 
 
-def refused(sentence: str, reason: str) -> dict:
+FALLBACK_KINDS = ("fallback", "guard")  # attempt kinds that mean: no valid command came out of the method
+
+
+def refused(sentence: str, reason: str, kind: str = "input") -> dict:
     return {"output": canonical_text(EMPTY_COMMAND), "command": EMPTY_COMMAND,
-            "attempts": [{"kind": "input", "output": None, "error": reason}]}
+            "attempts": [{"kind": kind, "output": None, "error": reason}]}
+
+
+def is_failure(result: dict) -> bool:
+    """Whether the method failed to produce a valid command (its ``{"frames": []}`` is a fallback).
+
+    Such outputs count as *failed* in the metrics, as in the study; an input refused on purpose
+    (empty, oversized) is an answer, not a failure.
+    """
+    return any(a.get("kind") in FALLBACK_KINDS for a in result.get("attempts") or [])
 
 
 class CommandParser:
@@ -73,7 +89,7 @@ class CommandParser:
             try:
                 outputs = self.method.predict_many([t for _, t in todo])
             except Exception as err:  # a method bug must not reach the robot as an exception
-                outputs = [refused(t, f"{self.method_name} failed: {type(err).__name__}: {err}") for _, t in todo]
+                outputs = [refused(t, f"{self.method_name} failed: {type(err).__name__}: {err}", "fallback") for _, t in todo]
             for (i, _), out in zip(todo, outputs):
                 if not is_valid(out.get("command")):
                     out = {**out, "command": EMPTY_COMMAND,

@@ -40,28 +40,6 @@ def target_text(command: dict) -> str:
 MAX_PREVIOUS_REPLY_CHARS = 600  # a runaway reply is cut: the LLM needs its start and the error, not all of it
 
 
-def feedback_messages(sentence: str, previous_reply: str, error: str, actions) -> list[dict]:
-    """The feedback prompt of the hybrid method: the same two-role prompt and command, the
-    previous reply as the assistant's turn, then a user turn with the parser's error message
-    and the allowed action frames (``actions``: a ``command.ActionList``).
-
-    Example:
-        >>> from robocmd.command import load_action_list
-        >>> m = feedback_messages("go to the kitchen", "Sure!", "no JSON", load_action_list())
-        >>> [t["role"] for t in m], m[3]["content"].startswith("Your reply is not a valid command: no JSON.")
-        (['system', 'user', 'assistant', 'user'], True)
-    """
-    frames = "; ".join(f"{frame}({', '.join(elements)})" for frame, elements in actions.element_rules.items())
-    reply = " ".join(str(previous_reply).split())[:MAX_PREVIOUS_REPLY_CHARS] or "(nothing)"
-    return [
-        *chat_messages(sentence),
-        {"role": "assistant", "content": reply},
-        {"role": "user", "content": (
-            f"Your reply is not a valid command: {error}. Allowed frames(elements): {frames}. "
-            f"Translate the command again: {' '.join(sentence.split())}")},
-    ]
-
-
 def feedback_messages(sentence: str, reply: str, error: str, actions: ActionList | None = None) -> list[dict]:
     """The re-prompt after an invalid reply: the first two turns, the reply, and what was wrong with it.
 
@@ -72,6 +50,7 @@ def feedback_messages(sentence: str, reply: str, error: str, actions: ActionList
     """
     actions = actions or load_action_list()
     allowed = ", ".join(f"{frame}({', '.join(elements)})" for frame, elements in actions.element_rules.items())
+    reply = " ".join(str(reply).split())[:MAX_PREVIOUS_REPLY_CHARS] or "(nothing)"
     return chat_messages(sentence) + [
         {"role": "assistant", "content": reply},
         {"role": "user", "content": f"That is not a valid command: {error}. Allowed frames(elements): "

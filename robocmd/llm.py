@@ -1,0 +1,252 @@
+"""The LLM methods ``zero_shot``, ``finetuned`` and ``hybrid`` (loaders for robocmd.parser.METHODS).
+
+- ``zero_shot``: the base instruct model with the shared two-role prompt, no adapter.
+- ``finetuned``: base model + LoRA adapter; the raw reply must parse as JSON and validate
+  as the command language, nothing more (the study's "LLM w/ fine-tuning").
+- ``hybrid``: the fine-tuned reply -> canonicalizer (robocmd.canonicalize) -> strict
+  validation; while that fails, a feedback prompt (``prompts.feedback_messages``: the
+  command, the previous reply, the error, the allowed frames) asks again, at most
+  ``max_feedback_rounds`` times; then the answer is ``{"frames": []}``.
+  ``constrained_first: true`` decodes the first reply under the token-level grammar
+  constraint of robocmd.constrained (``make_logits_processor(tokenizer, sentences)``).
+
+Every attempt is kept, in order, in the result's ``attempts``:
+``{"kind": "prompt"|"feedback"|"fallback", "round", "output", "error", "notes", "new_tokens", "finished"}``.
+
+Run from Python, the CLI or DVC (the same CommandParser):
+
+    robocmd parse --method hybrid --adapter models/adapters/huric "bring the book to the kitchen"
+    PYTHONPATH=. python stages/infer.py hybrid      # options from params.yaml infer.hybrid
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import torch
+
+from robocmd.canonicalize import canonicalize
+from robocmd.command import EMPTY_COMMAND, CommandError, load_action_list, validate
+from robocmd.generate import Decoding, generate
+from robocmd.prompts import chat_messages, feedback_messages
+
+MAX_SENTENCE_CHARS = 2000  # the parser refuses beyond 1000; this guards direct callers of predict_many
+
+
+@dataclass
+class LLMOptions:
+    """Options of the LLM methods (params.yaml ``infer.<method>``); unknown keys fail loudly."""
+
+    base_model: str = "models/base"        # materialized base model directory (stage base_model)
+    adapter: str | None = None             # LoRA adapter directory; finetuned/hybrid need one
+    batch_size: int = 22                   # commands per generate call; 16..32 on a 2-core CPU (66 = 3 x 22)
+    max_new_tokens: int = 80               # reply budget; the longest gold command is 68 tokens (SmolLM2)
+    temperature: float = 0.0               # 0 = greedy (reproducible)
+    top_p: float = 1.0
+    repetition_penalty: float = 1.0
+    seed: int = 42
+    threads: int | None = None             # torch intra-op threads; null = torch's default
+    dtype: str = "bfloat16"                # "bfloat16" (fast on AVX512-BF16/AMX CPUs, as trained) or "float32"
+    merge_adapter: bool = True             # fold LoRA into the weights (in fp32, before the dtype cast): faster
+    share_prefix: bool = True              # compute the shared system turn's cache once (robocmd.generate)
+    progress: bool | None = None           # progress bar; None = only for runs of 32+ commands
+    # hybrid only
+    max_feedback_rounds: int = 2           # feedback re-prompts after the first reply; 0..3
+    constrained_first: bool = False        # first reply under robocmd.constrained's logits processor
+    feedback_temperature: float = 0.0      # > 0 samples the feedback replies (seeded), so a retry can differ from a
+                                           # greedy reply that the same prompt would only repeat; 0 = greedy
+    ground_values: bool = True             # canonicalizer: snap values to the command's words or drop them
+
+    @classmethod
+    def of(cls, method: str, options: dict) -> LLMOptions:
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(options) - known)
+        if unknown:
+            raise ValueError(f"{method}: unknown option(s) {unknown}; known: {sorted(known)}")
+        opts = cls(**options)
+        if method != "hybrid" and (opts.constrained_first or opts.max_feedback_rounds != cls.max_feedback_rounds
+                                   or opts.feedback_temperature != cls.feedback_temperature):
+            raise ValueError(f"{method}: max_feedback_rounds, constrained_first and feedback_temperature are options "
+                             "of hybrid only")
+        if opts.max_feedback_rounds < 0:
+            raise ValueError(f"max_feedback_rounds must be >= 0, got {opts.max_feedback_rounds}")
+        if opts.dtype not in ("bfloat16", "float32", "float16"):
+            raise ValueError(f"dtype must be bfloat16, float32 or float16, got {opts.dtype!r}")
+        return opts
+
+    @property
+    def decoding(self) -> Decoding:
+        return Decoding(self.max_new_tokens, self.temperature, self.top_p, self.repetition_penalty, self.seed)
+
+
+def load_llm(options: LLMOptions, with_adapter: bool):
+    """(model, tokenizer) for the options; the adapter is merged in fp32, then the model cast."""
+    from robocmd.models import configure_threads, load_model
+
+    configure_threads(options.threads)
+    adapter = None
+    if with_adapter:
+        if not options.adapter:
+            raise ValueError("this method needs an adapter: set infer.<method>.adapter or pass --adapter DIR")
+        adapter = Path(options.adapter)
+    model, tokenizer = load_model(Path(options.base_model), adapter=adapter, dtype=torch.float32,
+                                  merge=options.merge_adapter)
+    return model.to(getattr(torch, options.dtype)), tokenizer
+
+
+def _attempt(kind: str, round_: int, generation, error: str | None, notes=()) -> dict:
+    return {"kind": kind, "round": round_, "output": generation.text if generation else None, "error": error,
+            "notes": list(notes), "new_tokens": generation.new_tokens if generation else 0,
+            "finished": generation.finished if generation else None}
+
+
+def strict_parse(reply: str) -> dict:
+    """The study's plain check: the reply parses as JSON and validates; raises CommandError otherwise."""
+    try:
+        json.loads(reply)
+    except json.JSONDecodeError as err:
+        raise CommandError(f"not JSON: {err.msg}", err.pos) from None
+    return validate(reply)
+
+
+class LLMMethod:
+    """A loaded model and tokenizer plus one of the three ways of using its replies."""
+
+    def __init__(self, name: str, model, tokenizer, options: LLMOptions, generator=None):
+        self.name, self.model, self.tokenizer, self.options = name, model, tokenizer, options
+        self.actions = load_action_list()
+        # ``generator(conversations, processor_for_batch=None) -> [Generation]``; tests pass a scripted one.
+        self.generator = generator or self._generate
+        self.stats = {"commands": 0, "generate_seconds": 0.0, "feedback_rounds": 0}
+
+    def _generate(self, conversations, processor_for_batch=None, desc="generate", round_=0):
+        decoding = self.options.decoding
+        if round_ > 0 and self.options.feedback_temperature > 0:
+            decoding = dataclasses.replace(decoding, temperature=self.options.feedback_temperature,
+                                           seed=decoding.seed + round_)
+        return generate(self.model, self.tokenizer, conversations, decoding,
+                        batch_size=self.options.batch_size, processor_for_batch=processor_for_batch,
+                        share_prefix=self.options.share_prefix, progress=self.options.progress, desc=desc)
+
+    def _run(self, conversations, **kwargs):
+        start = time.perf_counter()
+        try:
+            return self.generator(conversations, **kwargs), None
+        except Exception as err:  # noqa: BLE001 -- one failed batch must not lose the others' answers
+            return [None] * len(conversations), f"generation failed: {type(err).__name__}: {err}"
+        finally:
+            self.stats["generate_seconds"] += time.perf_counter() - start
+
+    def predict_many(self, sentences: list[str]) -> list[dict]:
+        sentences = [" ".join(str(s).split())[:MAX_SENTENCE_CHARS] for s in sentences]
+        self.stats["commands"] += len(sentences)
+        if self.name == "hybrid":
+            return self._hybrid(sentences)
+        generations, failure = self._run([chat_messages(s) for s in sentences], desc=self.name)
+        results = []
+        for g in generations:
+            if g is None:
+                results.append(self._fallback([], failure))
+                continue
+            try:
+                command, error = strict_parse(g.text), None
+            except CommandError as err:
+                command, error = None, err.feedback()
+            attempts = [_attempt("prompt", 0, g, error)]
+            results.append({"output": g.text, "command": command, "attempts": attempts} if command is not None
+                           else self._fallback(attempts, "the reply is not a valid command", g.text))
+        return results
+
+    def _fallback(self, attempts: list[dict], reason: str | None, output: str | None = None) -> dict:
+        attempts = [*attempts, {"kind": "fallback", "round": None, "output": None, "error": reason, "notes": [],
+                                "new_tokens": 0, "finished": None}]
+        return {"output": output, "command": EMPTY_COMMAND, "attempts": attempts}
+
+    def _processor_for(self, sentences: list[str]):
+        if not self.options.constrained_first:
+            return None
+        from robocmd import constrained
+
+        return lambda idx: constrained.make_logits_processor(self.tokenizer, [sentences[i] for i in idx])
+
+    def _hybrid(self, sentences: list[str]) -> list[dict]:
+        rounds = self.options.max_feedback_rounds
+        attempts: list[list[dict]] = [[] for _ in sentences]
+        commands: list[dict | None] = [None] * len(sentences)
+        replies: list[str | None] = [None] * len(sentences)
+        errors: list[str | None] = [None] * len(sentences)
+        try:
+            processor = self._processor_for(sentences)
+        except Exception as err:  # noqa: BLE001 -- a missing or broken constrained decoder: say so, decode unconstrained
+            processor = None
+            for a in attempts:
+                a.append({"kind": "constrained", "round": 0, "output": None, "notes": [],
+                          "error": f"constrained decoding unavailable, decoding unconstrained: {type(err).__name__}: {err}",
+                          "new_tokens": 0, "finished": None})
+        todo = list(range(len(sentences)))
+        for round_ in range(rounds + 1):
+            if not todo:
+                break
+            if round_ == 0:
+                # round 0 asks for every command, so batch indices are sentence indices
+                conversations = [chat_messages(s) for s in sentences]
+                kwargs, desc = {"processor_for_batch": processor}, "hybrid"
+            else:
+                self.stats["feedback_rounds"] += len(todo)
+                conversations = [feedback_messages(sentences[i], replies[i] or "", errors[i] or "", self.actions)
+                                 for i in todo]
+                kwargs, desc = ({"round_": round_} if self.options.feedback_temperature > 0 else {},
+                                f"hybrid feedback {round_}")
+            generations, failure = self._run(conversations, desc=desc, **kwargs)
+            if failure:
+                for i in todo:
+                    errors[i] = failure
+                break
+            still = []
+            for i, g in zip(todo, generations):
+                result = canonicalize(g.text, sentences[i] if self.options.ground_values else None, self.actions)
+                error = result.error.feedback() if result.error else None
+                if not g.finished and error:
+                    error += f" (the reply was cut at {self.options.max_new_tokens} tokens)"
+                attempts[i].append(_attempt("prompt" if round_ == 0 else "feedback", round_, g, error, result.notes))
+                replies[i], errors[i] = g.text, error
+                if result.command is not None:
+                    commands[i] = result.command
+                else:
+                    still.append(i)
+            todo = still
+        results = []
+        for i in range(len(sentences)):
+            if commands[i] is not None:
+                results.append({"output": replies[i], "command": commands[i], "attempts": attempts[i]})
+            else:
+                results.append(self._fallback(attempts[i], f"no valid command after {rounds} feedback round(s): "
+                                              f"{errors[i]}; answered with no frames", replies[i]))
+        return results
+
+
+def _load(method: str, with_adapter: bool, options: dict) -> LLMMethod:
+    opts = LLMOptions.of(method, options)
+    if not with_adapter and opts.adapter:
+        raise ValueError("zero_shot uses the base model only; remove its adapter option")
+    model, tokenizer = load_llm(opts, with_adapter)
+    return LLMMethod(method, model, tokenizer, opts)
+
+
+def load_zero_shot(**options) -> LLMMethod:
+    return _load("zero_shot", False, options)
+
+
+def load_finetuned(**options) -> LLMMethod:
+    return _load("finetuned", True, options)
+
+
+def load_hybrid(**options) -> LLMMethod:
+    return _load("hybrid", True, options)
+
+
+__all__ = ["LLMMethod", "LLMOptions", "load_finetuned", "load_hybrid", "load_zero_shot", "strict_parse"]
