@@ -58,3 +58,11 @@ def test_reduced_pipeline_runs_every_stage(tmp_path):
         assert metrics["n"] == 3 and 0.0 <= metrics["exact_match"] <= 1.0, method
     assert json.loads((project / "metrics/constrained.json").read_text())["failed_rate"] == 0.0
     assert "up to date" in _run([sys.executable, "-m", "dvc", "status"], project)
+
+    # comparing adapters: an experiment with another LoRA rank reruns train and what depends on it
+    _run(["git", "add", "-A"], project)
+    _run(["git", "-c", "user.name=ci", "-c", "user.email=ci@localhost", "commit", "-qm", "reduced"], project)
+    out = _run([sys.executable, "-m", "dvc", "exp", "run", "-S", "train.lora.r=8"], project)
+    assert "Running stage 'train'" in out and "Running stage 'infer_grammar_nlu'" not in out
+    table = _run([sys.executable, "-m", "dvc", "exp", "show", "--csv", "--only-changed"], project)
+    assert "train.lora.r" in table.splitlines()[0] and ",8," in table
