@@ -17,7 +17,7 @@ lexicon:
 
 train:  # LoRA SFT with TRL (robocmd/training.py: TrainConfig documents every field)
   name: smollm2-lora             # adapter directory: models/adapters/<name>
-  epochs: 2                      # 2 at lr 1e-3: finetuned test EM 0.561, 14.8 min on the shared 2-core CPU
+  epochs: 3                      # 2 or 3 at lr 1e-3: see the README's training figures
   learning_rate: 1.0e-3          # LoRA on a 135M model: 2e-4 .. 2e-3
   batch_size: 8
   grad_accum: 1
@@ -27,7 +27,8 @@ train:  # LoRA SFT with TRL (robocmd/training.py: TrainConfig documents every fi
   lr_scheduler: cosine
   weight_decay: 0.0
   precision: bf16                # bf16 autocast: 1.36-1.41x fp32 on this AMX CPU (scripts/bench_train_cpu.py)
-  threads: 1                     # torch threads; 1 was 3-4x faster than 2 on the shared 2-core machine
+  threads: null                  # torch threads, null = one per core: on an idle 2-core CPU 2 threads are 1.65x
+                                 # faster than 1; on a CPU shared with other jobs, 1 (3-4x faster than 2 there)
   group_by_length: true          # less padding per batch
   gradient_checkpointing: false  # GPU memory saver; slower, so off on CPU
   quantize_4bit: false           # QLoRA (NF4, bitsandbytes, CUDA only): see params/llama3-8b.yaml
@@ -54,12 +55,12 @@ infer:
   # Their adapter is models/adapters/<train.name>, passed by dvc.yaml.
   zero_shot: &llm
     base_model: models/base
-    batch_size: 22           # 66 test commands = 3 x 22; 16 and 32 were slower
+    batch_size: 33           # 66 test commands = 2 x 33: 4.3 commands/s (11: 3.3, 22: 4.1, 66: 4.5; 2 threads)
     max_new_tokens: 80       # the longest gold command is 68 tokens
     temperature: 0.0         # greedy: reproducible runs
     top_p: 1.0               # used only when temperature > 0
     repetition_penalty: 1.0  # 1 = off
-    threads: 1               # torch threads; 1 is safest on a shared 2-core CPU, 2 is faster when it is idle
+    threads: null            # null = one per core (finetuned, idle 2-core CPU: 2 threads 4.1/s, 1 thread 2.5/s)
     dtype: bfloat16          # float32 is ~2x slower, EM within one command
   finetuned: *llm
   hybrid:
@@ -71,7 +72,7 @@ infer:
     base_model: models/base
     batch_size: 8            # rows per generate call
     max_new_tokens: 128      # the grammar bounds a command at 3 frames; a cut reply keeps its complete frames
-    threads: 1
+    threads: null
 
 evaluate:
   methods: [grammar_nlu, zero_shot, finetuned, hybrid, constrained]   # each has an infer_<method> stage
