@@ -2,12 +2,21 @@
 
 from __future__ import annotations
 
+import os
+import sys
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 SHARED_HURIC = ROOT.parent / "shared" / "huric" / "en"
+
+
+def venv_env(**extra: str) -> dict:
+    """The environment for `dvc` subprocesses: the stages' `python` must be this interpreter,
+    also when the tests run as `.venv/bin/python -m pytest` without an activated venv."""
+    path = os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", "")
+    return {**os.environ, "PATH": path, **extra}
 
 
 def hrc(example_id: str, sentence: str, frames: list[tuple[str, list[int], list[tuple[str, list[int], int]]]]) -> str:

@@ -7,7 +7,7 @@ import sys
 
 import pytest
 import yaml
-from conftest import ROOT, write_corpus
+from conftest import ROOT, venv_env, write_corpus
 
 from robocmd.cli import main as cli
 
@@ -20,7 +20,9 @@ def _copy_project(dst):
 
 
 def _run(args, cwd):
-    result = subprocess.run(args, cwd=cwd, capture_output=True, text=True)
+    env = venv_env()
+    env.pop("HURIC_DIR", None)  # these tests read the fixture corpus named in params
+    result = subprocess.run(args, cwd=cwd, capture_output=True, text=True, env=env)
     assert result.returncode == 0, result.stdout + result.stderr
     return result.stdout
 

@@ -14,7 +14,7 @@ import sys
 
 import pytest
 import yaml
-from conftest import ROOT, SHARED_HURIC
+from conftest import ROOT, SHARED_HURIC, venv_env
 
 HURIC = os.environ.get("HURIC_DIR") or str(SHARED_HURIC)
 pytestmark = [
@@ -24,7 +24,7 @@ pytestmark = [
 
 
 def _run(args, cwd):
-    result = subprocess.run(args, cwd=cwd, capture_output=True, text=True, env={**os.environ, "HURIC_DIR": HURIC})
+    result = subprocess.run(args, cwd=cwd, capture_output=True, text=True, env=venv_env(HURIC_DIR=HURIC))
     assert result.returncode == 0, result.stdout[-4000:] + result.stderr[-4000:]
     return result.stdout
 
