@@ -17,7 +17,7 @@ lexicon:
 
 train:  # LoRA SFT with TRL (robocmd/training.py: TrainConfig documents every field)
   name: smollm2-lora             # adapter directory: models/adapters/<name>
-  epochs: 3                      # 2 or 3 at lr 1e-3: see the README's training figures
+  epochs: 3.5                    # 4 took 15.1 min, over the 15-min budget: see the README training figures
   learning_rate: 1.0e-3          # LoRA on a 135M model: 2e-4 .. 2e-3
   batch_size: 8
   grad_accum: 1
@@ -33,12 +33,12 @@ train:  # LoRA SFT with TRL (robocmd/training.py: TrainConfig documents every fi
   gradient_checkpointing: false  # GPU memory saver; slower, so off on CPU
   quantize_4bit: false           # QLoRA (NF4, bitsandbytes, CUDA only): see params/llama3-8b.yaml
   optim: adamw_torch
-  save_steps: 25                 # checkpoints in models/adapters/.<name>.checkpoints
+  save_steps: 50                 # checkpoints in models/adapters/.<name>.checkpoints
   resume: false                  # true: continue an interrupted run from its last checkpoint
   lora:
     r: 16
     alpha: 32
-    dropout: 0.05
+    dropout: 0.0                 # 0.05 made training 1.3x slower here: a random mask on every LoRA input
     target_modules: all-linear   # mean loss over steps 31-40: all-linear 0.380 vs q,k,v 0.579
 
 infer:

@@ -259,8 +259,9 @@ def ground(value: str, sentence: str) -> str | None:
         True
     """
     spans = [m.span() for m in _WORD.finditer(sentence)]
-    lower = [sentence[a:b].lower() for a, b in spans]
-    target = [w.lower() for w in _WORD.findall(value)]
+    # apostrophes at a word's ends are ignored, as the metrics' normalize() ignores them: "s" stands for "'s"
+    lower = [sentence[a:b].lower().strip("'") for a, b in spans]
+    target = [w for w in (w.lower().strip("'") for w in _WORD.findall(value)) if w]
     if not target or not spans:
         return None
 

@@ -54,11 +54,11 @@ class TrainConfig:
     # LoRA
     lora_r: int = 16                      # adapter rank; 4..64
     lora_alpha: int = 32                  # scale = alpha / r; usually 2 r
-    lora_dropout: float = 0.05            # 0..0.1
+    lora_dropout: float = 0.0             # 0..0.1; > 0 made CPU training 1.4x slower (a random mask on every LoRA input)
     target_modules: str | list[str] = "all-linear"  # "all-linear" or module names, e.g. [q_proj, k_proj, v_proj]
     # optimisation
     learning_rate: float = 1e-3           # LoRA on a 135M model: 2e-4..2e-3
-    epochs: float = 2.0                   # passes over the training commands; 2 at lr 1e-3 reach test EM ~0.56 (135M)
+    epochs: float = 4.0                   # passes over the training commands (params.yaml: see the README figures)
     max_steps: int = -1                   # > 0 stops early (tests, benchmarks); -1: epochs decide
     batch_size: int = 8                   # commands per device step
     grad_accum: int = 1                   # steps per optimizer update (effective batch = batch_size * grad_accum)

@@ -125,6 +125,8 @@ def test_extract_prefers_the_command_over_other_json():
     ("anything", "", None),
     ("a red t shirt", "find a red t-shirt", "a red t-shirt"),  # punctuation inside a word kept
     ("the book", "bring the book, please", "the book"),     # not the comma after it
+    ("s", "let 's go to the guest bedroom", "'s"),           # an apostrophe left out: the command's own word
+    ("'", "let 's go", None),
 ])
 def test_ground(value, sentence, expected):
     assert ground(value, sentence) == expected
