@@ -3,8 +3,8 @@
 Builds the real SFTTrainer (robocmd.training.build_trainer) on the first commands of the
 training split, takes its first ``--steps`` batches once, and times forward + backward +
 optimizer step on exactly those batches for each setting. Those first batches are the
-longest (batches are grouped by length), so tokens/s here is above a whole run's average. The loss of each step is printed
-too, so a precision that harms the loss shows. Timings on a shared machine are noisy:
+longest (batches are grouped by length), so tokens/s here is above a whole run's average.
+The loss of each step is printed too, so a precision that harms the loss shows. Timings on a shared machine are noisy:
 compare the ratios, and rerun.
 
     PYTHONPATH=. python scripts/bench_train_cpu.py --steps 4 --threads 2 --precision fp32 bf16
