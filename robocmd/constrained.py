@@ -267,10 +267,10 @@ class ConstrainedDecoder:
         self.lltok = ll_tokenizer(tokenizer)  # the ~1 s build happens once, at load
 
     def prompt_ids(self, sentence: str) -> list[int]:
+        from robocmd.generate import render
         from robocmd.prompts import chat_messages
 
-        ids = self.tokenizer.apply_chat_template(chat_messages(sentence), add_generation_prompt=True, tokenize=True)
-        return list(ids["input_ids"] if isinstance(ids, dict) or hasattr(ids, "keys") else ids)
+        return render(self.tokenizer, [chat_messages(sentence)])[0]
 
     def generate(self, sentences: list[str], constrained: bool = True, min_new_tokens: int | None = None,
                  max_new_tokens: int | None = None) -> tuple[list[list[int]], GrammarLogitsProcessor | None]:
