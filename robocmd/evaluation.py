@@ -1,4 +1,12 @@
-"""Score prediction files against the reference split (the `evaluate` stage and `robocmd score`)."""
+"""Score prediction files against the reference split (the `evaluate` stage, `robocmd score`, `robocmd compare`).
+
+Beside accuracy on the test split, a method is judged on trust (shared/design.md):
+- ``false_action_rate``: non-commands (the non-command set's test part) that got at least one frame;
+- ``false_abstain_rate``: HuRIC test commands answered with no frames on purpose (abstained or unsure;
+  a failed output is counted in ``failed_rate`` instead);
+- ``exact_match_typed``: exact match on the as-typed variant of the test split;
+- ``ece``: the expected calibration error of the confidence against exact match on the test split.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +14,7 @@ from pathlib import Path
 
 from robocmd.jsonl import read_jsonl
 from robocmd.metrics import PREDICTION_FIELDS, aggregate, score_predictions
+from robocmd.stats import expected_calibration_error, reliability_bins
 
 
 def load_references(path: str | Path) -> list[dict]:
@@ -13,8 +22,69 @@ def load_references(path: str | Path) -> list[dict]:
     return read_jsonl(path, required=("id", "command"))
 
 
-def score_file(predictions_path: str | Path, references: list[dict]) -> tuple[dict, list[dict]]:
+def score_file(predictions_path: str | Path, references: list[dict], **aggregate_options) -> tuple[dict, list[dict]]:
     """(metrics, per-command scores) of one predictions file."""
     predictions = read_jsonl(predictions_path, required=PREDICTION_FIELDS)
     scores = score_predictions(predictions, references, source=str(predictions_path))
-    return aggregate(scores), scores
+    return aggregate(scores, **aggregate_options), scores
+
+
+def acts(prediction: dict) -> bool:
+    """Whether the robot would act: a valid command with at least one frame."""
+    command = prediction.get("command")
+    return bool(command and command.get("frames"))
+
+
+def chose_no_frames(prediction: dict) -> bool:
+    """An answer of no frames on purpose (abstain, unsure, refused input); a failed output (command null) is not."""
+    command = prediction.get("command")
+    return command is not None and not command.get("frames")
+
+
+def rate(predicate, predictions: list[dict]) -> float:
+    return sum(1 for p in predictions if predicate(p)) / len(predictions) if predictions else 0.0
+
+
+def calibration(scores: list[dict], bins: int = 10) -> tuple[float | None, list[dict]]:
+    """(ECE, reliability bins) of the scores' confidences against exact match; (None, []) without confidences."""
+    rows = [s for s in scores if s.get("confidence") is not None]
+    if not rows or len(rows) < len(scores):
+        return None, []
+    confidences = [s["confidence"] for s in rows]
+    correct = [bool(s["exact"]) for s in rows]
+    return expected_calibration_error(confidences, correct, bins), reliability_bins(confidences, correct, bins)
+
+
+def evaluate_method(pred_dir: Path, split_dir: Path, resamples: int = 2000, seed: int = 0,
+                    bins: int = 10) -> tuple[dict, dict[str, list[dict]]]:
+    """(details, per-command scores by set) of one method's predictions directory (stage infer@<method>)."""
+    test_refs = load_references(split_dir / "test.jsonl")
+    test, test_scores = score_file(pred_dir / "test.jsonl", test_refs, resamples=resamples, seed=seed)
+    typed, typed_scores = score_file(pred_dir / "typed.jsonl", test_refs, resamples=resamples, seed=seed)
+    noncommands = read_jsonl(pred_dir / "noncommands.jsonl", required=PREDICTION_FIELDS)
+    test_predictions = read_jsonl(pred_dir / "test.jsonl", required=PREDICTION_FIELDS)
+    ece, reliability = calibration(test_scores, bins)
+    trust = {
+        "false_action_rate": rate(acts, noncommands),
+        "false_abstain_rate": rate(chose_no_frames, test_predictions),
+        "exact_match_typed": typed["exact_match"],
+        "ece": ece,
+        "n_noncommands": len(noncommands),
+    }
+    details = {"test": test, "typed": typed, "trust": trust, "reliability": reliability}
+    nc_scores = [{"id": p["id"], "acts": acts(p), "confidence": p.get("confidence")} for p in noncommands]
+    return details, {"test": test_scores, "typed": typed_scores, "noncommands": nc_scores}
+
+
+def headline(details: dict) -> dict[str, float | None]:
+    """The figures of `dvc metrics show`, by name (report stage: one file per figure, one column per method)."""
+    test, trust = details["test"], details["trust"]
+    r = (lambda v: None if v is None else round(v, 4))
+    return {
+        "em": r(test["exact_match"]), "em_low": r(test["exact_match_low"]), "em_high": r(test["exact_match_high"]),
+        "sim": r(test["json_similarity"]), "sim_low": r(test["json_similarity_low"]),
+        "sim_high": r(test["json_similarity_high"]), "sim_valid": r(test["json_similarity_valid"]),
+        "failed": r(test["failed_rate"]), "em_typed": r(trust["exact_match_typed"]),
+        "false_action": r(trust["false_action_rate"]), "false_abstain": r(trust["false_abstain_rate"]),
+        "ece": r(trust["ece"]),
+    }

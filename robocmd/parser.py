@@ -5,17 +5,24 @@
     {'frames': [{'frame': 'Bringing', 'elements': {'Theme': 'the book', 'Goal': 'to the kitchen'}}]}
 
 A method is any object with ``predict_many(sentences) -> list[dict]`` returning, per sentence,
-``{"output": raw text, "command": dict, "attempts": [...]}``. Whatever a method does, the
-parser guarantees the caller a valid command: oversized input, an exception inside the
-method or an invalid command all become ``{"frames": []}`` with the reason in the trace.
+``{"output": raw text, "command": dict, "attempts": [...], "confidence": float in [0, 1]}``.
+
+What the parser adds to every method:
+- one input normalizer (robocmd.normalize): "Turn on the TV." reaches every method as
+  "turn on the tv", the surface the models were trained on; the trace keeps it as ``normalized``;
+- a valid command, always: oversized input, an exception inside the method or an invalid
+  command become ``{"frames": []}`` with the reason in the trace (``strict=True``, used by the
+  DVC stages, raises the method's exception instead, so that a crash is never cached as a result);
+- abstention when unsure: a command with frames whose confidence is below ``min_confidence``
+  becomes ``{"frames": []}``, and the trace holds an attempt of kind "unsure" with what it replaced.
 """
 
 from __future__ import annotations
 
 import importlib
-import unicodedata
 
 from robocmd.command import EMPTY_COMMAND, canonical_text, is_valid
+from robocmd.normalize import normalize
 
 # method id -> "module:loader"; a loader takes the method's options and returns a method.
 METHODS = {
@@ -36,17 +43,12 @@ def load_method(name: str, **options):
     return getattr(importlib.import_module(module), loader)(**options)
 
 
-def clean_text(text: str) -> str:
-    """Drop control and format characters (they carry no words), collapse whitespace."""
-    text = "".join(" " if unicodedata.category(c)[0] in "CZ" else c for c in str(text))
-    return " ".join(text.split())
-
-
 FALLBACK_KINDS = ("fallback", "guard")  # attempt kinds that mean: no valid command came out of the method
 
 
 def refused(sentence: str, reason: str, kind: str = "input") -> dict:
-    return {"output": canonical_text(EMPTY_COMMAND), "command": EMPTY_COMMAND,
+    # confidence 1: the refusal follows from the input alone, not from a guess
+    return {"output": canonical_text(EMPTY_COMMAND), "command": EMPTY_COMMAND, "confidence": 1.0 if kind == "input" else 0.0,
             "attempts": [{"kind": kind, "output": None, "error": reason}]}
 
 
@@ -60,11 +62,21 @@ def is_failure(result: dict) -> bool:
 
 
 class CommandParser:
-    """Load a method once, then parse any number of commands."""
+    """Load a method once, then parse any number of commands.
 
-    def __init__(self, method: str = "grammar_nlu", max_chars: int = MAX_CHARS, **options):
+    ``min_confidence``: below it a command with frames is replaced by ``{"frames": []}`` ("unsure");
+    0 never abstains. ``strict``: let a method's exception propagate (DVC stages) instead of
+    answering ``{"frames": []}`` (robots at run time).
+    """
+
+    def __init__(self, method: str = "grammar_nlu", max_chars: int = MAX_CHARS, min_confidence: float = 0.0,
+                 strict: bool = False, **options):
+        if not 0.0 <= min_confidence <= 1.0:
+            raise ValueError(f"min_confidence must be between 0 and 1, got {min_confidence}")
         self.method_name = method
         self.max_chars = max_chars
+        self.min_confidence = min_confidence
+        self.strict = strict
         self.method = load_method(method, **options)
 
     def parse(self, text: str) -> dict:
@@ -74,26 +86,43 @@ class CommandParser:
         return [r["command"] for r in self.predict_many(texts)]
 
     def predict_many(self, texts: list[str]) -> list[dict]:
-        """Full results (output, command, attempts) in input order; always a valid command."""
+        """Full results (output, command, confidence, attempts, normalized) in input order; always a valid command."""
         results: list[dict | None] = [None] * len(texts)
         todo = []
         for i, text in enumerate(texts):
-            cleaned = clean_text(text)
-            if not cleaned:
+            text = str(text)
+            if len(text) > 10 * self.max_chars:  # not worth normalizing: refuse on the raw length
+                results[i] = refused(text, f"command longer than {self.max_chars} characters")
+                continue
+            normalized = normalize(text).text
+            if not normalized:
                 results[i] = refused(text, "empty command")
-            elif len(cleaned) > self.max_chars:
+            elif len(normalized) > self.max_chars:
                 results[i] = refused(text, f"command longer than {self.max_chars} characters")
             else:
-                todo.append((i, cleaned))
+                todo.append((i, normalized))
         if todo:
             try:
                 outputs = self.method.predict_many([t for _, t in todo])
             except Exception as err:  # a method bug must not reach the robot as an exception
+                if self.strict:
+                    raise
                 outputs = [refused(t, f"{self.method_name} failed: {type(err).__name__}: {err}", "fallback") for _, t in todo]
-            for (i, _), out in zip(todo, outputs):
-                if not is_valid(out.get("command")):
-                    out = {**out, "command": EMPTY_COMMAND,
-                           "attempts": [*out.get("attempts", []), {"kind": "guard", "output": out.get("output"),
-                                                                   "error": "not a valid command; replaced by no frames"}]}
-                results[i] = out
+            for (i, normalized), out in zip(todo, outputs):
+                results[i] = {**self._checked(out), "normalized": normalized}
         return results  # type: ignore[return-value]
+
+    def _checked(self, out: dict) -> dict:
+        confidence = out.get("confidence")
+        out = {**out, "confidence": None if confidence is None else min(1.0, max(0.0, float(confidence)))}
+        if not is_valid(out.get("command")):
+            return {**out, "command": EMPTY_COMMAND, "confidence": 0.0,
+                    "attempts": [*out.get("attempts", []), {"kind": "guard", "output": out.get("output"),
+                                                            "error": "not a valid command; replaced by no frames"}]}
+        if (self.min_confidence > 0 and out["command"]["frames"] and out["confidence"] is not None
+                and out["confidence"] < self.min_confidence):
+            return {**out, "command": EMPTY_COMMAND,
+                    "attempts": [*out.get("attempts", []), {
+                        "kind": "unsure", "output": canonical_text(out["command"]),
+                        "error": f"unsure: confidence {out['confidence']:.3f} < min_confidence {self.min_confidence}"}]}
+        return out

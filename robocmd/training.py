@@ -39,6 +39,7 @@ import torch
 
 from robocmd.huric import gold_command
 from robocmd.models import configure_threads
+from robocmd.normalize import normalize
 from robocmd.prompts import chat_messages, target_text
 
 OOM_ADVICE = ("out of GPU memory. Lower, in params.yaml (train section): batch_size (raise grad_accum to keep the "
@@ -54,11 +55,11 @@ class TrainConfig:
     # LoRA
     lora_r: int = 16                      # adapter rank; 4..64
     lora_alpha: int = 32                  # scale = alpha / r; usually 2 r
-    lora_dropout: float = 0.0             # 0..0.1; > 0 made CPU training 1.4x slower (a random mask on every LoRA input)
+    lora_dropout: float = 0.0             # 0..0.1; 0.05 made CPU training 1.27x slower (a random mask on every LoRA input)
     target_modules: str | list[str] = "all-linear"  # "all-linear" or module names, e.g. [q_proj, k_proj, v_proj]
     # optimisation
     learning_rate: float = 1e-3           # LoRA on a 135M model: 2e-4..2e-3
-    epochs: float = 4.0                   # passes over the training commands (params.yaml: see the README figures)
+    epochs: float = 3.5                   # passes over the training commands (see the README training figures)
     max_steps: int = -1                   # > 0 stops early (tests, benchmarks); -1: epochs decide
     batch_size: int = 8                   # commands per device step
     grad_accum: int = 1                   # steps per optimizer update (effective batch = batch_size * grad_accum)
@@ -70,8 +71,8 @@ class TrainConfig:
     # speed and memory
     precision: str = "bf16"               # "bf16" (autocast; CPU with AVX512-BF16/AMX, or CUDA) or "fp32";
                                           # bf16 measured 1.36-1.41x fp32 here (scripts/bench_train_cpu.py)
-    threads: int | None = None            # CPU intra-op threads; null = one per core. On a shared 2-core
-                                          # machine 1 thread ran 3-4x faster than 2 (params.yaml sets 1)
+    threads: int | None = None            # CPU intra-op threads; null = one per core. On a 2-core machine shared
+                                          # with other jobs, 1 thread ran 3-4x faster than 2
     group_by_length: bool = True          # batch commands of similar length: less padding
     gradient_checkpointing: bool = False  # recompute activations in backward: less memory, ~30 % slower
     quantize_4bit: bool = False           # QLoRA: NF4 base weights via bitsandbytes (CUDA only)
@@ -112,13 +113,16 @@ def lora_config(config: TrainConfig):
 def sft_examples(records: list[dict]) -> list[dict]:
     """Records -> TRL conversational prompt-completion examples.
 
+    The sentence goes through ``robocmd.normalize``, as every method's input does at inference;
+    a record with no frames (a non-command) gets the target ``{"frames":[]}``.
+
     Example:
         >>> ex = sft_examples([{"sentence": "go to the kitchen", "frames": [{"frame": "Motion",
         ...     "elements": [{"type": "Goal", "text": "to the kitchen"}]}]}])[0]
         >>> ex["completion"][0]["content"]
         '{"frames":[{"frame":"Motion","elements":{"Goal":"to the kitchen"}}]}'
     """
-    return [{"prompt": chat_messages(r["sentence"]),
+    return [{"prompt": chat_messages(normalize(r["sentence"]).text),
              "completion": [{"role": "assistant", "content": target_text(gold_command(r))}]} for r in records]
 
 
@@ -196,7 +200,7 @@ def build_trainer(config: TrainConfig, train_records: list[dict], checkpoint_dir
                       processing_class=tokenizer, peft_config=lora_config(config), callbacks=list(callbacks))
 
 
-def train(config: TrainConfig, train_records: list[dict], out_dir: Path) -> dict:
+def train(config: TrainConfig, train_records: list[dict], out_dir: Path, callbacks=()) -> dict:
     """Train a LoRA adapter and save it (adapter only) to ``out_dir``; returns the run's metrics.
 
     The adapter is written to a temporary sibling and renamed at the end: an interrupted
@@ -207,7 +211,7 @@ def train(config: TrainConfig, train_records: list[dict], out_dir: Path) -> dict
     out_dir = Path(out_dir)
     checkpoints = _checkpoint_dir(out_dir)
     history = _History()
-    trainer = build_trainer(config, train_records, checkpoints, callbacks=[history])
+    trainer = build_trainer(config, train_records, checkpoints, callbacks=[history, *callbacks])
     resume = config.resume and any(checkpoints.glob("checkpoint-*"))
     if config.resume and not resume:
         print(f"train.resume is set but {checkpoints} holds no checkpoint: starting from scratch", flush=True)

@@ -1,4 +1,4 @@
-"""DVC stage `convert`: HuRIC .hrc XML -> data/huric.jsonl (+ metrics/corpus.json).
+"""DVC stage `convert`: HuRIC .hrc XML -> data/huric.jsonl (+ corpus statistics in metrics/details/corpus.json).
 
     python stages/convert.py            # reads convert.huric_dir, or $HURIC_DIR when set
 """
@@ -40,7 +40,7 @@ def main() -> None:
                      "extend grammars/actions.yaml")
     write_jsonl(ROOT / "data/huric.jsonl", records)
     counts = corpus_counts(records)
-    write_json(ROOT / "metrics/corpus.json", counts)
+    write_json(ROOT / "metrics/details/corpus.json", counts)
     print(f"convert: {counts['commands']} commands, {counts['frame_types']} frames, "
           f"{counts['element_types']} element types from {folder}")
 

@@ -1,43 +1,39 @@
-"""DVC stage `evaluate`: data/predictions/<method>.jsonl -> metrics/<method>.json,
-data/scores/<method>.jsonl, plots/{similarity,outcomes}.{csv,png}.
-
-A method listed in evaluate.methods whose predictions file does not exist yet is skipped.
-"""
+"""DVC stage `evaluate@<method>`: data/predictions/<method>/ -> metrics/details/<method>.json and
+data/scores/<method>/<set>.jsonl (per-command scores). Every figure: robocmd/evaluation.py."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import sys
+from dataclasses import dataclass
 
 from _params import ROOT, load_params
 
-from robocmd.evaluation import load_references, score_file
+from robocmd.evaluation import evaluate_method
 from robocmd.jsonl import write_json, write_jsonl
-from robocmd.plots import write_plots
 
 
 @dataclass
 class EvaluateParams:
-    methods: list[str] = field(default_factory=list)
+    resamples: int
+    seed: int
+    calibration_bins: int
 
 
-def main() -> None:
+def main(method: str) -> None:
     params = load_params("evaluate", EvaluateParams)
-    references = load_references(ROOT / "data/split/test.jsonl")
-    scores_by_method = {}
-    (ROOT / "data/scores").mkdir(parents=True, exist_ok=True)
-    for method in params.methods:
-        path = ROOT / f"data/predictions/{method}.jsonl"
-        if not path.exists():
-            print(f"evaluate: {method}: no predictions yet ({path.relative_to(ROOT)}); skipped")
-            continue
-        metrics, scores = score_file(path, references)
-        write_json(ROOT / f"metrics/{method}.json", metrics)
-        write_jsonl(ROOT / f"data/scores/{method}.jsonl", scores)
-        scores_by_method[method] = scores
-        print(f"evaluate: {method}: EM {metrics['exact_match']:.3f}  similarity {metrics['json_similarity']:.3f}  "
-              f"failed {metrics['failed_rate']:.3f}  (n={metrics['n']})")
-    write_plots(scores_by_method, ROOT / "plots")
+    details, scores = evaluate_method(ROOT / f"data/predictions/{method}", ROOT / "data/split",
+                                      params.resamples, params.seed, params.calibration_bins)
+    write_json(ROOT / f"metrics/details/{method}.json", details)
+    for name, rows in scores.items():
+        write_jsonl(ROOT / f"data/scores/{method}/{name}.jsonl", rows)
+    test, trust = details["test"], details["trust"]
+    print(f"evaluate {method}: EM {test['exact_match']:.3f} [{test['exact_match_low']:.3f}, {test['exact_match_high']:.3f}]  "
+          f"similarity {test['json_similarity']:.3f}  failed {test['failed_rate']:.3f}  typed EM {trust['exact_match_typed']:.3f}  "
+          f"false action {trust['false_action_rate']:.3f}  false abstain {trust['false_abstain_rate']:.3f}  "
+          f"ECE {'n/a' if trust['ece'] is None else format(trust['ece'], '.3f')}  (n={test['n']})")
 
 
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) != 2:
+        sys.exit("usage: python stages/evaluate.py METHOD")
+    main(sys.argv[1])

@@ -1,10 +1,11 @@
-"""DVC stage `infer_<method>`: data/split/test.jsonl -> data/predictions/<method>.jsonl.
+"""DVC stage `infer@<method>`: the method on every evaluation set -> data/predictions/<method>/<set>.jsonl.
 
-    python stages/infer.py grammar_nlu
+    python stages/infer.py grammar_nlu lexicon=data/lexicon.json
     python stages/infer.py finetuned adapter=models/adapters/smollm2-lora
 
-Options come from params.yaml `infer.<method>`, then KEY=VALUE arguments (dvc.yaml passes paths that
-other stages own this way, so each is written once); the same CommandParser serves the CLI.
+Options come from params.yaml `infer.<method>`, then KEY=VALUE arguments (dvc.yaml passes the artefact each
+method loads this way, so its path is written once). The same CommandParser serves robots and the CLI; here it
+runs strict, so an exception inside a method fails the stage instead of being cached as failed outputs.
 """
 
 from __future__ import annotations
@@ -13,30 +14,41 @@ import sys
 import time
 
 import yaml
-from _params import ROOT
+from _params import ROOT, section
 
 from robocmd.jsonl import read_jsonl, write_jsonl
 from robocmd.parser import CommandParser, is_failure
 
+# set name -> the split file it reads. test, typed and noncommands report; dev and dev_noncommands tune.
+SETS = {
+    "test": "data/split/test.jsonl",
+    "typed": "data/split/test_typed.jsonl",
+    "noncommands": "data/split/noncommands_test.jsonl",
+    "dev": "data/split/dev.jsonl",
+    "dev_noncommands": "data/split/noncommands_dev.jsonl",
+}
+
 
 def main(method: str, overrides: list[str]) -> None:
-    params = yaml.safe_load((ROOT / "params.yaml").read_text(encoding="utf-8"))
-    options = dict((params.get("infer") or {}).get(method) or {})
+    options = section(f"infer.{method}")
     for item in overrides:
         key, sep, value = item.partition("=")
         if not sep:
             sys.exit(f"infer: expected KEY=VALUE, got {item!r}")
         options[key] = yaml.safe_load(value)
-    records = read_jsonl(ROOT / "data/split/test.jsonl", required=("id", "sentence"))
-    parser = CommandParser(method, **options)
+    records = {name: read_jsonl(ROOT / path, required=("id", "sentence")) for name, path in SETS.items()}
+    parser = CommandParser(method, strict=True, **options)
+    flat = [r for rows in records.values() for r in rows]
     start = time.perf_counter()
-    results = parser.predict_many([r["sentence"] for r in records])
+    results = iter(parser.predict_many([r["sentence"] for r in flat]))  # one call: the model batches across sets
     seconds = time.perf_counter() - start
-    # a fallback is written as command null, so that the metrics count it as a failed output
-    write_jsonl(ROOT / f"data/predictions/{method}.jsonl",
-                ({"id": r["id"], "sentence": r["sentence"], **res, "command": None if is_failure(res) else res["command"]}
-                 for r, res in zip(records, results)))
-    print(f"infer {method}: {len(records)} commands in {seconds:.1f} s ({len(records) / seconds:.1f}/s)")
+    for name, rows in records.items():
+        # a fallback is written as command null, so that the metrics count it as a failed output
+        write_jsonl(ROOT / f"data/predictions/{method}/{name}.jsonl",
+                    ({"id": r["id"], "sentence": r["sentence"], **res, "command": None if is_failure(res) else res["command"]}
+                     for r, res in zip(rows, results)))
+    print(f"infer {method}: {len(flat)} inputs ({', '.join(f'{len(v)} {k}' for k, v in records.items())}) "
+          f"in {seconds:.1f} s ({len(flat) / seconds:.1f}/s)")
 
 
 if __name__ == "__main__":

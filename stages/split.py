@@ -1,21 +1,33 @@
-"""DVC stage `split`: data/huric.jsonl -> data/split/{train,test}.jsonl (seeded, 90/10)."""
+"""DVC stage `split`: data/huric.jsonl + the non-command set -> data/split/*.jsonl.
+
+- test.jsonl: the seeded 10 % test split (seed 42: the same 66 commands as the study's protocol);
+  it reports and is never tuned on.
+- train.jsonl / dev.jsonl: the rest, with a seeded dev part (about 10 %) for every tuning decision.
+- test_typed.jsonl: the test commands as a person types them (robocmd.normalize.as_typed), same gold.
+- noncommands_{train,dev,test}.jsonl: the non-command set, split by category; its train part joins
+  training with the target {"frames": []}.
+"""
 
 from __future__ import annotations
 
-import shutil
 from dataclasses import dataclass
 
 from _params import ROOT, load_params
 
 from robocmd.jsonl import read_jsonl, write_jsonl
-from robocmd.splitting import k_folds, shuffled_ids, train_test_split
+from robocmd.noncommands import read_noncommands, split_noncommands
+from robocmd.normalize import as_typed
+from robocmd.splitting import shuffled_ids, train_test_split
 
 
 @dataclass
 class SplitParams:
-    test_size: float
-    folds: int
     seed: int
+    test_size: float
+    dev_size: float
+    noncommands: str
+    noncommand_dev: float
+    noncommand_test: float
     max_commands: int | None = None
 
 
@@ -27,16 +39,23 @@ def main() -> None:
     if params.max_commands:  # a reduced pipeline (CI): a seeded sample of the corpus
         keep = set(shuffled_ids(records, params.seed + 1)[: params.max_commands])
         records = [r for r in records if r["id"] in keep]
+    rest, test = train_test_split(records, params.test_size, params.seed)
+    train, dev = train_test_split(rest, params.dev_size, params.seed)
     out = ROOT / "data/split"
-    train, test = train_test_split(records, params.test_size, params.seed)
     write_jsonl(out / "train.jsonl", train)
+    write_jsonl(out / "dev.jsonl", dev)
     write_jsonl(out / "test.jsonl", test)
-    shutil.rmtree(out / "folds", ignore_errors=True)
-    if params.folds:
-        for i, (fold_train, fold_test) in enumerate(k_folds(records, params.folds, params.seed)):
-            write_jsonl(out / f"folds/{i}/train.jsonl", fold_train)
-            write_jsonl(out / f"folds/{i}/test.jsonl", fold_test)
-    print(f"split: {len(train)} train / {len(test)} test" + (f", {params.folds} folds" if params.folds else ""))
+    write_jsonl(out / "test_typed.jsonl", ({**r, "sentence": as_typed(r["sentence"])} for r in test))
+
+    noncommands = read_noncommands(ROOT / params.noncommands)
+    if params.max_commands:
+        keep = set(shuffled_ids(noncommands, params.seed + 1)[: params.max_commands])
+        noncommands = [r for r in noncommands if r["id"] in keep]
+    parts = split_noncommands(noncommands, params.seed, params.noncommand_dev, params.noncommand_test)
+    for part, rows in parts.items():
+        write_jsonl(out / f"noncommands_{part}.jsonl", ({**r, "frames": []} for r in rows))  # trains to no frames
+    print(f"split: {len(train)} train / {len(dev)} dev / {len(test)} test; non-commands "
+          + " / ".join(f"{len(rows)} {part}" for part, rows in parts.items()))
 
 
 if __name__ == "__main__":

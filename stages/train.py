@@ -1,49 +1,42 @@
-"""DVC stage train: LoRA SFT of the base model on the training split -> models/adapters/<name>/.
+"""DVC stage `train`: LoRA SFT of models/base on the training split plus the non-commands' train part.
 
-    PYTHONPATH=. python stages/train.py --train data/split/train.jsonl --base models/base \
-        --out models/adapters/smollm2-lora --metrics metrics/train.json --plot plots/train_loss.tsv
-    PYTHONPATH=. python stages/train.py ... --params params/llama3-8b.yaml   # a params profile
+    python stages/train.py models/adapters/smollm2-lora     # dvc.yaml passes the adapter directory
+
+The dev and test splits are never read here. The loss curve is logged with DVCLive (dvclive/), which
+`dvc plots show` and `dvc exp show` read; run figures (time, tokens/s, memory) go to metrics/details/train.json.
 """
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
-import yaml
+from _params import ROOT, section
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from robocmd.jsonl import read_jsonl, write_json
+from robocmd.training import TrainConfig, train
 
-from robocmd.jsonl import atomic_write, read_jsonl, write_json  # noqa: E402
-from robocmd.training import TrainConfig, train  # noqa: E402
+TRAIN_FILES = ("data/split/train.jsonl", "data/split/noncommands_train.jsonl")
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--train", type=Path, required=True, help="training split (JSON Lines)")
-    parser.add_argument("--base", type=Path, required=True, help="materialized base model directory")
-    parser.add_argument("--out", type=Path, required=True, help="adapter directory to write")
-    parser.add_argument("--metrics", type=Path, required=True, help="metrics JSON to write")
-    parser.add_argument("--plot", type=Path, required=True, help="loss-per-step TSV to write")
-    args = parser.parse_args()
-    with open(args.params, encoding="utf-8") as handle:
-        params = yaml.safe_load(handle)
-    section = dict(params["train"])
-    section.pop("name", None)              # names the adapter directory, which dvc.yaml passes as --out
-    section.setdefault("seed", params.get("base", {}).get("seed", 42))
-    config = TrainConfig.from_params({**section, "base_model": str(args.base)})
-    records = read_jsonl(args.train, required=("sentence", "frames"))
-    print(f"train: {len(records)} commands, {config}", flush=True)
-    result = train(config, records, args.out)
-    write_json(args.metrics, result["metrics"])
-    with atomic_write(args.plot) as handle:
-        handle.write("step\tepoch\tloss\tlearning_rate\n")
-        for row in result["history"]:
-            handle.write(f"{row['step']}\t{row['epoch']}\t{row['loss']}\t{row['learning_rate']:.3g}\n")
-    print(f"train: adapter -> {args.out}; {result['metrics']}")
+def dvclive_callback():
+    from dvclive import Live
+    from transformers.integrations import DVCLiveCallback
+
+    # dvcyaml=None: dvc.yaml declares these plots itself; DVCLive must not edit it
+    return DVCLiveCallback(live=Live(dir=str(ROOT / "dvclive"), dvcyaml=None, save_dvc_exp=False))
+
+
+def main(out: str) -> None:
+    config = TrainConfig.from_params({**section("train"), "base_model": str(ROOT / "models/base")})
+    records = [r for name in TRAIN_FILES for r in read_jsonl(ROOT / name, required=("sentence", "frames"))]
+    print(f"train: {len(records)} examples ({', '.join(TRAIN_FILES)}), {config}", flush=True)
+    result = train(config, records, ROOT / out, callbacks=[dvclive_callback()])
+    write_json(ROOT / "metrics/details/train.json", result["metrics"])
+    print(f"train: adapter -> {out}; {result['metrics']}")
 
 
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) != 2:
+        sys.exit("usage: python stages/train.py ADAPTER_DIR")
+    main(sys.argv[1])

@@ -15,8 +15,8 @@ from robocmd.cli import main as cli
 def _copy_project(dst):
     for name in ("dvc.yaml", "params.yaml", "pyproject.toml"):
         shutil.copy(ROOT / name, dst / name)
-    for name in ("stages", "robocmd", "grammars"):
-        shutil.copytree(ROOT / name, dst / name, ignore=shutil.ignore_patterns("__pycache__"))
+    for name in ("stages", "robocmd", "grammars", "data/noncommands"):
+        shutil.copytree(ROOT / name, dst / name, ignore=shutil.ignore_patterns("__pycache__"), symlinks=True)
 
 
 def _run(args, cwd):
@@ -35,12 +35,10 @@ def project(tmp_path):
     corpus = write_corpus(tmp_path / "huric")
     params = yaml.safe_load((project / "params.yaml").read_text())
     params["convert"]["huric_dir"] = str(corpus)
-    params["split"]["test_size"] = 0.4
+    params["split"].update(test_size=0.4, dev_size=0.34)  # 5 commands -> 2 test, 1 dev, 2 train
     (project / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False))
     stages = yaml.safe_load((project / "dvc.yaml").read_text())["stages"]
-    frame = {k: stages[k] for k in ("convert", "split", "evaluate")}
-    frame["evaluate"]["deps"] = [d for d in frame["evaluate"]["deps"] if not d.startswith("data/predictions")]
-    frame["evaluate"].pop("metrics", None)
+    frame = {k: stages[k] for k in ("convert", "split")}
     (project / "dvc.yaml").write_text(yaml.safe_dump({"stages": frame}, sort_keys=False))
     _run(["git", "init", "-q"], project)
     _run([sys.executable, "-m", "dvc", "init", "-q"], project)
@@ -49,10 +47,10 @@ def project(tmp_path):
 
 def test_dvc_repro_frame_stages(project):
     out = _run([sys.executable, "-m", "dvc", "repro"], project)
-    assert "convert: 5 commands" in out and "split: 3 train / 2 test" in out
+    assert "convert: 5 commands" in out and "split: 2 train / 1 dev / 2 test" in out
     test = [json.loads(line) for line in (project / "data/split/test.jsonl").read_text().splitlines()]
     first = (project / "data/split/test.jsonl").read_bytes()
-    assert len(test) == 2 and json.loads((project / "metrics/corpus.json").read_text())["commands"] == 5
+    assert len(test) == 2 and json.loads((project / "metrics/details/corpus.json").read_text())["commands"] == 5
     assert "up to date" in _run([sys.executable, "-m", "dvc", "repro"], project)
     # forced rerun gives byte-identical files
     _run([sys.executable, "-m", "dvc", "repro", "-f", "split"], project)

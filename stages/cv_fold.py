@@ -1,0 +1,73 @@
+"""DVC stage `cv_fold@<i>` (cv/dvc.yaml): one fold of k-fold cross-validation over all HuRIC commands.
+
+The folds partition the corpus (robocmd.splitting.k_folds, seed cv.seed, k = len(cv.folds)). For fold i,
+everything a method learns comes from the other folds: the grammar NLU's lexicon, and one LoRA adapter
+trained with the train params (plus the non-commands' train part, as in the main pipeline). Every method in
+cv.methods then parses fold i's commands -> data/cv/<i>/predictions/<method>.jsonl and data/cv/<i>/scores/.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass, field
+
+from _params import ROOT, load_params, section
+
+from robocmd.jsonl import read_jsonl, write_json, write_jsonl
+from robocmd.lexicon import build_lexicon, save_lexicon
+from robocmd.metrics import score_predictions
+from robocmd.parser import CommandParser, is_failure
+from robocmd.splitting import k_folds, shuffled_ids
+from robocmd.training import TrainConfig, train
+
+NEEDS_ADAPTER = {"finetuned", "hybrid", "constrained"}
+
+
+@dataclass
+class CVParams:
+    folds: list[int]
+    seed: int
+    methods: list[str] = field(default_factory=list)
+    max_commands: int | None = None
+
+
+def fold_records(params: CVParams, fold: int) -> tuple[list[dict], list[dict]]:
+    records = read_jsonl(ROOT / "data/huric.jsonl", required=("id", "sentence", "tokens", "frames", "command"))
+    if params.max_commands:
+        keep = set(shuffled_ids(records, params.seed + 1)[: params.max_commands])
+        records = [r for r in records if r["id"] in keep]
+    if fold not in params.folds:
+        raise SystemExit(f"cv: fold {fold} is not one of cv.folds {params.folds}")
+    return k_folds(records, len(params.folds), params.seed)[params.folds.index(fold)]
+
+
+def main(fold: int) -> None:
+    params = load_params("cv", CVParams)
+    train_records, test_records = fold_records(params, fold)
+    out = ROOT / f"data/cv/{fold}"
+    print(f"cv fold {fold}: {len(train_records)} train / {len(test_records)} test", flush=True)
+    save_lexicon(build_lexicon(train_records), out / "lexicon.json")
+    models = {"grammar_nlu": {"lexicon": str(out / "lexicon.json")}, "zero_shot": {}}
+    if NEEDS_ADAPTER & set(params.methods):
+        noncommands = read_jsonl(ROOT / "data/split/noncommands_train.jsonl", required=("sentence", "frames"))
+        config = TrainConfig.from_params({**section("train"), "base_model": str(ROOT / "models/base")})
+        start = time.perf_counter()
+        result = train(config, train_records + noncommands, out / "adapter")
+        write_json(out / "train.json", {**result["metrics"], "wall_s": round(time.perf_counter() - start, 1)})
+        models.update({m: {"adapter": str(out / "adapter")} for m in NEEDS_ADAPTER})
+    for method in params.methods:
+        options = {**section(f"infer.{method}"), **models[method]}
+        start = time.perf_counter()
+        results = CommandParser(method, strict=True, **options).predict_many([r["sentence"] for r in test_records])
+        rows = [{"id": r["id"], "sentence": r["sentence"], **res, "command": None if is_failure(res) else res["command"]}
+                for r, res in zip(test_records, results)]
+        write_jsonl(out / f"predictions/{method}.jsonl", rows)
+        write_jsonl(out / f"scores/{method}.jsonl", score_predictions(rows, test_records, source=f"cv fold {fold}"))
+        print(f"cv fold {fold}: {method} in {time.perf_counter() - start:.1f} s", flush=True)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit("usage: python stages/cv_fold.py FOLD")
+    main(int(sys.argv[1]))

@@ -1,0 +1,38 @@
+"""DVC stage `report`: metrics/details/<method>.json -> the headline table and the plots across methods.
+
+The table is one small file per figure with one key per method (metrics/em.json: {"grammar_nlu": 0.712, ...}),
+so that `dvc metrics show` prints one row per figure and one column per method, and stays narrow however many
+figures are added. The methods are those of dvc.yaml's `methods`, in that order.
+"""
+
+from __future__ import annotations
+
+import json
+
+import yaml
+from _params import ROOT
+
+from robocmd.evaluation import headline
+from robocmd.jsonl import read_jsonl, write_json
+from robocmd.plots import write_plots, write_reliability
+
+
+def methods() -> list[str]:
+    dvc = yaml.safe_load((ROOT / "dvc.yaml").read_text(encoding="utf-8"))
+    return [m for entry in dvc["vars"] if isinstance(entry, dict) and "methods" in entry for m in entry["methods"]]
+
+
+def main() -> None:
+    details = {m: json.loads((ROOT / f"metrics/details/{m}.json").read_text(encoding="utf-8")) for m in methods()
+               if (ROOT / f"metrics/details/{m}.json").is_file()}
+    rows = {m: headline(d) for m, d in details.items()}
+    for figure in next(iter(rows.values()), {}):
+        write_json(ROOT / f"metrics/{figure}.json", {m: rows[m][figure] for m in rows})
+    scores = {m: read_jsonl(ROOT / f"data/scores/{m}/test.jsonl") for m in details}
+    write_plots(scores, ROOT / "plots")
+    write_reliability(scores, ROOT / "plots")
+    print("report: " + ", ".join(f"{m} EM {r['em']:.3f}" for m, r in rows.items()))
+
+
+if __name__ == "__main__":
+    main()

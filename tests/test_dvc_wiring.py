@@ -1,0 +1,106 @@
+"""dvc.yaml tells the truth: every project file a stage's command imports or reads is one of its deps.
+
+A stage whose deps miss a module it runs is not rerun when that module changes, and DVC's cache then
+holds results of code that no longer exists. The imports are derived from the code (ast), transitively,
+lazy imports inside functions included; a grammar or action-list file named in a module counts as read.
+"""
+
+from __future__ import annotations
+
+import ast
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+import yaml
+from conftest import ROOT
+
+DATA_FILE = re.compile(r"^([\w-]+\.(?:lark|yaml))$")
+
+
+def _module_path(name: str) -> Path | None:
+    head = name.split(".")[0]
+    if head == "robocmd":
+        parts = name.split(".")
+        for candidate in (ROOT.joinpath(*parts).with_suffix(".py"), ROOT.joinpath(*parts, "__init__.py")):
+            if candidate.is_file():
+                return candidate
+        return None
+    candidate = ROOT / "stages" / f"{name}.py"  # stages import their siblings (_params, cv_fold) by bare name
+    return candidate if candidate.is_file() else None
+
+
+def project_files(script: Path) -> set[Path]:
+    """The script, the project modules it imports transitively, and the grammar files they name."""
+    seen: set[Path] = set()
+    todo = [script]
+    while todo:
+        path = todo.pop()
+        if path in seen:
+            continue
+        seen.add(path)
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+                names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+            elif isinstance(node, ast.Constant) and isinstance(node.value, str) and DATA_FILE.match(node.value):
+                if (ROOT / "grammars" / node.value).is_file():
+                    seen.add(ROOT / "grammars" / node.value)
+            for name in names:
+                found = _module_path(name)
+                if found and found not in seen:
+                    todo.append(found)
+                if name.startswith("robocmd.") and (init := ROOT / "robocmd" / "__init__.py").is_file():
+                    todo.append(init)  # importing robocmd.x runs robocmd/__init__.py first
+    return seen
+
+
+def stages() -> list[tuple[str, str, list[str]]]:
+    """(name, cmd, deps relative to the repo root) of every stage of dvc.yaml and cv/dvc.yaml, foreach expanded."""
+    from dvc.repo import Repo
+
+    repo = Repo(str(ROOT))
+    out = []
+    for stage in repo.index.stages:
+        cmd = stage.cmd if isinstance(stage.cmd, str) else " ".join(stage.cmd)
+        deps = [str(Path(d.fs_path).resolve().relative_to(ROOT)) for d in stage.deps]
+        out.append((stage.addressing, cmd, deps))
+    return out
+
+
+def covered(path: Path, deps: list[str]) -> bool:
+    rel = str(path.relative_to(ROOT))
+    return any(rel == d or rel.startswith(d.rstrip("/") + "/") for d in deps)
+
+
+STAGES = stages()
+
+
+@pytest.mark.parametrize("name,cmd,deps", STAGES, ids=[s[0] for s in STAGES])
+def test_stage_deps_cover_what_its_command_runs(name, cmd, deps):
+    words = shlex.split(cmd)
+    assert words[0] == "python" and words[1].startswith("stages/"), f"{name}: expected `python stages/X.py ...`"
+    missing = sorted(str(p.relative_to(ROOT)) for p in project_files(ROOT / words[1]) if not covered(p, deps))
+    assert not missing, f"{name}: dvc.yaml deps lack {missing}"
+
+
+def test_every_method_has_infer_and_evaluate_stages_from_one_list():
+    methods = next(v["methods"] for v in yaml.safe_load((ROOT / "dvc.yaml").read_text())["vars"] if "methods" in v)
+    names = {s[0] for s in STAGES}
+    from robocmd.parser import METHODS
+
+    assert set(methods) <= set(METHODS)
+    for m in methods:
+        assert {f"infer@{m}", f"evaluate@{m}"} <= names, m
+
+
+def test_the_import_walk_finds_lazy_imports_and_grammar_files(tmp_path):
+    """A known answer: the parser module imports robocmd.command (which names actions.yaml) at the top, and
+    loads the methods lazily through importlib, which the walk cannot see, so a stage must list robocmd/."""
+    found = {str(p.relative_to(ROOT)) for p in project_files(ROOT / "robocmd" / "parser.py")}
+    assert {"robocmd/parser.py", "robocmd/command.py", "grammars/actions.yaml"} <= found
+    assert not covered(ROOT / "robocmd" / "nlu.py", ["robocmd/parser.py", "robocmd/command.py"])
+    assert covered(ROOT / "robocmd" / "nlu.py", ["robocmd"])

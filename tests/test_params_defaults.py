@@ -1,0 +1,49 @@
+"""One default per knob: every value params.yaml sets equals the code default of the same setting.
+
+A value written in params.yaml and again, differently, in a dataclass drifts: a user of the library
+then gets other behaviour than the pipeline measured.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+import yaml
+from conftest import ROOT
+
+PARAMS = yaml.safe_load((ROOT / "params.yaml").read_text())
+PARSER_OPTIONS = {"min_confidence"}  # CommandParser's, not the method's
+
+
+def defaults(cls) -> dict:
+    return {f.name: f.default for f in dataclasses.fields(cls) if f.default is not dataclasses.MISSING}
+
+
+def test_train_section_equals_trainconfig_defaults():
+    from robocmd.training import TrainConfig
+
+    from_params = dataclasses.asdict(TrainConfig.from_params(PARAMS["train"]))
+    assert from_params == dataclasses.asdict(TrainConfig())
+
+
+@pytest.mark.parametrize("method", ["zero_shot", "finetuned", "hybrid"])
+def test_llm_sections_equal_llmoptions_defaults(method):
+    from robocmd.llm import LLMOptions
+
+    section = {k: v for k, v in PARAMS["infer"][method].items() if k not in PARSER_OPTIONS}
+    expected = defaults(LLMOptions)
+    assert {k: expected[k] for k in section} == section
+
+
+def test_grammar_nlu_section_equals_nluparams_defaults():
+    from robocmd.nlu import NLUParams
+
+    section = {k: v for k, v in PARAMS["infer"]["grammar_nlu"].items() if k not in PARSER_OPTIONS}
+    expected = defaults(NLUParams)
+    assert {k: expected[k] for k in section} == section
+
+
+def test_every_method_section_sets_min_confidence_in_range():
+    for method, section in PARAMS["infer"].items():
+        assert 0.0 <= section["min_confidence"] <= 1.0, method
