@@ -43,9 +43,7 @@ def read_noncommands(path: str | Path) -> list[dict]:
         if not line.strip():
             continue
 
-        def fail(problem: str, fix: str):
-            raise ValueError(f"{path}, line {number}: {problem}; {fix}")
-
+        fail = _failer(path, number)
         columns = line.split("\t")
         if len(columns) != 3:
             fail(f"expected 3 tab-separated columns (id, category, text), found {len(columns)}",
@@ -62,6 +60,12 @@ def read_noncommands(path: str | Path) -> list[dict]:
         seen[record_id] = number
         records.append({"id": record_id, "category": category, "sentence": text, "command": {"frames": []}})
     return records
+
+
+def _failer(path: Path, number: int):
+    def fail(problem: str, fix: str):
+        raise ValueError(f"{path}, line {number}: {problem}; {fix}")
+    return fail
 
 
 def split_noncommands(records: list[dict], seed: int, dev: float, test: float) -> dict[str, list[dict]]:

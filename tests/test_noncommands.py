@@ -159,7 +159,10 @@ def test_split_is_seeded_and_independent_of_input_order(records):
     first = split_noncommands(records, seed=42, dev=0.2, test=0.2)
     again = split_noncommands(list(reversed(records)), seed=42, dev=0.2, test=0.2)
     other = split_noncommands(records, seed=7, dev=0.2, test=0.2)
-    as_ids = lambda parts: {name: sorted(r["id"] for r in part) for name, part in parts.items()}  # noqa: E731
+
+    def as_ids(parts):
+        return {name: sorted(r["id"] for r in part) for name, part in parts.items()}
+
     assert as_ids(first) == as_ids(again)
     assert as_ids(first)["test"] != as_ids(other)["test"]
 
@@ -167,7 +170,10 @@ def test_split_is_seeded_and_independent_of_input_order(records):
 def test_a_category_grows_without_moving_the_others():
     small = split_noncommands(synthetic({"fragment": 10, "json_like": 10}), seed=3, dev=0.2, test=0.2)
     grown = split_noncommands(synthetic({"fragment": 10, "json_like": 30}), seed=3, dev=0.2, test=0.2)
-    fragment_ids = lambda parts, p: [r["id"] for r in parts[p] if r["category"] == "fragment"]  # noqa: E731
+
+    def fragment_ids(parts, p):
+        return [r["id"] for r in parts[p] if r["category"] == "fragment"]
+
     assert all(fragment_ids(small, p) == fragment_ids(grown, p) for p in ("train", "dev", "test"))
 
 
