@@ -19,7 +19,7 @@ from robocmd.nlu import load_grammar_nlu
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--lexicon", default="data/lexicon.json")
-    ap.add_argument("--input", default="data/split/test.jsonl")
+    ap.add_argument("--input", default="data/split/dev.jsonl", help="dev for tuning; the test split only reports")
     ap.add_argument("--out", default=None, help="write per-command predictions and scores (JSONL)")
     ap.add_argument("--param", action="append", default=[], help="NAME=VALUE (an NLU param, JSON value)")
     args = ap.parse_args()

@@ -1,6 +1,7 @@
 """The ceiling of combining methods: per command, the best of their scores (an oracle selector).
 
-    python scripts/oracle.py grammar_nlu constrained     # reads data/scores/<method>.jsonl
+    python scripts/oracle.py grammar_nlu constrained     # reads data/scores/<method>/test.jsonl
+    python scripts/oracle.py grammar_nlu constrained --set dev
 No real selector can beat this figure, so it bounds what any ensemble of these methods can reach.
 """
 
@@ -16,8 +17,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("methods", nargs="+")
     ap.add_argument("--scores", default="data/scores", help="folder of the evaluate stage's per-command scores")
+    ap.add_argument("--set", default="test", help="which evaluation set (test or typed)")
     args = ap.parse_args()
-    scores = {m: {r["id"]: r for r in read_jsonl(f"{args.scores}/{m}.jsonl", required=("id", "exact", "similarity"))}
+    scores = {m: {r["id"]: r for r in read_jsonl(f"{args.scores}/{m}/{args.set}.jsonl", required=("id", "exact", "similarity"))}
               for m in args.methods}
     ids = sorted(set.intersection(*(set(s) for s in scores.values())))
     if not ids:

@@ -31,8 +31,16 @@ def _module_path(name: str) -> Path | None:
     return candidate if candidate.is_file() else None
 
 
+def _is_main_block(node) -> bool:
+    return (isinstance(node, ast.If) and isinstance(node.test, ast.Compare) and isinstance(node.test.left, ast.Name)
+            and node.test.left.id == "__name__")
+
+
 def project_files(script: Path) -> set[Path]:
-    """The script, the project modules it imports transitively, and the grammar files they name."""
+    """The script, the project modules it imports transitively, and the grammar files they name.
+
+    An imported module's `if __name__ == "__main__":` block does not run on import, so it is skipped.
+    """
     seen: set[Path] = set()
     todo = [script]
     while todo:
@@ -40,7 +48,10 @@ def project_files(script: Path) -> set[Path]:
         if path in seen:
             continue
         seen.add(path)
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        if path != script:
+            tree.body = [node for node in tree.body if not _is_main_block(node)]
+        for node in ast.walk(tree):
             names = []
             if isinstance(node, ast.Import):
                 names = [a.name for a in node.names]
