@@ -9,6 +9,16 @@ Definitions (shared/design.md, made exact here):
   (``pairs``). Pairs are counted as a multiset, so a command that says "Taking" twice shares one
   pair with a command that says it once; with no repeats this is the plain set Jaccard. Two
   empty commands have similarity 1.
+
+Two scales of JSON similarity, both reported:
+- ``json_similarity``: the mean over ALL test commands, a failed output scoring 0 (shared/design.md).
+- ``json_similarity_valid``: the mean over the SUCCESSFUL outputs only, the reference study's scale
+  (its hybrid reports 0.881 with 24 % failed, which the all-outputs scale caps at 0.758). It rewards
+  failing on hard commands, so compare methods on ``json_similarity``; use this one only against the study.
+
+The test split has 66 commands, so every rate also carries a seeded 95 % percentile-bootstrap
+interval (``*_low``, ``*_high``; robocmd.stats): a method is better than another only when
+`robocmd compare` says so, not when its point figure is higher.
 """
 
 from __future__ import annotations
@@ -18,6 +28,7 @@ import string
 from collections import Counter
 
 from robocmd.command import element_values, is_valid
+from robocmd.stats import bootstrap_interval
 
 _PUNCTUATION = string.punctuation + string.whitespace
 
@@ -77,13 +88,21 @@ def quartiles(values: list[float]) -> tuple[float, float, float]:
     return (q1, q2, q3)
 
 
-def aggregate(scores: list[dict]) -> dict:
-    """The metrics of a method from its per-command scores; fractions in [0, 1]."""
+def aggregate(scores: list[dict], resamples: int = 2000, seed: int = 0) -> dict:
+    """The metrics of a method from its per-command scores; fractions in [0, 1].
+
+    ``exact_match_low``/``_high`` and ``json_similarity_low``/``_high``: the 95 % percentile-bootstrap
+    interval over commands (``resamples`` draws, seeded, so the same scores give the same interval).
+    """
     n = len(scores)
     sims = [s["similarity"] for s in scores]
+    exact = [1.0 if s["exact"] else 0.0 for s in scores]
+    valid_sims = [s["similarity"] for s in scores if s["success"]]
     non_exact = [s for s in scores if not s["exact"]]
     q1, q2, q3 = quartiles(sims)
     share = (lambda k: sum(1 for s in scores if s[k]) / n) if n else (lambda k: 0.0)
+    em_low, em_high = bootstrap_interval(exact, resamples=resamples, seed=seed) if n else (0.0, 0.0)
+    sim_low, sim_high = bootstrap_interval(sims, resamples=resamples, seed=seed) if n else (0.0, 0.0)
     return {
         "n": n,
         "exact_match": share("exact"),
@@ -95,7 +114,31 @@ def aggregate(scores: list[dict]) -> dict:
         "similarity_q1": q1,
         "similarity_median": q2,
         "similarity_q3": q3,
+        # the study's scale: successful outputs only (module docstring)
+        "json_similarity_valid": sum(valid_sims) / len(valid_sims) if valid_sims else 0.0,
+        "exact_match_low": em_low,
+        "exact_match_high": em_high,
+        "json_similarity_low": sim_low,
+        "json_similarity_high": sim_high,
     }
+
+
+HEADLINE_KEYS = {"em": "exact_match", "em_low": "exact_match_low", "em_high": "exact_match_high",
+                 "sim": "json_similarity", "sim_low": "json_similarity_low", "sim_high": "json_similarity_high",
+                 "sim_valid": "json_similarity_valid", "failed": "failed_rate"}
+
+
+def headline(metrics: dict) -> dict:
+    """The short view for `dvc metrics show`: eight figures, rounded to 4 decimals.
+
+    Example: 45 of 66 commands exact, the other 21 at similarity 0.5, none failed:
+        headline(aggregate(scores)) -> {"em": 0.6818, "em_low": 0.5754, "em_high": 0.7879, "sim": 0.8409,
+                                        "sim_low": 0.7877, "sim_high": 0.8939, "sim_valid": 0.8409, "failed": 0.0}
+    """
+    missing = [key for key in HEADLINE_KEYS.values() if key not in metrics]
+    if missing:
+        raise ValueError(f"headline: metrics lack {', '.join(missing)}; compute them with robocmd.metrics.aggregate")
+    return {short: round(metrics[key], 4) for short, key in HEADLINE_KEYS.items()}
 
 
 def outcome(score: dict) -> str:
@@ -110,10 +153,22 @@ def outcome(score: dict) -> str:
 PREDICTION_FIELDS = ("id", "sentence", "output", "command", "attempts")
 
 
+def _confidence(prediction: dict, source: str) -> float | None:
+    """A prediction's optional ``confidence`` in [0, 1] (for calibration); None when it has none."""
+    value = prediction.get("confidence")
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= 1.0:
+        raise ValueError(f"{source}: id {prediction['id']} has confidence {value!r}; write a number in [0, 1] or leave it out")
+    return float(value)
+
+
 def score_predictions(predictions: list[dict], references: list[dict], source: str = "predictions") -> list[dict]:
     """Per-command scores, in reference order. ``references`` are records with ``id`` and ``command``.
 
     Every reference must have exactly one prediction; anything else is an error naming the id.
+    Each row: ``id``, ``success``, ``exact``, ``similarity``, ``attempts`` (how many were made) and
+    ``confidence`` (the prediction's own, or None), so calibration can be computed from score rows.
     """
     by_id: dict[str, dict] = {}
     for p in predictions:
@@ -131,5 +186,5 @@ def score_predictions(predictions: list[dict], references: list[dict], source: s
     for ref in references:
         pred = by_id[ref["id"]]
         rows.append({"id": ref["id"], **score_one(pred.get("command"), ref["command"]),
-                     "attempts": len(pred.get("attempts") or [])})
+                     "attempts": len(pred.get("attempts") or []), "confidence": _confidence(pred, source)})
     return rows

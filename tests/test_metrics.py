@@ -2,7 +2,8 @@
 
 import pytest
 
-from robocmd.metrics import aggregate, exact_match, normalize, pairs, quartiles, score_one, score_predictions, similarity
+from robocmd.metrics import (aggregate, exact_match, headline, normalize, pairs, quartiles, score_one, score_predictions,
+                             similarity)
 
 
 def cmd(*frames):
@@ -93,14 +94,77 @@ def test_aggregate_known_answer():
     assert m["non_em_similarity_ge_075"] == pytest.approx(1 / 3)  # of 3 non-exact, one is >= 0.75
     # sorted [0, 0.5, 0.8, 1]: Q1 at 0.75 -> 0.375, median 0.65, Q3 at 2.25 -> 0.85
     assert (m["similarity_q1"], m["similarity_median"], m["similarity_q3"]) == pytest.approx((0.375, 0.65, 0.85))
+    # the study's scale leaves the failed output out: (1 + 0.8 + 0.5) / 3
+    assert m["json_similarity_valid"] == pytest.approx(2.3 / 3)
+    # a resample of 4 is all failures with probability (3/4)^4 = 32 % and all the exact one with (1/4)^4 = 0.4 %,
+    # so the EM interval starts at 0 and ends below 1
+    assert m["exact_match_low"] == 0.0 and 0.25 < m["exact_match_high"] < 1.0
+    assert m["json_similarity_low"] < m["json_similarity"] < m["json_similarity_high"]
+
+
+def test_aggregate_keeps_every_key_and_adds_the_new_ones():
+    m = aggregate([{"success": True, "exact": True, "similarity": 1.0}])
+    assert set(m) == {"n", "exact_match", "json_similarity", "success_rate", "failed_rate", "non_em_similarity_ge_075",
+                      "similarity_q1", "similarity_median", "similarity_q3", "json_similarity_valid",
+                      "exact_match_low", "exact_match_high", "json_similarity_low", "json_similarity_high"}
+
+
+def test_aggregate_intervals_are_seeded_and_collapse_on_constant_scores():
+    scores = [{"success": True, "exact": i % 3 == 0, "similarity": (i % 5) / 4} for i in range(30)]
+    assert aggregate(scores, seed=7) == aggregate(scores, seed=7)
+    # every command right: every resample has EM 1 and similarity 1
+    perfect = aggregate([{"success": True, "exact": True, "similarity": 1.0}] * 5)
+    assert (perfect["exact_match_low"], perfect["exact_match_high"]) == (1.0, 1.0)
+    assert (perfect["json_similarity_low"], perfect["json_similarity_high"]) == (1.0, 1.0)
+
+
+def test_aggregate_of_nothing_and_of_only_failures():
+    empty = aggregate([])
+    assert empty["json_similarity_valid"] == 0.0 and empty["exact_match_low"] == empty["json_similarity_high"] == 0.0
+    # no successful output: the study's scale has nothing to average
+    assert aggregate([{"success": False, "exact": False, "similarity": 0.0}])["json_similarity_valid"] == 0.0
+
+
+def test_headline_known_answer():
+    metrics = {"exact_match": 2 / 3, "exact_match_low": 0.123456, "exact_match_high": 0.99999,
+               "json_similarity": 0.5, "json_similarity_low": 0.25, "json_similarity_high": 0.75,
+               "json_similarity_valid": 5 / 6, "failed_rate": 0.4, "n": 3}
+    # 2/3 -> 0.6667, 0.123456 -> 0.1235, 0.99999 -> 1.0, 5/6 -> 0.8333; n is not in the short view
+    assert headline(metrics) == {"em": 0.6667, "em_low": 0.1235, "em_high": 1.0, "sim": 0.5, "sim_low": 0.25,
+                                 "sim_high": 0.75, "sim_valid": 0.8333, "failed": 0.4}
+
+
+def test_headline_of_a_perfect_method():
+    # five exact commands: every figure and both interval ends are 1, nothing failed
+    assert headline(aggregate([{"success": True, "exact": True, "similarity": 1.0}] * 5)) == {
+        "em": 1.0, "em_low": 1.0, "em_high": 1.0, "sim": 1.0, "sim_low": 1.0, "sim_high": 1.0, "sim_valid": 1.0,
+        "failed": 0.0}
+
+
+def test_headline_names_what_is_missing():
+    with pytest.raises(ValueError, match="json_similarity_valid"):
+        headline({"exact_match": 1.0})
 
 
 def _refs():
     return [{"id": "1", "command": GOLD}, {"id": "2", "command": cmd(("Motion", {"Goal": "to the kitchen"}))}]
 
 
-def _pred(i, command):
-    return {"id": i, "sentence": "s", "output": "", "command": command, "attempts": []}
+def _pred(i, command, **extra):
+    return {"id": i, "sentence": "s", "output": "", "command": command, "attempts": [], **extra}
+
+
+def test_score_rows_carry_the_prediction_confidence():
+    refs = _refs()
+    rows = score_predictions([_pred("1", GOLD, confidence=0.9), _pred("2", None)], refs)
+    assert [(r["id"], r["exact"], r["confidence"]) for r in rows] == [("1", True, 0.9), ("2", False, None)]
+    assert rows[0] == {"id": "1", "success": True, "exact": True, "similarity": 1.0, "attempts": 0, "confidence": 0.9}
+
+
+@pytest.mark.parametrize("confidence", [1.5, -0.1, "high", True])
+def test_score_rows_reject_a_bad_confidence(confidence):
+    with pytest.raises(ValueError, match="p.jsonl: id 1 has confidence"):
+        score_predictions([_pred("1", GOLD, confidence=confidence), _pred("2", None)], _refs(), source="p.jsonl")
 
 
 def test_gold_scores_one_and_empty_scores_zero():
