@@ -1,6 +1,7 @@
 """The `robocmd` command line.
 
     robocmd score data/predictions/grammar_nlu.jsonl        # metrics JSON against data/split/test.jsonl
+    robocmd compare data/predictions/finetuned.jsonl data/predictions/hybrid.jsonl  # is B better than A?
     robocmd parse "go to the kitchen"                        # command JSON
     robocmd parse --input commands.txt --output parsed.jsonl # one command per line -> JSONL
 """
@@ -20,6 +21,14 @@ def _score(args) -> int:
 
     metrics, _ = score_file(args.predictions, load_references(args.reference))
     print(json.dumps(metrics, indent=2))
+    return 0
+
+
+def _compare(args) -> int:
+    from robocmd.compare import compare_files, format_comparison
+
+    result = compare_files(args.a, args.b, args.reference, resamples=args.resamples, seed=args.seed)
+    print(json.dumps(result, indent=2) if args.json else format_comparison(result))
     return 0
 
 
@@ -55,6 +64,17 @@ def main(argv: list[str] | None = None) -> int:
     score.add_argument("--reference", type=Path, default=Path("data/split/test.jsonl"),
                        help="reference split (default: data/split/test.jsonl)")
     score.set_defaults(run=_score)
+
+    compare = sub.add_parser("compare", help="is method B better than method A on the same commands? "
+                                             "paired bootstrap intervals, McNemar test, per-command wins")
+    compare.add_argument("a", type=Path, help="predictions JSONL of method A")
+    compare.add_argument("b", type=Path, help="predictions JSONL of method B")
+    compare.add_argument("--reference", type=Path, default=Path("data/split/test.jsonl"),
+                         help="reference split (default: data/split/test.jsonl)")
+    compare.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    compare.add_argument("--resamples", type=int, default=2000, help="bootstrap resamples (default 2000; 1000 or more)")
+    compare.add_argument("--seed", type=int, default=0, help="bootstrap seed (default 0)")
+    compare.set_defaults(run=_compare)
 
     parse = sub.add_parser("parse", help="parse commands into the command language")
     parse.add_argument("text", nargs="*", help="the command (words may be given unquoted)")
