@@ -8,9 +8,11 @@ Both predictions files are scored on the same test commands, so the comparison i
 - per-command wins: on exact match (one right, the other wrong) and on similarity (strictly higher).
 
 On 66 commands a gap of 3 exact matches (4.5 points) is usually inside the interval.
-The two tests can disagree when few commands are discordant: the percentile bootstrap is too
-narrow on tiny samples (5 of 8 commands won by B: interval [0.25, 1.0], McNemar p = 0.0625).
-Then trust McNemar's exact p-value, and call B better only when both say so.
+The two tests disagree when few commands are discordant: the percentile bootstrap is too narrow
+for rare events. On the 66-command split, 4 commands won by A and none by B already give a
+B - A interval below 0 (a resample misses all 4 with probability (62/66)^66 = 1.6 % < 2.5 %),
+while McNemar's p is 2 / 2^4 = 0.125; McNemar needs 6 to 0 (p = 0.031). So the exact-match
+``conclusion`` calls a method better only when both agree: interval excludes 0 and p < 0.05.
 """
 
 from __future__ import annotations
@@ -35,13 +37,28 @@ def pair_scores(scores_a: list[dict], scores_b: list[dict], sources: tuple[str, 
     return [(row, by_id[row["id"]]) for row in scores_a]
 
 
+ALPHA = 0.05  # McNemar significance level, matching the 95 % intervals
+
+
 def verdict(low: float, high: float) -> str:
     """What a B - A interval says. Example: verdict(-0.02, 0.05) == "includes 0: not distinguishable" """
     if low > 0:
-        return "excludes 0: B better"
+        return "excludes 0: B higher"
     if high < 0:
-        return "excludes 0: A better"
+        return "excludes 0: A higher"
     return "includes 0: not distinguishable"
+
+
+def conclusion(low: float, high: float, p: float) -> str:
+    """Exact match: a method is better only when its interval excludes 0 and McNemar's p < ALPHA.
+
+    Example: conclusion(-0.12, -0.02, 0.125) == "not distinguishable"   (4 to 0 discordant commands)
+    """
+    if p < ALPHA and low > 0:
+        return "B better"
+    if p < ALPHA and high < 0:
+        return "A better"
+    return "not distinguishable"
 
 
 def _wins(values_a: list[float], values_b: list[float]) -> dict:
@@ -56,7 +73,8 @@ def compare_scores(scores_a: list[dict], scores_b: list[dict], resamples: int = 
 
     Returns {"a", "b" (the sources), "n", "resamples", "seed",
              "exact_match" and "json_similarity": {"a", "b", "diff" (b - a), "low", "high", "verdict"},
-             "mcnemar_p", "exact_wins" and "similarity_wins": {"a", "b", "ties"}}.
+             "mcnemar_p", "exact_wins" and "similarity_wins": {"a", "b", "ties"}};
+    "exact_match" also has "conclusion" (``conclusion``: interval and McNemar together).
     """
     pairs = pair_scores(scores_a, scores_b, sources)
     if not pairs:
@@ -71,6 +89,8 @@ def compare_scores(scores_a: list[dict], scores_b: list[dict], resamples: int = 
                         "verdict": verdict(diff["low"], diff["high"])}
         result["exact_wins" if name == "exact_match" else "similarity_wins"] = _wins(a, b)
     result["mcnemar_p"] = mcnemar_exact(result["exact_wins"]["a"], result["exact_wins"]["b"])
+    em = result["exact_match"]
+    result["exact_match"]["conclusion"] = conclusion(em["low"], em["high"], result["mcnemar_p"])
     return result
 
 
@@ -107,5 +127,6 @@ def format_comparison(result: dict) -> str:
         f"McNemar exact p (exact match): {result['mcnemar_p']:.4f}   (from the {ew['a'] + ew['b']} commands where only one is exact)",
         f"wins on exact match:  A {ew['a']}, B {ew['b']}, ties {ew['ties']}",
         f"wins on similarity:   A {sw['a']}, B {sw['b']}, ties {sw['ties']}",
+        f"exact match: {em['conclusion']}   (a method is better when its interval excludes 0 and p < {ALPHA})",
     ]
     return "\n".join(lines)

@@ -5,7 +5,7 @@ import json
 import pytest
 
 from robocmd.cli import main
-from robocmd.compare import compare_scores, pair_scores, verdict
+from robocmd.compare import compare_scores, conclusion, pair_scores, verdict
 
 
 def bring(theme, goal=None):
@@ -55,7 +55,9 @@ def test_compare_json_known_answer(files, capsys):
     # the per-command differences are five 1s and three 0s, never negative; a resample shows no
     # difference only when it draws none of the five: (3/8)^8 = 0.04 % < 2.5 %, so the interval excludes 0
     assert 0 < out["exact_match"]["low"] < 0.625 < out["exact_match"]["high"] <= 1.0
-    assert out["exact_match"]["verdict"] == "excludes 0: B better"
+    assert out["exact_match"]["verdict"] == "excludes 0: B higher"
+    # ... but 5 to 0 discordant commands is p = 0.0625 >= 0.05: not enough to call B better
+    assert out["exact_match"]["conclusion"] == "not distinguishable"
     # similarity: A (0.5 + 0.5 + 0 + 0 + 0 + 1 + 2/3 + 0.5) / 8 = 3.1667 / 8 = 0.3958; B (6 + 0.5 + 0.5) / 8 = 0.875
     assert out["json_similarity"]["a"] == pytest.approx((2.5 + 2 / 3) / 8)
     assert out["json_similarity"]["b"] == pytest.approx(0.875)
@@ -75,9 +77,25 @@ def test_compare_table_for_people(files, capsys):
     assert lines[0] == f"A: {a}" and lines[1] == f"B: {b}"
     assert "8 paired commands" in out and "2000 resamples, seed 0" in out
     em_line = next(line for line in lines if line.startswith("exact match"))
-    assert " 0.125  0.750  +0.625 " in em_line and em_line.endswith("excludes 0: B better")
+    assert " 0.125  0.750  +0.625 " in em_line and em_line.endswith("excludes 0: B higher")
     assert "McNemar exact p (exact match): 0.0625" in out
     assert "wins on exact match:  A 0, B 5, ties 3" in out and "wins on similarity:   A 1, B 5, ties 2" in out
+    assert lines[-1].startswith("exact match: not distinguishable")
+
+
+def test_six_to_none_is_a_difference(tmp_path, capsys):
+    """B exact on 6 more commands, A on none: McNemar p = 2 / 2^6 = 0.03125 < 0.05, and no per-command
+    difference is negative, so the interval lies above 0 (all 6 missed: (2/8)^8 = 0.002 % of resamples)."""
+    gold = {str(i): bring(f"the book {i}", f"to the kitchen {i}") for i in range(1, 9)}
+    ref = write(tmp_path / "test.jsonl", [{"id": i, "command": c} for i, c in gold.items()])
+    a_out = {i: (c if i in "78" else None) for i, c in gold.items()}
+    for name, outputs in (("a", a_out), ("b", gold)):
+        write(tmp_path / f"{name}.jsonl", [{"id": i, "sentence": "s", "output": "", "command": c, "attempts": []}
+                                           for i, c in outputs.items()])
+    assert main(["compare", str(tmp_path / "a.jsonl"), str(tmp_path / "b.jsonl"), "--reference", str(ref), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["mcnemar_p"] == 0.03125 and out["exact_wins"] == {"a": 0, "b": 6, "ties": 2}
+    assert out["exact_match"]["low"] > 0 and out["exact_match"]["conclusion"] == "B better"
 
 
 def test_a_method_against_itself_is_not_distinguishable(files, capsys):
@@ -122,8 +140,17 @@ def test_compare_scores_pairs_by_id_not_by_position():
     assert result["exact_wins"] == {"a": 0, "b": 0, "ties": 2} and result["mcnemar_p"] == 1.0
 
 
-@pytest.mark.parametrize("low, high, expected", [(0.01, 0.2, "excludes 0: B better"), (-0.2, -0.01, "excludes 0: A better"),
+@pytest.mark.parametrize("low, high, expected", [(0.01, 0.2, "excludes 0: B higher"), (-0.2, -0.01, "excludes 0: A higher"),
                                                  (-0.1, 0.1, "includes 0: not distinguishable"),
                                                  (0.0, 0.0, "includes 0: not distinguishable")])
 def test_verdict(low, high, expected):
     assert verdict(low, high) == expected
+
+
+@pytest.mark.parametrize("low, high, p, expected", [
+    (0.01, 0.2, 0.03, "B better"), (-0.2, -0.01, 0.01, "A better"),
+    (-0.12, -0.02, 0.125, "not distinguishable"),   # interval alone is not enough (4 to 0 commands)
+    (-0.05, 0.1, 0.01, "not distinguishable"),      # nor p alone
+])
+def test_conclusion(low, high, p, expected):
+    assert conclusion(low, high, p) == expected
