@@ -114,8 +114,8 @@ def format_comparison(result: dict) -> str:
     lines = [
         f"A: {result['a']}",
         f"B: {result['b']}",
-        f"{result['n']} paired commands{reference}; B - A with a 95 % paired-bootstrap interval "
-        f"({result['resamples']} resamples, seed {result['seed']})",
+        (f"{result['n']} paired commands{reference}; B - A with a 95 % paired-bootstrap interval "
+         f"({result['resamples']} resamples, seed {result['seed']})"),
         "",
         f"{'':16} {'A':>6} {'B':>6} {'B - A':>7}   95 % interval",
     ]

@@ -126,7 +126,9 @@ def test_a_missing_prediction_names_the_file_and_the_id(files, capsys):
 
 
 def test_pair_scores_names_the_ids_that_differ():
-    rows = lambda ids: [{"id": i, "exact": False, "similarity": 0.0} for i in ids]  # noqa: E731
+    def rows(ids):
+        return [{"id": i, "exact": False, "similarity": 0.0} for i in ids]
+
     with pytest.raises(ValueError, match=r"only in a.jsonl: \['3'\], only in b.jsonl: \['4'\]"):
         pair_scores(rows("123"), rows("124"), sources=("a.jsonl", "b.jsonl"))
     # the same ids in another order pair by id, in A's order

@@ -2,8 +2,17 @@
 
 import pytest
 
-from robocmd.metrics import (aggregate, exact_match, headline, normalize, pairs, quartiles, score_one, score_predictions,
-                             similarity)
+from robocmd.metrics import (
+    aggregate,
+    exact_match,
+    headline,
+    normalize,
+    pairs,
+    quartiles,
+    score_one,
+    score_predictions,
+    similarity,
+)
 
 
 def cmd(*frames):

@@ -2,7 +2,14 @@
 
 import pytest
 
-from robocmd.plots import outcome_counts, reliability_rows, write_outcomes, write_plots, write_reliability, write_similarity
+from robocmd.plots import (
+    outcome_counts,
+    reliability_rows,
+    write_outcomes,
+    write_plots,
+    write_reliability,
+    write_similarity,
+)
 
 
 def score(sim, success=True, confidence=None):

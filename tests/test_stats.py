@@ -4,8 +4,15 @@ import math
 
 import pytest
 
-from robocmd.stats import (bootstrap_interval, expected_calibration_error, mcnemar_exact, mean, paired_bootstrap,
-                           percentile, reliability_bins)
+from robocmd.stats import (
+    bootstrap_interval,
+    expected_calibration_error,
+    mcnemar_exact,
+    mean,
+    paired_bootstrap,
+    percentile,
+    reliability_bins,
+)
 
 # 66 commands, 45 right: the shape of a real method on the test split
 SPLIT = [1] * 45 + [0] * 21
