@@ -46,18 +46,24 @@ def similarity_curves(scores_by_method: dict[str, list[dict]]) -> dict[str, list
     return {m: sorted((s["similarity"] for s in scores), reverse=True) for m, scores in scores_by_method.items()}
 
 
-def write_similarity(scores_by_method: dict[str, list[dict]], path: Path) -> None:
+def write_similarity(scores_by_method: dict[str, list[dict]], path: Path, methods: list[str] | None = None) -> None:
     """plots/similarity.csv: ``share_of_commands``, then one column per method (sorted similarity).
 
+    ``methods``: the columns, in order (default: the methods scored). A listed method without scores
+    gets an empty column, so a dvc.yaml plot naming every method of evaluate.methods still finds its
+    field when one method's predictions are not there yet.
     Example: {"a": [sim 1.0, sim 0.5]} -> rows "share_of_commands,a", "0.5,1.0", "1.0,0.5"
     """
     curves = similarity_curves(scores_by_method)
+    columns = list(methods) if methods is not None else list(curves)
+    columns += [m for m in curves if m not in columns]
     n = max((len(c) for c in curves.values()), default=0)
     with atomic_write(path) as handle:
         writer = csv.writer(handle, lineterminator="\n")
-        writer.writerow(["share_of_commands", *curves])
+        writer.writerow(["share_of_commands", *columns])
         for i in range(n):
-            writer.writerow([round((i + 1) / n, 4), *(round(c[i], 4) if i < len(c) else "" for c in curves.values())])
+            writer.writerow([round((i + 1) / n, 4),
+                             *(round(curves[m][i], 4) if i < len(curves.get(m, ())) else "" for m in columns)])
 
 
 def write_outcomes(scores_by_method: dict[str, list[dict]], path: Path) -> None:
@@ -123,12 +129,13 @@ def write_reliability(scores_by_method: dict[str, list[dict]], path: Path, bins:
     _save(fig, path.with_suffix(".png"))
 
 
-def write_plots(scores_by_method: dict[str, list[dict]], out_dir: Path) -> None:
+def write_plots(scores_by_method: dict[str, list[dict]], out_dir: Path, methods: list[str] | None = None) -> None:
     """plots/similarity.csv, plots/outcomes.csv, plots/reliability.csv, and the PNGs similarity.png,
-    outcomes.png, reliability.png."""
+    outcomes.png, reliability.png. ``methods``: every method dvc.yaml plots name (evaluate.methods),
+    scored or not (``write_similarity``)."""
     out_dir = Path(out_dir)
+    write_similarity(scores_by_method, out_dir / "similarity.csv", methods)
     methods = list(scores_by_method)
-    write_similarity(scores_by_method, out_dir / "similarity.csv")
     write_outcomes(scores_by_method, out_dir / "outcomes.csv")
     write_reliability(scores_by_method, out_dir / "reliability.csv")
 

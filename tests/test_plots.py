@@ -37,6 +37,13 @@ def test_similarity_csv_has_a_column_per_method(tmp_path):
         "share_of_commands,a,b", "0.25,1.0,1.0", "0.5,0.8,1.0", "0.75,0.5,0.25", "1.0,0.0,0.0"]
 
 
+def test_similarity_csv_keeps_a_column_for_a_method_not_scored_yet(tmp_path):
+    # dvc.yaml names every method of evaluate.methods; "c" has no predictions yet: an empty column
+    write_similarity({"a": SCORES["a"]}, tmp_path / "similarity.csv", methods=["c", "a"])
+    assert (tmp_path / "similarity.csv").read_text().splitlines() == [
+        "share_of_commands,c,a", "0.25,,1.0", "0.5,,0.8", "0.75,,0.5", "1.0,,0.0"]
+
+
 def test_outcomes_csv_counts_per_method(tmp_path):
     write_outcomes(SCORES, tmp_path / "outcomes.csv")
     assert (tmp_path / "outcomes.csv").read_text().splitlines() == [
