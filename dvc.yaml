@@ -91,10 +91,37 @@ stages:
       - metrics/false_action.json: {cache: false}
       - metrics/false_abstain.json: {cache: false}
       - metrics/ece.json: {cache: false}
+    outs:  # drawn by the top-level plots below, which name several columns of one file
+      - plots/similarity.csv: {cache: false}
+      - plots/outcomes.csv: {cache: false}
+      - plots/reliability.csv: {cache: false}
     plots:
       - plots/similarity.png: {cache: false}
       - plots/outcomes.png: {cache: false}
       - plots/reliability.png: {cache: false}
-      - plots/similarity.csv: {cache: false}
-      - plots/outcomes.csv: {cache: false}
-      - plots/reliability.csv: {cache: false}
+
+plots:
+  - similarity:
+      template: simple
+      x: share_of_commands
+      y:
+        plots/similarity.csv: [grammar_nlu, zero_shot, finetuned, hybrid, constrained]   # the methods above
+      title: JSON similarity per command (sorted)
+      x_label: share of test commands
+      y_label: JSON similarity
+  # one bar chart per outcome, one bar per method (DVC's bar templates colour by revision, not by method)
+  - outcome_exact:
+      {template: bar_horizontal, x: exact, y: {plots/outcomes.csv: method}, title: exact matches (test commands), x_label: commands}
+  - outcome_similar:
+      {template: bar_horizontal, x: similar, y: {plots/outcomes.csv: method}, title: "not exact, similarity >= 0.75 (test commands)", x_label: commands}
+  - outcome_dissimilar:
+      {template: bar_horizontal, x: dissimilar, y: {plots/outcomes.csv: method}, title: similarity < 0.75 (test commands), x_label: commands}
+  - outcome_failed:
+      {template: bar_horizontal, x: failed, y: {plots/outcomes.csv: method}, title: failed outputs (test commands), x_label: commands}
+  - reliability:
+      template: scatter
+      x: bin_center
+      y: {plots/reliability.csv: accuracy}
+      title: exact match per confidence bin (calibrated = diagonal; plots/reliability.png per method)
+      x_label: mean confidence in bin
+      y_label: exact match in bin

@@ -13,7 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from robocmd.jsonl import read_jsonl
-from robocmd.metrics import PREDICTION_FIELDS, aggregate, score_predictions
+from robocmd.metrics import PREDICTION_FIELDS, aggregate, headline as accuracy_headline, score_predictions
 from robocmd.stats import expected_calibration_error, reliability_bins
 
 
@@ -78,13 +78,8 @@ def evaluate_method(pred_dir: Path, split_dir: Path, resamples: int = 2000, seed
 
 def headline(details: dict) -> dict[str, float | None]:
     """The figures of `dvc metrics show`, by name (report stage: one file per figure, one column per method)."""
-    test, trust = details["test"], details["trust"]
+    trust = details["trust"]
     r = (lambda v: None if v is None else round(v, 4))
-    return {
-        "em": r(test["exact_match"]), "em_low": r(test["exact_match_low"]), "em_high": r(test["exact_match_high"]),
-        "sim": r(test["json_similarity"]), "sim_low": r(test["json_similarity_low"]),
-        "sim_high": r(test["json_similarity_high"]), "sim_valid": r(test["json_similarity_valid"]),
-        "failed": r(test["failed_rate"]), "em_typed": r(trust["exact_match_typed"]),
-        "false_action": r(trust["false_action_rate"]), "false_abstain": r(trust["false_abstain_rate"]),
-        "ece": r(trust["ece"]),
-    }
+    return {**accuracy_headline(details["test"]), "em_typed": r(trust["exact_match_typed"]),
+            "false_action": r(trust["false_action_rate"]), "false_abstain": r(trust["false_abstain_rate"]),
+            "ece": r(trust["ece"])}

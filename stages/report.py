@@ -14,7 +14,7 @@ from _params import ROOT
 
 from robocmd.evaluation import headline
 from robocmd.jsonl import read_jsonl, write_json
-from robocmd.plots import write_plots, write_reliability
+from robocmd.plots import write_plots
 
 
 def methods() -> list[str]:
@@ -29,8 +29,7 @@ def main() -> None:
     for figure in next(iter(rows.values()), {}):
         write_json(ROOT / f"metrics/{figure}.json", {m: rows[m][figure] for m in rows})
     scores = {m: read_jsonl(ROOT / f"data/scores/{m}/test.jsonl") for m in details}
-    write_plots(scores, ROOT / "plots")
-    write_reliability(scores, ROOT / "plots")
+    write_plots(scores, ROOT / "plots", methods=methods())
     print("report: " + ", ".join(f"{m} EM {r['em']:.3f}" for m, r in rows.items()))
 
 

@@ -1,0 +1,62 @@
+"""The evaluate stage's figures on a hand-made predictions folder, with hand-derived answers."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from robocmd.evaluation import evaluate_method, headline
+
+GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
+TAKE = {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug"}}]}
+NONE = {"frames": []}
+
+
+def _write(path, rows):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("".join(json.dumps(r) + "\n" for r in rows))
+
+
+def _pred(id_, command, confidence):
+    return {"id": id_, "sentence": "s", "output": "", "command": command, "attempts": [], "confidence": confidence}
+
+
+@pytest.fixture
+def folders(tmp_path):
+    split, preds = tmp_path / "split", tmp_path / "pred"
+    _write(split / "test.jsonl", [{"id": "1", "command": GO}, {"id": "2", "command": TAKE}])
+    _write(preds / "test.jsonl", [_pred("1", GO, 0.9), _pred("2", NONE, 0.6)])   # right; abstained
+    _write(preds / "typed.jsonl", [_pred("1", GO, 0.9), _pred("2", None, 0.0)])  # right; failed
+    _write(preds / "noncommands.jsonl", [_pred("n1", TAKE, 0.7), _pred("n2", NONE, 0.9), _pred("n3", None, 0.0)])
+    return preds, split
+
+
+def test_trust_figures(folders):
+    """false action: n1 acts, n2 chose no frames, n3 failed (no action) -> 1/3.
+    false abstain: test "2" chose no frames on purpose -> 1/2. typed EM: 1/2.
+    ECE, 10 bins: "1" conf 0.9 right (bin 9: |1 - 0.9| = 0.1), "2" conf 0.6 wrong (bin 6: 0.6);
+    each weighs 1/2 -> 0.05 + 0.3 = 0.35."""
+    details, scores = evaluate_method(*folders, resamples=100, seed=0, bins=10)
+    trust = details["trust"]
+    assert trust["false_action_rate"] == pytest.approx(1 / 3)
+    assert trust["false_abstain_rate"] == 0.5
+    assert trust["exact_match_typed"] == 0.5
+    assert trust["ece"] == pytest.approx(0.35)
+    assert details["test"]["exact_match"] == 0.5 and details["test"]["failed_rate"] == 0.0
+    assert details["typed"]["failed_rate"] == 0.5
+    assert [s["acts"] for s in scores["noncommands"]] == [True, False, False]
+
+
+def test_headline_names_every_figure_of_the_table(folders):
+    row = headline(evaluate_method(*folders, resamples=100, seed=0)[0])
+    assert list(row) == ["em", "em_low", "em_high", "sim", "sim_low", "sim_high", "sim_valid", "failed",
+                         "em_typed", "false_action", "false_abstain", "ece"]
+    assert (row["em"], row["false_action"], row["ece"]) == (0.5, 0.3333, 0.35)
+
+
+def test_a_method_without_confidences_has_no_ece(folders):
+    preds, split = folders
+    rows = [json.loads(line) for line in (preds / "test.jsonl").read_text().splitlines()]
+    _write(preds / "test.jsonl", [{k: v for k, v in r.items() if k != "confidence"} for r in rows])
+    assert evaluate_method(preds, split, resamples=100)[0]["trust"]["ece"] is None

@@ -1,0 +1,68 @@
+"""CommandParser's guarantees around any method: one normalizer, a valid command always, abstention when unsure."""
+
+from __future__ import annotations
+
+import pytest
+
+import robocmd.parser as parser_module
+from robocmd.command import canonical_text
+from robocmd.parser import CommandParser, is_failure
+
+GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
+
+
+class Echo:
+    """A method that records what it was given and answers GO with a fixed confidence (or raises)."""
+
+    def __init__(self, confidence=0.9, command=GO, error=None):
+        self.seen, self.confidence, self.command, self.error = [], confidence, command, error
+
+    def predict_many(self, sentences):
+        if self.error:
+            raise self.error
+        self.seen += sentences
+        return [{"output": canonical_text(GO), "command": self.command, "attempts": [], "confidence": self.confidence}
+                for _ in sentences]
+
+
+def make(monkeypatch, method, **kw):
+    monkeypatch.setattr(parser_module, "load_method", lambda name, **options: method)
+    return CommandParser("echo", **kw)
+
+
+def test_every_method_gets_the_normalized_text(monkeypatch):
+    method = Echo()
+    result = make(monkeypatch, method).predict_many(["Robot, let's go to the Kitchen!"])[0]
+    assert method.seen == ["robot let 's go to the kitchen"]
+    assert result["normalized"] == "robot let 's go to the kitchen" and result["command"] == GO
+
+
+@pytest.mark.parametrize("text,reason", [("", "empty command"), ("?!?!", "empty command"),
+                                         ("go " * 400, "longer than 1000"), ("x" * 100_000, "longer than 1000")])
+def test_refused_input_is_an_answer_not_a_failure(monkeypatch, text, reason):
+    method = Echo()
+    result = make(monkeypatch, method).predict_many([text])[0]
+    assert result["command"] == {"frames": []} and reason in result["attempts"][0]["error"]
+    assert not is_failure(result) and method.seen == []
+
+
+def test_below_min_confidence_a_command_becomes_unsure(monkeypatch):
+    result = make(monkeypatch, Echo(confidence=0.4), min_confidence=0.5).predict_many(["go to the kitchen"])[0]
+    assert result["command"] == {"frames": []} and not is_failure(result)
+    assert result["attempts"][-1]["kind"] == "unsure" and result["attempts"][-1]["output"] == canonical_text(GO)
+    assert "0.400 < min_confidence 0.5" in result["attempts"][-1]["error"]
+    kept = make(monkeypatch, Echo(confidence=0.5), min_confidence=0.5).predict_many(["go to the kitchen"])[0]
+    assert kept["command"] == GO
+
+
+def test_an_exception_is_a_fallback_at_run_time_and_raises_when_strict(monkeypatch):
+    result = make(monkeypatch, Echo(error=RuntimeError("boom"))).predict_many(["go to the kitchen"])[0]
+    assert result["command"] == {"frames": []} and is_failure(result) and "boom" in result["attempts"][0]["error"]
+    with pytest.raises(RuntimeError, match="boom"):
+        make(monkeypatch, Echo(error=RuntimeError("boom")), strict=True).predict_many(["go to the kitchen"])
+
+
+def test_an_invalid_command_is_guarded(monkeypatch):
+    bad = {"frames": [{"frame": "Flying", "elements": {}}]}
+    result = make(monkeypatch, Echo(command=bad)).predict_many(["fly"])[0]
+    assert result["command"] == {"frames": []} and is_failure(result) and result["confidence"] == 0.0

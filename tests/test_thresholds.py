@@ -1,0 +1,53 @@
+"""min_confidence is chosen on dev by replaying thresholds (robocmd.thresholds), with hand-derived answers."""
+
+from __future__ import annotations
+
+import pytest
+
+from robocmd.command import canonical_text
+from robocmd.thresholds import choose_threshold, original_command, replay
+
+GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
+TAKE = {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug"}}]}
+NONE = {"frames": []}
+REFS = {"a": GO, "b": GO}
+# dev: "a" right at 0.9, "b" wrong at 0.3; one non-command acted on at 0.2, one answered with no frames
+DEV = [{"id": "a", "command": GO, "confidence": 0.9, "attempts": []},
+       {"id": "b", "command": TAKE, "confidence": 0.3, "attempts": []}]
+NONCOMMANDS = [{"id": "n1", "command": TAKE, "confidence": 0.2, "attempts": []},
+               {"id": "n2", "command": NONE, "confidence": 0.8, "attempts": []}]
+
+
+def test_replay_at_zero_acts_on_everything():
+    """t = 0: EM 1/2, no abstention, the non-command with frames acts (1/2): score (0.5 + 0.5) / 2 = 0.5."""
+    row = replay(0.0, DEV, REFS, NONCOMMANDS)
+    assert (row["exact_match"], row["false_abstain_rate"], row["false_action_rate"], row["score"]) == (0.5, 0.0, 0.5, 0.5)
+
+
+def test_replay_above_a_wrong_command_abstains_on_it():
+    """t = 0.3 keeps b (0.3 >= 0.3) but drops n1 (0.2): EM 1/2, action 0, score 0.75; t = 0.9 drops b too: same
+    EM and score, one false abstention."""
+    assert replay(0.3, DEV, REFS, NONCOMMANDS)["score"] == 0.75
+    high = replay(0.9, DEV, REFS, NONCOMMANDS)
+    assert (high["exact_match"], high["false_abstain_rate"], high["score"]) == (0.5, 0.5, 0.75)
+
+
+def test_choose_takes_the_smallest_of_the_best():
+    """Candidates 0, 0.2, 0.3, 0.8, 0.9 score 0.5, 0.5, 0.75, 0.75, 0.75: the smallest best is 0.3."""
+    best, rows = choose_threshold(DEV, REFS, NONCOMMANDS)
+    assert [r["min_confidence"] for r in rows] == [0.0, 0.2, 0.3, 0.8, 0.9]
+    assert best["min_confidence"] == 0.3
+
+
+def test_an_unsure_answer_is_replayed_from_the_command_it_replaced():
+    unsure = {"id": "a", "command": NONE, "confidence": 0.4,
+              "attempts": [{"kind": "unsure", "output": canonical_text(GO), "error": "unsure"}]}
+    assert original_command(unsure) == GO
+    assert replay(0.0, [unsure], REFS, [])["exact_match"] == 1.0
+    assert replay(0.5, [unsure], REFS, [])["false_abstain_rate"] == 1.0
+
+
+@pytest.mark.parametrize("failed", [{"id": "a", "command": None, "confidence": 0.0, "attempts": []}])
+def test_a_failed_output_is_neither_right_nor_an_abstention(failed):
+    row = replay(0.0, [failed], REFS, [])
+    assert (row["exact_match"], row["false_abstain_rate"]) == (0.0, 0.0)
