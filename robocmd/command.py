@@ -23,10 +23,20 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from importlib.resources import files
+
 import yaml
 from lark import Lark, Transformer, UnexpectedEOF, UnexpectedInput
 
-GRAMMARS_DIR = Path(__file__).resolve().parent.parent / "grammars"
+# The action list and the grammars are package data, read with importlib.resources, so that an
+# installed robocmd (`pip install .`, not editable) finds them wherever it lives. The repo keeps
+# ONE copy, the top-level grammars/ (the DVC stages depend on it); robocmd/grammars is a symlink
+# to it. A symlink, not a setuptools package-dir mapping, because it serves all three ways of
+# importing robocmd: the wheel (setuptools copies the files behind the link into it), the
+# editable install (its finder maps robocmd to the source folder, the link resolves there) and
+# PYTHONPATH=checkout, which a package-dir mapping would not reach. A Traversable, not a Path:
+# read it with `.read_text()`.
+GRAMMARS_DIR = files("robocmd") / "grammars"
 EMPTY_COMMAND: dict = {"frames": []}
 
 
@@ -75,7 +85,7 @@ def _name_key(name: str) -> str:
 
 @functools.cache
 def load_action_list(path: str | Path | None = None) -> ActionList:
-    """Read ``grammars/actions.yaml`` (or another file of the same shape)."""
+    """Read ``grammars/actions.yaml`` (package data), or another file of the same shape."""
     path = Path(path) if path else GRAMMARS_DIR / "actions.yaml"
     try:
         raw = yaml.safe_load(path.read_text(encoding="utf-8"))
@@ -193,7 +203,8 @@ class _ToCommand(Transformer):
 @functools.cache
 def command_parser() -> Lark:
     # LALR: the command language is deterministic, and validation sits on every hot path.
-    return Lark.open(GRAMMARS_DIR / "command.lark", parser="lalr", propagate_positions=True)
+    text = (GRAMMARS_DIR / "command.lark").read_text(encoding="utf-8")
+    return Lark(text, parser="lalr", propagate_positions=True)
 
 
 _TOKEN_NAMES = {

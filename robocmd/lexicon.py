@@ -156,7 +156,9 @@ def load_lexicon(path: str | Path) -> dict:
     try:
         lexicon = json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
-        raise FileNotFoundError(f"{path}: no lexicon; run `dvc repro lexicon` (stages/lexicon.py)") from None
+        where = f" (in {Path.cwd()})" if not path.is_absolute() else ""
+        raise FileNotFoundError(f"{path}{where}: no lexicon; run `dvc repro lexicon` in the robocmd checkout, "
+                                "or pass the lexicon's path (lexicon=PATH, `robocmd parse --lexicon PATH`)") from None
     except json.JSONDecodeError as err:
         raise ValueError(f"{path}: not JSON ({err.msg}); delete it and rerun `dvc repro lexicon`") from None
     if lexicon.get("version") != LEXICON_VERSION:

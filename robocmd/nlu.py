@@ -614,13 +614,16 @@ def tokenize(sentence: str) -> list[str]:
     return text.split()
 
 
-DEFAULT_LEXICON = Path(__file__).resolve().parent.parent / "data" / "lexicon.json"
+# The lexicon is a pipeline output (stage `lexicon`), never package data: the default is the
+# stage's output path relative to the current directory, so it works in the checkout, and an
+# installed robocmd elsewhere says which path it tried and how to fix it (load_lexicon).
+DEFAULT_LEXICON = Path("data/lexicon.json")
 
 
 def load_grammar_nlu(lexicon: str | Path = DEFAULT_LEXICON, **params) -> GrammarNLU:
     """The parser registry's entry point (robocmd.parser METHODS["grammar_nlu"]).
 
-    ``lexicon``: the lexicon file (stage `lexicon`; default data/lexicon.json of this checkout);
+    ``lexicon``: the lexicon file (stage `lexicon`; default data/lexicon.json in the current directory);
     ``params``: NLUParams fields (params.yaml `infer.grammar_nlu`), an unknown one is a TypeError.
     Example: load_grammar_nlu("data/lexicon.json", beam=16).predict("go to the kitchen")
     """
