@@ -21,9 +21,8 @@ import functools
 import json
 import re
 from dataclasses import dataclass, field
-from pathlib import Path
-
 from importlib.resources import files
+from pathlib import Path
 
 import yaml
 from lark import Lark, Transformer, UnexpectedEOF, UnexpectedInput

@@ -1,8 +1,19 @@
 import json
+from pathlib import Path
 
 import pytest
 
-from robocmd.command import CommandError, canonical, canonical_text, is_valid, load_action_list, validate
+from robocmd.command import (
+    GRAMMARS_DIR,
+    CommandError,
+    canonical,
+    canonical_text,
+    is_valid,
+    load_action_list,
+    validate,
+)
+
+ROOT = Path(__file__).resolve().parent.parent
 
 ACTIONS = load_action_list()
 
@@ -91,3 +102,15 @@ def test_bad_action_list(tmp_path):
     bad.write_text("ELEMENT_RULES: {Motion: [Goal]}\nFRAME_SYNONYMS: {Go: Moving}\n")
     with pytest.raises(ValueError, match="'Moving'"):
         load_action_list(bad)
+
+
+@pytest.mark.parametrize("name", ["actions.yaml", "command.lark", "nlu.lark"])
+def test_package_data_is_the_one_copy_in_grammars(name):
+    """robocmd/grammars is a link to the top-level grammars/, so the package reads the files the DVC stages track."""
+    assert (ROOT / "robocmd" / "grammars").is_symlink()
+    assert (GRAMMARS_DIR / name).read_text(encoding="utf-8") == (ROOT / "grammars" / name).read_text(encoding="utf-8")
+
+
+def test_unreadable_action_list_names_the_file(tmp_path):
+    with pytest.raises(ValueError, match=f"{tmp_path / 'nope.yaml'}: cannot read the action list"):
+        load_action_list(tmp_path / "nope.yaml")

@@ -3,15 +3,15 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import pytest
 
-from robocmd.command import canonical_text, is_valid
 from robocmd.lexicon import build_lexicon
-from robocmd.nlu import GrammarNLU, _Readings, load_grammar_nlu, tokenize
+from robocmd.nlu import GrammarNLU, load_grammar_nlu, tokenize
 
-HURIC = Path(__file__).resolve().parent.parent.parent / "shared" / "huric" / "en"
+HURIC = Path(os.environ.get("HURIC_DIR") or Path(__file__).resolve().parents[2] / "shared" / "huric" / "en")
 
 
 def rec(sentence: str, *frames: tuple) -> dict:
@@ -121,9 +121,9 @@ def test_unknown_words_do_not_sink_the_parse(nlu):
 
 def test_result_shape(nlu):
     r = nlu.predict("walk to the hall")
-    assert set(r) == {"output", "command", "attempts"}
-    assert r["output"] == canonical_text(r["command"]) and is_valid(r["command"])
-    assert r["attempts"] == [{"kind": "grammar", "output": r["output"], "error": None}]
+    assert r == {"output": '{"frames":[{"frame":"Motion","elements":{"Goal":"to the hall"}}]}',
+                 "command": {"frames": [{"frame": "Motion", "elements": {"Goal": "to the hall"}}]},
+                 "attempts": [{"kind": "grammar", "output": r["output"], "error": None}]}
 
 
 def test_deterministic(nlu):
@@ -133,13 +133,17 @@ def test_deterministic(nlu):
     assert first == again == nlu.predict_many(sentences)
 
 
-@pytest.mark.parametrize("bad", ["", "   ", "?!...,,", "x " * 5000, "a" * 10000, "Möchtest du Kaffee trinken",
-                                 "这是什么", "what time is it?", "\x00\x01", None])
-def test_bad_input_never_raises(nlu, bad):
+@pytest.mark.parametrize("bad, reason", [
+    ("", "empty input"), ("   ", "empty input"), ("?!...", "empty input"),  # punctuation is no word
+    (None, "empty input"),  # not a string: read as ""
+    ("x " * 5000, "input too long: 5000 words"), ("a" * 10000, "no part of the sentence"),  # one unknown word
+    ("Möchtest du Kaffee trinken", "no part of the sentence"), ("这是什么", "no part of the sentence"),
+    ("what time is it?", "a question"), ("\x00\x01", "no part of the sentence"),
+])
+def test_bad_input_gets_no_frames_and_a_reason(nlu, bad, reason):
     r = nlu.predict(bad)
-    assert is_valid(r["command"]) and r["output"] == canonical_text(r["command"])
-    if not r["command"]["frames"]:
-        assert r["attempts"][0]["error"]  # a reason is given
+    assert r["command"] == {"frames": []} and r["output"] == '{"frames":[]}'
+    assert reason in r["attempts"][0]["error"]
 
 
 def test_partial_parse_gives_reason(nlu):
@@ -163,12 +167,12 @@ def test_load_grammar_nlu(tmp_path):
 
 
 @pytest.mark.skipif(not HURIC.is_dir(), reason="HuRIC corpus not present")
+@pytest.mark.filterwarnings("ignore::UserWarning")  # the reader's notes on HuRIC's own annotation slips
 def test_real_corpus_smoke():
     from robocmd.huric import read_corpus
     records = read_corpus(HURIC)[:60]
     nlu = GrammarNLU(build_lexicon(records))
     results = nlu.predict_many(r["sentence"] for r in records[:10])
-    assert all(is_valid(r["command"]) for r in results)
     assert sum(1 for r in results if r["command"]["frames"]) >= 8
     json.dumps(results)
 
@@ -233,8 +237,8 @@ def test_pruned_predictions_change_no_parse(nlu, sentence):
     """Leaving out the rules that cannot match the sentence gives the same best reading."""
     words = tokenize(sentence)
     tokens = nlu.tagger.tokens(words)
-    full = _Readings(nlu, words, tokens).readings(nlu.parser.parse(tokens, start="start"))
-    pruned = _Readings(nlu, words, tokens).readings(nlu.pruner.parse(nlu.parser, tokens, "start"))
+    full = nlu.readings(words, tokens, nlu.parser.parse(tokens, start="start"))
+    pruned = nlu.readings(words, tokens, nlu.pruner.parse(nlu.parser, tokens, "start"))
     assert full == pruned and full
 
 

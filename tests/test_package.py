@@ -20,9 +20,9 @@ import venv
 from pathlib import Path
 
 import pytest
+from test_nlu import rec
 
 from robocmd.lexicon import build_lexicon, save_lexicon
-from test_nlu import rec
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -36,7 +36,7 @@ TRAIN = [
 def _run(args: list, cwd: Path) -> subprocess.CompletedProcess:
     # without PYTHONPATH: the tests run with PYTHONPATH=checkout, which would import robocmd from there
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    return subprocess.run([str(a) for a in args], cwd=cwd, env=env, capture_output=True, text=True, timeout=300)
+    return subprocess.run([str(a) for a in args], check=False, cwd=cwd, env=env, capture_output=True, text=True, timeout=300)
 
 
 @pytest.fixture(scope="module")
