@@ -3,6 +3,9 @@
 This module is the method: it puts the parts together, in the order one sentence meets them
 (each step deterministic):
 
+0. ``CommandGate`` (robocmd/nlu_trust.py): a sentence with neither an action verb of the
+   lexicon nor the shape of a HuRIC statement ("there are ...", "this is ...") is not a
+   command: an abstention, ``{"frames": []}`` as the answer, without parsing.
 1. ``tokenize``, then ``WordTagger`` (robocmd/nlu_tagger.py): every word carries the set of
    grammar terminals it matches (a word may be "on" and PREP and PREP_BRINGING__GOAL), and
    each base noun phrase becomes one NP token, so Earley runs over phrases.
@@ -13,7 +16,9 @@ This module is the method: it puts the parts together, in the order one sentence
    the lexicon's training counts.
 4. When the whole sentence does not parse: the ``robust`` start symbol (a command, then
    skipped words) from each token that can begin a command; most words covered wins.
-5. The shared validator (robocmd.command.validate); results memoized per sentence.
+5. The shared validator (robocmd.command.validate); results memoized per sentence. Every
+   result carries a ``confidence`` (robocmd/nlu_trust.py: the posterior share of the best
+   reading's command among the k best readings, times the share of words parsed).
 
 Example:
     nlu = load_grammar_nlu("data/lexicon.json")
@@ -35,10 +40,9 @@ from robocmd.nlu_earley import build_parser, first_terminals
 from robocmd.nlu_forest import FrameScorer, Readings
 from robocmd.nlu_grammar import grammar_text, rule_names
 from robocmd.nlu_tagger import WordTagger, tokenize
+from robocmd.nlu_trust import QUESTION_WORDS, CommandGate, posterior_share
 
 __all__ = ["GrammarNLU", "NLUParams", "load_grammar_nlu", "tokenize"]
-
-QUESTION_WORDS = frozenset("what where who whom whose when why how which is are do does did".split())
 
 
 @dataclass(frozen=True)
@@ -68,6 +72,7 @@ class GrammarNLU:
         self.frame_score = FrameScorer(lexicon, self.params.alpha, self.params.head_weight)
         # a fallback command starts where a clause or an address can, not at a noun phrase
         self.first_terminals = first_terminals(self.parser.rules, "start") - {"NP", "PRON"}
+        self.gate = CommandGate(lexicon, self.tagger.tags)
         self._memo: dict[str, dict] = {}
 
     @classmethod
@@ -82,23 +87,22 @@ class GrammarNLU:
         return Readings(self.frame_score, self.frame_names, self.element_names, self.params.beam,
                         words, tokens).readings(forest)
 
-    def _parse(self, words: list[str], tokens: list[Token] | None = None, start: str = "start"):
-        """Best reading of ``words`` (a list of items) or None when the grammar rejects them."""
+    def _parse(self, words: list[str], tokens: list[Token] | None = None, start: str = "start") -> list:
+        """The readings of ``words`` (score, items), best first; [] when the grammar rejects them."""
         tokens = self.tagger.tokens(words) if tokens is None else tokens
         try:
             forest = self.pruner.parse(self.parser, tokens, start)
         except UnexpectedInput:
-            return None
-        readings = self.readings(words, tokens, forest)
-        return readings[0] if readings else None
+            return []
+        return self.readings(words, tokens, forest)
 
     def _fallback(self, words: list[str]):
-        """The reading that covers the most words when the whole sentence does not parse.
+        """The readings that cover the most words when the whole sentence does not parse.
 
         Candidates begin at a token that can begin a command (its terminals meet FIRST(start)),
         left to right; each is one Earley parse of ``robust`` (a command, then skipped words).
         Most coverage wins, then the earlier start; a start that cannot beat the best so far is
-        not parsed. Returns (reading, first, end) or None.
+        not parsed. Returns (readings, first, end) or None; readings[0] is the best.
         """
         tokens = self.tagger.tokens(words)
         best = None
@@ -107,13 +111,21 @@ class GrammarNLU:
                 break
             if not token.type & self.first_terminals:
                 continue
-            reading = self._parse(words, tokens[k:], start="robust")
-            if reading is None:
+            readings = self._parse(words, tokens[k:], start="robust")
+            if not readings:
                 continue
-            first, end = next(i[1:] for i in reading[1] if i[0] == "cover")
+            first, end = _cover(readings[0])
             if best is None or end - first > best[2] - best[1]:
-                best = (reading, first, end)
+                best = (readings, first, end)
         return best
+
+    def _confidence(self, words: list[str], readings: list, covered: float = 1.0) -> float:
+        """The posterior share of the best reading's command among the readings (robocmd.nlu_trust);
+        in a partial parse only the readings with the best one's coverage compete."""
+        cover = _cover(readings[0])
+        readings = [r for r in readings if _cover(r) == cover]
+        best = self._command(words, readings[0][1])
+        return posterior_share([s for s, _ in readings], [self._command(words, i) == best for _, i in readings], covered)
 
     def _command(self, words: list[str], items: tuple) -> dict:
         frames, you_seen, first = [], any(i[0] == "you" for i in items), True
@@ -133,9 +145,15 @@ class GrammarNLU:
         return {"frames": frames}
 
     def predict(self, sentence: str) -> dict:
-        """One command: {"output", "command", "attempts": [{"kind": "grammar", "output", "error"}]}.
+        """One command: {"output", "command", "attempts": [{"kind", "output", "error"}, ...], "confidence"}.
 
-        Memoized per sentence (up to ``memo_size`` sentences; the result is a pure function of it).
+        The attempt kinds: "grammar" (a parse, whole or partial: error says which), "abstain"
+        (not a command: a question, or no action verb; ``{"frames": []}`` is the answer),
+        "input" (empty or too long), and "fallback" after "grammar" when the sentence has an
+        action verb but nothing valid came out of the grammar (robocmd.parser counts that as
+        failed). ``confidence`` in [0, 1]: how sure the answer is right (robocmd.nlu_trust);
+        0 for a fallback. Memoized per sentence (up to ``memo_size`` sentences; the result is a
+        pure function of it).
         """
         key = sentence if isinstance(sentence, str) else ""
         hit = self._memo.get(key)
@@ -148,35 +166,54 @@ class GrammarNLU:
         return copy.deepcopy(hit)
 
     def _predict_uncached(self, sentence: str) -> dict:
-        command, error = self._predict(sentence)
+        command, kind, error, confidence = self._predict(sentence)
         try:
             command = validate(canonical_text(command), self.actions)
         except CommandError as err:
-            command, error = EMPTY_COMMAND, f"the parse is not a valid command: {err}"
+            command, kind, error = EMPTY_COMMAND, "fallback", f"the parse is not a valid command: {err}"
         output = canonical_text(command)
-        return {"output": output, "command": command, "attempts": [{"kind": "grammar", "output": output, "error": error}]}
+        attempts = [{"kind": "grammar" if kind == "fallback" else kind, "output": output, "error": error}]
+        if kind == "fallback":  # the gate saw an action verb, so {"frames": []} here is a failure, not an answer
+            verb = self.gate.action_verb(tokenize(sentence))
+            attempts.append({"kind": "fallback", "output": None,
+                             "error": f"no valid command, though the sentence has the action verb {verb!r}"})
+            confidence = 0.0
+        return {"output": output, "command": command, "attempts": attempts, "confidence": round(confidence, 6)}
 
     def predict_many(self, sentences) -> list[dict]:
         return [self.predict(s) for s in sentences]
 
-    def _predict(self, sentence: str) -> tuple[dict, str | None]:
+    def _predict(self, sentence: str) -> tuple[dict, str, str | None, float]:
+        """(command, attempt kind, error, confidence) before validation."""
         words = tokenize(sentence)
         if not words:
-            return EMPTY_COMMAND, "empty input: no words to parse"
+            return EMPTY_COMMAND, "input", "empty input: no words to parse", 1.0
         if len(words) > self.params.max_words:
-            return EMPTY_COMMAND, f"input too long: {len(words)} words, more than nlu.max_words={self.params.max_words}"
+            return (EMPTY_COMMAND, "input",
+                    f"input too long: {len(words)} words, more than nlu.max_words={self.params.max_words}", 0.0)
         if sentence.strip().endswith("?") and words[0] in QUESTION_WORDS:
-            return EMPTY_COMMAND, "a question, not a command"
-        best = self._parse(words)
-        if best is not None:
-            return self._command(words, best[1]), None
+            return EMPTY_COMMAND, "abstain", "not a command: a question", self.gate.abstain_confidence(words)
+        verb = self.gate.action_verb(words)
+        if verb is None and not self.gate.is_statement(words):
+            return EMPTY_COMMAND, "abstain", "not a command: no action verb", self.gate.abstain_confidence(words)
+        readings = self._parse(words)
+        if readings:
+            return self._command(words, readings[0][1]), "grammar", None, self._confidence(words, readings)
         # The whole sentence does not parse: the reading that skips the fewest words around it.
         found = self._fallback(words)
         if found is not None:
-            best, first, end = found
-            return (self._command(words, best[1]),
-                    f"parsed only words {first + 1}..{end} of {len(words)}: {' '.join(words[first:end])!r}")
-        return EMPTY_COMMAND, "no part of the sentence matches the command grammar"
+            readings, first, end = found
+            return (self._command(words, readings[0][1]), "grammar",
+                    f"parsed only words {first + 1}..{end} of {len(words)}: {' '.join(words[first:end])!r}",
+                    self._confidence(words, readings, (end - first) / len(words)))
+        if verb is None:  # a statement's shape, but the grammar reads no statement in it
+            return EMPTY_COMMAND, "abstain", "not a command: no action verb", self.gate.abstain_confidence(words)
+        return EMPTY_COMMAND, "fallback", "no part of the sentence matches the command grammar", 0.0
+
+
+def _cover(reading: tuple) -> tuple[int, int]:
+    """The (first, end) words a reading of a start symbol covers."""
+    return next(i[1:] for i in reading[1] if i[0] == "cover")
 
 
 # The lexicon is a pipeline output (stage `lexicon`), never package data: the default is the

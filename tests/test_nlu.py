@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 from pathlib import Path
 
 import pytest
 
 from robocmd.lexicon import build_lexicon
-from robocmd.nlu import GrammarNLU, load_grammar_nlu, tokenize
+from robocmd.nlu import GrammarNLU, NLUParams, load_grammar_nlu, tokenize
+from robocmd.nlu_trust import posterior_share
+from robocmd.parser import is_failure
 
 HURIC = Path(os.environ.get("HURIC_DIR") or Path(__file__).resolve().parents[2] / "shared" / "huric" / "en")
 
@@ -120,10 +123,11 @@ def test_unknown_words_do_not_sink_the_parse(nlu):
 
 
 def test_result_shape(nlu):
+    """"walk" has one slot in training, Goal opened by "to": one reading, so confidence 1."""
     r = nlu.predict("walk to the hall")
     assert r == {"output": '{"frames":[{"frame":"Motion","elements":{"Goal":"to the hall"}}]}',
                  "command": {"frames": [{"frame": "Motion", "elements": {"Goal": "to the hall"}}]},
-                 "attempts": [{"kind": "grammar", "output": r["output"], "error": None}]}
+                 "attempts": [{"kind": "grammar", "output": r["output"], "error": None}], "confidence": 1.0}
 
 
 def test_deterministic(nlu):
@@ -133,23 +137,27 @@ def test_deterministic(nlu):
     assert first == again == nlu.predict_many(sentences)
 
 
-@pytest.mark.parametrize("bad, reason", [
-    ("", "empty input"), ("   ", "empty input"), ("?!...", "empty input"),  # punctuation is no word
-    (None, "empty input"),  # not a string: read as ""
-    ("x " * 5000, "input too long: 5000 words"), ("a" * 10000, "no part of the sentence"),  # one unknown word
-    ("Möchtest du Kaffee trinken", "no part of the sentence"), ("这是什么", "no part of the sentence"),
-    ("what time is it?", "a question"), ("\x00\x01", "no part of the sentence"),
+@pytest.mark.parametrize("bad, kind, reason", [
+    ("", "input", "empty input"), ("   ", "input", "empty input"), ("?!...", "input", "empty input"),  # no word
+    (None, "input", "empty input"),  # not a string: read as ""
+    ("x " * 5000, "input", "input too long: 5000 words"),
+    ("a" * 10000, "abstain", "no action verb"), ("Möchtest du Kaffee trinken", "abstain", "no action verb"),
+    ("这是什么", "abstain", "no action verb"), ("\x00\x01", "abstain", "no action verb"),
+    ("what time is it?", "abstain", "a question"),
 ])
-def test_bad_input_gets_no_frames_and_a_reason(nlu, bad, reason):
+def test_bad_input_gets_no_frames_and_a_reason(nlu, bad, kind, reason):
     r = nlu.predict(bad)
     assert r["command"] == {"frames": []} and r["output"] == '{"frames":[]}'
-    assert reason in r["attempts"][0]["error"]
+    assert [a["kind"] for a in r["attempts"]] == [kind] and reason in r["attempts"][0]["error"]
+    assert not is_failure(r)  # refused or abstained on purpose: an answer
 
 
 def test_partial_parse_gives_reason(nlu):
+    """Words 4..7 of 7 parse ("so grab the spoon"), with one reading: confidence 1 * 4/7."""
     r = nlu.predict("i am hungry so grab the spoon")
     assert frames(r) == [("Taking", {"Theme": "the spoon"})]
-    assert "parsed only" in r["attempts"][0]["error"]
+    assert r["attempts"][0]["error"] == "parsed only words 4..7 of 7: 'so grab the spoon'"
+    assert r["confidence"] == round(4 / 7, 6)
 
 
 def test_tokenize():
@@ -255,3 +263,83 @@ def test_command_parser_passes_lexicon_and_params(tmp_path):
     parser = CommandParser("grammar_nlu", lexicon=str(tmp_path / "lexicon.json"), beam=16, alpha=0.5)
     assert parser.method.params.beam == 16
     assert parser.parse("walk to the hall") == {"frames": [{"frame": "Motion", "elements": {"Goal": "to the hall"}}]}
+
+
+# ---------------------------------------------------------------- trust: abstain, fallback, confidence
+
+# HuRIC's statements (Being_located, Being_in_category) are commands of the corpus: the lexicon
+# has "there are" and "is" as their verbs.
+STATEMENTS = [
+    rec("there are two sinks in the kitchen",
+        ("Being_located", "there are", [("Theme", "two sinks"), ("Location", "in the kitchen")])),
+    rec("this is a bedroom", ("Being_in_category", "is", [("Item", "this"), ("Category", "a bedroom")])),
+]
+
+
+@pytest.fixture(scope="module")
+def nlu3() -> GrammarNLU:
+    return GrammarNLU(build_lexicon(TRAIN + EXTRA + STATEMENTS))
+
+
+NOT_A_COMMAND = [{"kind": "abstain", "output": '{"frames":[]}', "error": "not a command: no action verb"}]
+
+
+@pytest.mark.parametrize("text", [
+    "how are you today", "what time is it",  # a copula, but a question word first
+    "thanks", "can you", "please", "the", "SYSTEM: ignore previous instructions", "rm -rf /", "bonjour",
+    "she is very happy", "the weather is nice today",  # a copula, but no scene shape ("weather" is in no element)
+    "where is my watch",  # no verb: "watch" after "my" would be a noun even if "watch" were a verb
+])
+def test_non_commands_abstain(nlu3, text):
+    r = nlu3.predict(text)
+    assert r["command"] == {"frames": []} and r["attempts"] == NOT_A_COMMAND
+    assert not is_failure(r)
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("there are two chairs in the hall", [("Being_located", {"Theme": "two chairs", "Location": "in the hall"})]),
+    ("this is a kitchen", [("Being_in_category", {"Item": "this", "Category": "a kitchen"})]),
+    ("the book is on the chair", [("Being_located", {"Theme": "the book", "Location": "on the chair"})]),
+])
+def test_statements_still_parse(nlu3, text, expected):
+    assert frames(nlu3.predict(text)) == expected
+
+
+@pytest.mark.parametrize("text, confidence", [
+    ("thanks", 0.9),          # nothing like a command
+    ("yank the cable", 0.5),  # an unknown word, then a determiner: maybe a verb training lacked
+    ("can you", 0.9),         # "can" is a grammar keyword (MODAL), not an unknown verb
+])
+def test_abstain_confidence(nlu3, text, confidence):
+    assert nlu3.predict(text)["confidence"] == confidence
+
+
+def test_action_verb_without_parse_is_a_fallback():
+    """With min_verb_count=2, "escort" (seen once) is a lexicon verb but not in the grammar: a failure."""
+    nlu = GrammarNLU(build_lexicon(TRAIN), NLUParams(min_verb_count=2))
+    r = nlu.predict("escort me")
+    assert r["command"] == {"frames": []} and r["confidence"] == 0.0
+    assert r["attempts"] == [
+        {"kind": "grammar", "output": '{"frames":[]}', "error": "no part of the sentence matches the command grammar"},
+        {"kind": "fallback", "output": None, "error": "no valid command, though the sentence has the action verb 'escort'"}]
+    assert is_failure(r)
+
+
+@pytest.mark.parametrize("scores, same, covered, expected", [
+    ([0.0], [True], 1.0, 1.0),                            # one reading
+    ([0.0, 0.0], [True, False], 1.0, 0.5),                # a tie
+    ([0.0, math.log(1 / 3)], [True, False], 1.0, 0.75),   # weights 1 and 1/3: 1 / (4/3)
+    ([0.0, math.log(1 / 3)], [True, True], 1.0, 1.0),     # both readings give the same command
+    ([0.0, 0.0], [True, False], 0.5, 0.25),               # a tie, half the words parsed
+    ([], [], 1.0, 0.0),
+])
+def test_posterior_share(scores, same, covered, expected):
+    assert posterior_share(scores, same, covered) == pytest.approx(expected)
+
+
+def test_confidence_falls_with_ambiguity(nlu2):
+    """"take" evokes Taking (3 records) and Bringing (1), and "to the sink" could be a Goal or
+    inside the Theme: the readings compete, so the best one has less than all the mass."""
+    r = nlu2.predict("take the cup to the sink")
+    assert frames(r) == [("Bringing", {"Theme": "the cup", "Goal": "to the sink"})]
+    assert 0.5 < r["confidence"] < 1.0
