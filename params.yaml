@@ -32,7 +32,8 @@ train:  # LoRA SFT with TRL (robocmd/training.py: TrainConfig documents every fi
   precision: bf16                # bf16 autocast: 1.36-1.41x fp32 on this AMX CPU (scripts/bench_train_cpu.py)
   threads: null                  # torch threads, null = one per core: on an idle 2-core CPU 2 threads are 1.65x
                                  # faster than 1; on a CPU shared with other jobs, 1 (3-4x faster than 2 there)
-  group_by_length: true          # less padding per batch
+  group_by_length: false         # random batches: grouped by length, the short non-commands filled whole batches
+                                 # and the model learned a bias for {"frames": []} instead of telling them apart
   gradient_checkpointing: false  # GPU memory saver; slower, so off on CPU
   quantize_4bit: false           # QLoRA (NF4, bitsandbytes, CUDA only): see params/llama3-8b.yaml
   optim: adamw_torch

@@ -8,8 +8,10 @@ labels from that form alone (SmolLM2's chat template has no generation markers, 
 
 The CPU defaults are the measured fast ones (scripts/bench_train_cpu.py): bf16 autocast,
 a short system prompt (tokens per step are the cost),
-no gradient checkpointing (TRL turns it on by default), batches grouped by length so
-little is spent on padding, no eval, no dataloader workers. On CUDA, ``quantize_4bit``,
+no gradient checkpointing (TRL turns it on by default), no eval, no dataloader workers.
+Batches are drawn at random, not grouped by length: grouping saves padding, but it fills whole
+batches with the short non-commands, and the model then learns a bias for ``{"frames":[]}``
+instead of telling commands from non-commands (measured: the same P(no frames) ~0.5 for every input). On CUDA, ``quantize_4bit``,
 ``gradient_checkpointing`` and ``optim: paged_adamw_8bit`` make Llama-3-8B fit in 10 GB
 (params/llama3-8b.yaml).
 
@@ -73,7 +75,8 @@ class TrainConfig:
                                           # bf16 measured 1.36-1.41x fp32 here (scripts/bench_train_cpu.py)
     threads: int | None = None            # CPU intra-op threads; null = one per core. On a 2-core machine shared
                                           # with other jobs, 1 thread ran 3-4x faster than 2
-    group_by_length: bool = True          # batch commands of similar length: less padding
+    group_by_length: bool = False         # True batches similar lengths (less padding), but then batches of short
+                                          # non-commands only teach a bias for no frames, not how to tell them apart
     gradient_checkpointing: bool = False  # recompute activations in backward: less memory, ~30 % slower
     quantize_4bit: bool = False           # QLoRA: NF4 base weights via bitsandbytes (CUDA only)
     optim: str = "adamw_torch"            # or "paged_adamw_8bit" (CUDA, bitsandbytes) for big models
