@@ -11,8 +11,9 @@ a short system prompt (tokens per step are the cost),
 no gradient checkpointing (TRL turns it on by default), no eval, no dataloader workers.
 Batches are drawn at random, not grouped by length: grouping saves padding, but it fills whole
 batches with the short non-commands, and the model then learns a bias for ``{"frames":[]}``
-instead of telling commands from non-commands (measured: the same P(no frames) ~0.5 for every input). On CUDA, ``quantize_4bit``,
-``gradient_checkpointing`` and ``optim: paged_adamw_8bit`` make Llama-3-8B fit in 10 GB
+instead of telling commands from non-commands (measured: the same P(no frames) ~0.5 for every input).
+
+On CUDA, ``quantize_4bit``, ``gradient_checkpointing`` and ``optim: paged_adamw_8bit`` make Llama-3-8B fit in 10 GB
 (params/llama3-8b.yaml).
 
 Run it through DVC (``dvc repro train``) or directly:
