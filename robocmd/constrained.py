@@ -26,10 +26,8 @@ from __future__ import annotations
 import json
 import re
 import time
-from pathlib import Path
 
 import torch
-from transformers import LogitsProcessor, LogitsProcessorList
 
 from robocmd.command import EMPTY_COMMAND, ActionList, CommandError, load_action_list, validate
 
@@ -153,12 +151,13 @@ def new_matcher(lltok, grammar: str):
     return matcher
 
 
-class GrammarLogitsProcessor(LogitsProcessor):
-    """Masks every token the row's grammar forbids; one matcher per batch row, greedy or sampled.
+class GrammarConstraint:
+    """The per-row grammars of one batch, as a ``robocmd.generate.Constraint``; greedy or sampled.
 
-    The first call sees the prompts; every later call first feeds each row's last sampled
-    token to its matcher. A finished row (eos consumed) or a row whose matcher failed is
-    allowed only eos, so generation ends cleanly either way; ``errors`` says which failed.
+    Each row's bitmask is computed once per position: ``advance`` computes the mask after the
+    token just taken and, while that mask admits exactly one token, takes it too (a choice
+    among one token is that token, whatever the logits), so the forced tokens go into one
+    forward pass. A row whose matcher stopped (or failed, see ``errors``) admits only eos.
     """
 
     def __init__(self, lltok, grammars: list[str], mask_threads: int = MASK_THREADS):
@@ -168,60 +167,92 @@ class GrammarLogitsProcessor(LogitsProcessor):
         self.eos = lltok.eos_token
         self.vocab = lltok.vocab_size
         self.words = (self.vocab + 31) // 32
-        self.bitmask = torch.full((len(grammars), self.words), -1, dtype=torch.int32)
+        self.bitmask = torch.zeros((len(grammars), self.words), dtype=torch.int32)
         self.executor = llguidance.LLExecutor(num_threads=mask_threads)
         self.shifts = torch.arange(32, dtype=torch.int32)
-        self.done = [False] * len(grammars)
+        self.fresh = [False] * len(grammars)   # the row's bitmask is its current mask
         self.errors: list[str | None] = [None] * len(grammars)
-        self.steps = 0
+        self.steps = 0          # allowed() calls: forward passes under this constraint
+        self.forced = 0         # tokens taken without a forward pass
         self.mask_seconds = 0.0
 
-    def __call__(self, input_ids: torch.LongTensor, scores: torch.FloatTensor) -> torch.FloatTensor:
-        batch = input_ids.shape[0]
-        if batch != len(self.matchers):
-            raise ValueError(f"constrained decoder: {batch} rows but {len(self.matchers)} grammars "
-                             "(beam search and num_return_sequences > 1 are not supported)")
+    def _eos_only(self, row: int) -> None:
+        self.bitmask[row].zero_()
+        bit = 1 << (self.eos % 32)
+        self.bitmask[row, self.eos // 32] = bit - (1 << 32) if bit >= 1 << 31 else bit  # int32 holds bit 31 negative
+        self.fresh[row] = True
+
+    def _fill(self, row: int) -> None:
+        matcher = self.matchers[row]
+        if self.errors[row] is not None or matcher.is_stopped():
+            self._eos_only(row)
+        else:
+            matcher.unsafe_compute_mask_ptr(self.bitmask[row].data_ptr(), self.words * 4)
+            self.fresh[row] = True
+
+    def _single(self, row: int) -> int | None:
+        """The one token row's mask admits, or None (bit b of word w is token 32 w + b)."""
+        nonzero = self.bitmask[row].nonzero()
+        if len(nonzero) != 1:
+            return None
+        w = int(nonzero[0, 0])
+        bits = int(self.bitmask[row, w]) & 0xFFFFFFFF
+        return 32 * w + bits.bit_length() - 1 if bits & (bits - 1) == 0 else None
+
+    def allowed(self, rows: list[int]) -> torch.Tensor:
         start = time.perf_counter()
-        if self.steps:
-            for i, token in enumerate(input_ids[:, -1].tolist()):
-                if self.done[i]:
-                    continue
-                matcher = self.matchers[i]
-                if not matcher.consume_token(token):
-                    self.errors[i] = matcher.get_error() or f"token {token} rejected"
-                    self.done[i] = True
-                elif matcher.is_stopped():
-                    self.done[i] = True
         self.steps += 1
-        active = [(m, i) for i, m in enumerate(self.matchers) if not self.done[i]]
-        if active:
-            self.executor.unsafe_compute_mask_ptr(active, self.bitmask.data_ptr(), self.words * 4, batch)
-        for i in range(batch):
-            if self.done[i]:
-                self.bitmask[i].zero_()
-                self.bitmask[i, self.eos // 32] = 1 << (self.eos % 32) if self.eos % 32 != 31 else -(1 << 31)
-        allowed = ((self.bitmask.unsqueeze(-1) >> self.shifts) & 1).view(batch, -1).bool()
-        width = scores.shape[-1]
-        if width > allowed.shape[1]:
-            allowed = torch.nn.functional.pad(allowed, (0, width - allowed.shape[1]), value=False)
-        scores = scores.masked_fill(~allowed[:, :width].to(scores.device), float("-inf"))
+        stale = [r for r in rows if not self.fresh[r]]
+        todo = [(self.matchers[r], r) for r in stale if self.errors[r] is None and not self.matchers[r].is_stopped()]
+        if todo:
+            self.executor.unsafe_compute_mask_ptr(todo, self.bitmask.data_ptr(), self.words * 4, len(self.matchers))
+        for r in stale:
+            if self.errors[r] is not None or self.matchers[r].is_stopped():
+                self._eos_only(r)
+        for r in rows:
+            self.fresh[r] = False  # each row takes a token next, so its mask goes stale
+        picked = self.bitmask[rows]
+        out = ((picked.unsqueeze(-1) >> self.shifts) & 1).view(len(rows), -1).bool()
         self.mask_seconds += time.perf_counter() - start
-        return scores
+        return out
+
+    def advance(self, row: int, token: int, fast_forward: bool) -> list[int]:
+        start = time.perf_counter()
+        forced: list[int] = []
+        if not self._consume(row, token):
+            forced = [self.eos] if fast_forward else []
+        elif fast_forward:
+            while True:
+                self._fill(row)
+                single = self._single(row)
+                if single is None:
+                    break
+                forced.append(single)
+                if single == self.eos or not self._consume(row, single):
+                    break
+            self.forced += len(forced)
+        self.mask_seconds += time.perf_counter() - start
+        return forced
+
+    def _consume(self, row: int, token: int) -> bool:
+        matcher = self.matchers[row]
+        if self.errors[row] is None and not matcher.consume_token(token):
+            self.errors[row] = matcher.get_error() or f"token {token} rejected"
+        return self.errors[row] is None
 
     def accepted(self, i: int) -> bool:
         """Whether row ``i`` ended as a complete command (not cut by max_new_tokens, no error)."""
         return self.errors[i] is None and self.matchers[i].is_accepting()
 
 
-def make_logits_processor(tokenizer, sentences: list[str], max_frames: int = MAX_FRAMES,
-                          mask_threads: int = MASK_THREADS) -> GrammarLogitsProcessor:
-    """A transformers LogitsProcessor for a batch of prompts, row i constrained by the grammar of sentences[i].
+def make_constraint(tokenizer, sentences: list[str], max_frames: int = MAX_FRAMES,
+                    mask_threads: int = MASK_THREADS) -> GrammarConstraint:
+    """The constraint of one batch for ``robocmd.generate.generate``: row i under the grammar of sentences[i].
 
-    Pass it to ``model.generate(..., logits_processor=LogitsProcessorList([proc]))`` with
-    ``eos_token_id=tokenizer.eos_token_id``; build a fresh one for each ``generate`` call.
+    Example: generate(model, tok, convs, constraint_for_batch=lambda idx: make_constraint(tok, [s[i] for i in idx]))
     """
-    return GrammarLogitsProcessor(ll_tokenizer(tokenizer), [build_grammar(s, max_frames=max_frames) for s in sentences],
-                                  mask_threads=mask_threads)
+    return GrammarConstraint(ll_tokenizer(tokenizer), [build_grammar(s, max_frames=max_frames) for s in sentences],
+                             mask_threads=mask_threads)
 
 
 # ---------------------------------------------------------------- output -> command
@@ -255,69 +286,83 @@ def finish(text: str, accepted: bool, error: str | None) -> tuple[dict, dict]:
 
 
 class ConstrainedDecoder:
-    """The ``constrained`` method: the (fine-tuned) LLM decoding under the per-command grammar, greedy."""
+    """The ``constrained`` method: the (fine-tuned) LLM decoding under the per-command grammar.
 
-    def __init__(self, model, tokenizer, batch_size: int = 8, max_new_tokens: int = 160,
-                 max_frames: int = MAX_FRAMES, mask_threads: int = MASK_THREADS):
-        if batch_size < 1 or max_new_tokens < 16:
-            raise ValueError(f"batch_size must be >= 1 and max_new_tokens >= 16; got {batch_size}, {max_new_tokens}")
-        self.model, self.tokenizer = model, tokenizer
-        self.batch_size, self.max_new_tokens = batch_size, max_new_tokens
-        self.max_frames, self.mask_threads = max_frames, mask_threads
-        self.lltok = ll_tokenizer(tokenizer)  # the ~1 s build happens once, at load
+    It decodes through ``robocmd.generate.generate``, the loop of every LLM method (same
+    dtype, batching and shared-prefix cache), with a ``GrammarConstraint`` per batch.
+    """
 
-    def prompt_ids(self, sentence: str) -> list[int]:
-        from robocmd.generate import render
+    def __init__(self, model, tokenizer, options=None, max_frames: int = MAX_FRAMES, mask_threads: int = MASK_THREADS):
+        from robocmd.generate import warm_prefix
+        from robocmd.llm import LLMOptions
         from robocmd.prompts import chat_messages
 
-        return render(self.tokenizer, [chat_messages(sentence)])[0]
+        self.options = options or LLMOptions()
+        if self.options.max_new_tokens < 16:
+            raise ValueError(f"constrained: max_new_tokens must be >= 16, got {self.options.max_new_tokens}")
+        self.model, self.tokenizer = model, tokenizer
+        self.max_frames, self.mask_threads = max_frames, mask_threads
+        self.lltok = ll_tokenizer(tokenizer)  # the ~0.6 s build happens once, at load
+        if self.options.share_prefix:
+            warm_prefix(model, tokenizer, [chat_messages("a"), chat_messages("b")])
+        self.stats = {"commands": 0, "steps": 0, "forced_tokens": 0, "mask_seconds": 0.0}
 
-    def generate(self, sentences: list[str], constrained: bool = True, min_new_tokens: int | None = None,
-                 max_new_tokens: int | None = None) -> tuple[list[list[int]], GrammarLogitsProcessor | None]:
-        """One batch: generated token ids per row (eos and padding dropped) and the processor used."""
-        prompts = [self.prompt_ids(s) for s in sentences]
-        width = max(len(p) for p in prompts)
-        pad = self.tokenizer.pad_token_id if self.tokenizer.pad_token_id is not None else self.tokenizer.eos_token_id
-        input_ids = torch.tensor([[pad] * (width - len(p)) + p for p in prompts])
-        attention = torch.tensor([[0] * (width - len(p)) + [1] * len(p) for p in prompts])
-        proc = GrammarLogitsProcessor(self.lltok, [build_grammar(s, max_frames=self.max_frames) for s in sentences],
-                                      self.mask_threads) if constrained else None
-        extra = {"min_new_tokens": min_new_tokens} if min_new_tokens else {}
-        with torch.inference_mode():
-            out = self.model.generate(
-                input_ids=input_ids, attention_mask=attention, max_new_tokens=max_new_tokens or self.max_new_tokens,
-                do_sample=False, temperature=None, top_p=None, top_k=None,
-                eos_token_id=self.tokenizer.eos_token_id, pad_token_id=pad,
-                logits_processor=LogitsProcessorList([proc] if proc else []), **extra)
-        rows = []
-        for seq in out[:, width:].tolist():
-            if self.tokenizer.eos_token_id in seq and not min_new_tokens:
-                seq = seq[:seq.index(self.tokenizer.eos_token_id)]
-            rows.append(seq)
-        return rows, proc
+    def generate(self, sentences: list[str], constrained: bool = True, fast_forward: bool | None = None):
+        """Generations for the sentences (input order), under their grammars unless ``constrained=False``,
+        and the constraint of each batch."""
+        from robocmd.generate import generate
+        from robocmd.prompts import chat_messages
+
+        made: dict[int, GrammarConstraint] = {}  # sentence index -> its batch's constraint
+        rows: dict[int, int] = {}                # sentence index -> its row in that batch
+
+        def constraint_for(idx: list[int]) -> GrammarConstraint:
+            c = make_constraint(self.tokenizer, [sentences[i] for i in idx], self.max_frames, self.mask_threads)
+            for r, i in enumerate(idx):
+                made[i], rows[i] = c, r
+            return c
+
+        o = self.options
+        generations = generate(self.model, self.tokenizer, [chat_messages(s) for s in sentences], o.decoding,
+                               batch_size=o.batch_size, constraint_for_batch=constraint_for if constrained else None,
+                               share_prefix=o.share_prefix,
+                               fast_forward=o.fast_forward if fast_forward is None else fast_forward,
+                               progress=o.progress, desc="constrained")
+        for c in {id(c): c for c in made.values()}.values():
+            self.stats["steps"] += c.steps
+            self.stats["forced_tokens"] += c.forced
+            self.stats["mask_seconds"] += c.mask_seconds
+        return generations, [(made.get(i), rows.get(i)) for i in range(len(sentences))]
 
     def predict_many(self, sentences: list[str]) -> list[dict]:
-        """Per sentence ``{"output", "command", "attempts"}``; batches grouped by prompt length."""
-        order = sorted(range(len(sentences)), key=lambda i: len(sentences[i]))
-        results: list[dict | None] = [None] * len(sentences)
-        for b in range(0, len(order), self.batch_size):
-            idx = order[b:b + self.batch_size]
-            rows, proc = self.generate([sentences[i] for i in idx])
-            for r, i in enumerate(idx):
-                # llguidance's bytes, not tokenizer.decode: its clean-up would turn "kitchen ." into "kitchen."
-                text = self.lltok.decode_bytes(rows[r]).decode("utf-8", errors="replace")
-                command, attempt = finish(text, proc.accepted(r), proc.errors[r])
-                results[i] = {"output": text, "command": command, "attempts": [attempt]}
-        return results  # type: ignore[return-value]
+        """Per sentence ``{"output", "command", "attempts", "confidence"}``."""
+        from robocmd.generate import confidence
+
+        self.stats["commands"] += len(sentences)
+        generations, where = self.generate(sentences)
+        results = []
+        for g, (c, r) in zip(generations, where):
+            body = [t for t in g.tokens if t != self.lltok.eos_token]
+            # llguidance's bytes, not tokenizer.decode: its clean-up would turn "kitchen ." into "kitchen."
+            text = self.lltok.decode_bytes(body).decode("utf-8", errors="replace")
+            command, attempt = finish(text, c.accepted(r), c.errors[r])
+            attempt.update(new_tokens=g.new_tokens, finished=g.finished, forced_tokens=sum(g.forced),
+                           **_confidences(g))
+            results.append({"output": text, "command": command, "attempts": [attempt], "confidence": confidence(g)})
+        return results
 
 
-def load_constrained(base_model: str | Path = "models/base", adapter: str | Path | None = None, batch_size: int = 8,
-                     max_new_tokens: int = 160, threads: int | None = 1, max_frames: int = MAX_FRAMES,
-                     mask_threads: int = MASK_THREADS, merge: bool = True) -> ConstrainedDecoder:
-    """Load the model (LoRA adapter merged for speed) once; options are params.yaml ``infer.constrained``."""
-    from robocmd.models import configure_threads, load_model
+def _confidences(g) -> dict:
+    from robocmd.generate import min_token_confidence, sequence_confidence
 
-    configure_threads(threads)
-    model, tokenizer = load_model(Path(base_model), adapter=Path(adapter) if adapter else None, merge=merge)
-    return ConstrainedDecoder(model, tokenizer, batch_size=batch_size, max_new_tokens=max_new_tokens,
-                              max_frames=max_frames, mask_threads=mask_threads)
+    return {"p_sequence": round(sequence_confidence(g), 6), "p_min_token": round(min_token_confidence(g), 6)}
+
+
+def load_constrained(**options) -> ConstrainedDecoder:
+    """Load the model (LoRA adapter merged) once; options are robocmd.llm.LLMOptions (params.yaml
+    ``infer.constrained``): base_model, adapter, batch_size, max_new_tokens, threads, dtype, ..."""
+    from robocmd.llm import LLMOptions, load_llm
+
+    opts = LLMOptions.of("constrained", options)
+    model, tokenizer = load_llm(opts, with_adapter=bool(opts.adapter))
+    return ConstrainedDecoder(model, tokenizer, opts)

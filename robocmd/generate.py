@@ -1,20 +1,34 @@
-"""Batched generation from chat messages: the one decoding path of every LLM method.
+"""Batched generation from chat messages: the one decoding loop of every LLM method.
+
+One greedy (or seeded sampling) loop with a key/value cache serves zero_shot, finetuned,
+hybrid and constrained alike; ``model.generate`` is not used, so there is one set of
+stopping, padding and caching rules, and one place where the constraint plugs in.
 
 Prompts are rendered with the tokenizer's chat template (``add_generation_prompt``), sorted
-by length and generated in batches, padded on the left, then returned in input order.
-Greedy by default (``temperature: 0``), so that runs are reproducible.
+by length and generated in batches, then returned in input order. Speed on a small CPU
+comes from four things, measured in scripts/bench_latency.py and scripts/bench_infer.py:
+- batching: one forward pass serves ``batch_size`` commands;
+- the shared prefix: every prompt starts with the same system turn (~80 of ~100 prompt
+  tokens). Its key/value cache is computed once per process and model (``warm_prefix``, or
+  the first call) and reused by every later call, batched or one command at a time;
+- finished rows leave the batch, so the last long reply does not drag 32 finished ones;
+- fast-forward: where the constraint admits exactly one token, that token is appended
+  without asking the model (a greedy or sampled choice among one token is that token), and
+  all such tokens of a row go into the next forward pass together. The output is token for
+  token that of step-by-step decoding (scripts/check_fast_forward.py counts it on HuRIC).
 
-Speed on a small CPU comes from two things measured in scripts/bench_infer.py:
-- batching (one forward pass serves ``batch_size`` commands), and
-- ``share_prefix``: every prompt starts with the same system turn (~80 of ~100 prompt
-  tokens). Its key/value cache is computed once per call and copied into each batch; the
-  rest of each prompt is padded *after* the shared prefix, where the attention mask hides
-  the padding and the position ids (the mask's cumulative sum) stay those of the unpadded
-  prompt. The generated tokens equal those of plain left padding up to float rounding.
+Padding: the rest of each prompt is padded *after* the shared prefix, and a step's new
+tokens are padded on the left of the step; the attention mask hides every pad and the
+position ids are the mask's cumulative sum, so each row sees exactly its own tokens at their
+own positions, whatever the other rows do.
 
-A constrained decoder plugs in through ``logits_processor`` (one processor for every
-batch) or ``processor_for_batch`` (called with the input indices of each batch, in row
-order, returning a processor for that batch or None).
+Each ``Generation`` carries the log-probability of every token it chose: the log-softmax of
+the logits the choice was made from (after the constraint's mask, so a token forced by the
+constraint has log-probability 0). ``sequence_confidence`` and ``min_token_confidence`` turn
+them into a confidence in [0, 1].
+
+A constraint plugs in through ``constraint_for_batch(indices) -> Constraint | None``: see
+``Constraint`` (robocmd.constrained.GrammarConstraint is the one the project uses).
 
 Example:
     >>> texts = generate(model, tokenizer, [chat_messages("go to the kitchen")])  # doctest: +SKIP
@@ -24,10 +38,13 @@ Example:
 
 from __future__ import annotations
 
-import copy
+import inspect
+import math
 import sys
+import weakref
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Protocol
 
 import torch
 
@@ -56,6 +73,52 @@ class Generation:
     text: str           # the decoded reply, special tokens removed, stripped
     new_tokens: int     # tokens generated (up to and including the end-of-turn token)
     finished: bool      # False when the reply was cut at max_new_tokens
+    tokens: tuple[int, ...] = ()                                      # the generated ids, eos included when finished
+    # log p of each token under the distribution it was chosen from (the masked one under a constraint);
+    # float rounding differs between batch shapes, so two generations compare equal on their tokens alone
+    logprobs: tuple[float, ...] = field(default=(), compare=False)
+    forced: tuple[bool, ...] = field(default=(), compare=False)       # True: the constraint admitted only this token
+
+
+def sequence_confidence(g: Generation) -> float:
+    """The probability of the whole reply, exp(sum of its token log-probabilities); 0 without tokens.
+
+    Example: two free tokens at p = 0.9 and 0.5 and a forced one (p = 1) give 0.45.
+    """
+    return math.exp(sum(g.logprobs)) if g.logprobs else 0.0
+
+
+def min_token_confidence(g: Generation) -> float:
+    """The probability of the least likely free choice (forced tokens have no choice); 0 without tokens.
+
+    Example: free tokens at p = 0.9 and 0.5 and a forced one give 0.5.
+    """
+    free = [lp for lp, f in zip(g.logprobs, g.forced or [False] * len(g.logprobs)) if not f]
+    if not g.logprobs:
+        return 0.0
+    return math.exp(min(free)) if free else 1.0
+
+
+# The confidence every LLM method reports (see confidence()): "min_token" or "sequence".
+CONFIDENCE = "min_token"
+
+
+def confidence(g: Generation | None) -> float:
+    """The confidence of a reply in [0, 1], by the definition in ``CONFIDENCE``; 0 for no reply."""
+    if g is None:
+        return 0.0
+    return min_token_confidence(g) if CONFIDENCE == "min_token" else sequence_confidence(g)
+
+
+class Constraint(Protocol):
+    """A token constraint for one batch; rows are numbered in the order of the batch's indices."""
+
+    def allowed(self, rows: list[int]) -> torch.Tensor:
+        """Bool [len(rows), >= vocab]: the tokens each row may take next (its first call: after the prompt)."""
+
+    def advance(self, row: int, token: int, fast_forward: bool) -> list[int]:
+        """Record that ``row`` took ``token``; with ``fast_forward``, the tokens it is then forced to take
+        (ending with eos when only eos is left), taken too; else []."""
 
 
 def render(tokenizer, conversations: Sequence[list[dict]]) -> list[list[int]]:
@@ -65,7 +128,7 @@ def render(tokenizer, conversations: Sequence[list[dict]]) -> list[list[int]]:
     return [tokenizer(t, add_special_tokens=False)["input_ids"] for t in texts]
 
 
-def _common_prefix(rows: Sequence[list[int]]) -> int:
+def _common_prefix(rows: Sequence[Sequence[int]]) -> int:
     n = min(len(r) for r in rows)
     first = rows[0]
     for i in range(n):
@@ -83,79 +146,212 @@ def _progress(total: int, desc: str, enabled: bool | None):
                 disable=(total < 32) if enabled is None else not enabled)
 
 
+# ---------------------------------------------------------------- the shared prefix, once per process
+
+# model -> (prefix ids, [(key, value)] per layer for batch 1); dropped with the model
+_PREFIXES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _forward(model, ids, mask, positions, cache):
+    name = getattr(model, "_robocmd_cache_kwarg", None)
+    if name is None:  # transformers 5 renamed past_key_values to cache
+        base = model.get_base_model() if hasattr(model, "get_base_model") else model
+        name = "cache" if "cache" in inspect.signature(base.forward).parameters else "past_key_values"
+        try:
+            model._robocmd_cache_kwarg = name
+        except AttributeError:
+            pass
+    out = model(input_ids=ids, attention_mask=mask, position_ids=positions, use_cache=True, logits_to_keep=1,
+                **{name: cache})
+    return out.logits[:, -1, :].float()
+
+
+def warm_prefix(model, tokenizer, conversations: Sequence[list[dict]]) -> int:
+    """Compute and keep the key/value cache of the conversations' common prompt prefix; returns its length.
+
+    A method calls it once at load with two prompts that differ only in the command, so that
+    even one-command calls start from the cached system turn.
+    Example: warm_prefix(model, tok, [chat_messages("a"), chat_messages("b")]) -> ~80 (the system turn)
+    """
+    rows = render(tokenizer, conversations)
+    n = min(_common_prefix(rows), min(len(r) for r in rows) - 1)
+    return _store_prefix(model, rows[0][:n]) if n >= MIN_SHARED_PREFIX else 0
+
+
+@torch.inference_mode()
+def _store_prefix(model, ids: list[int]) -> int:
+    from transformers import DynamicCache
+
+    device = next(model.parameters()).device
+    cache = DynamicCache()
+    x = torch.tensor([ids], device=device)
+    _forward(model, x, torch.ones_like(x), torch.arange(len(ids), device=device)[None], cache)
+    _PREFIXES[model] = (list(ids), [(k, v) for k, v, *_ in cache])
+    return len(ids)
+
+
+def _prefix_for(model, rows: list[list[int]], share: bool) -> tuple[int, list | None]:
+    """(length, per-layer key/values) of the longest cached prefix all rows share; computes one when none fits."""
+    if not share:
+        return 0, None
+    limit = min(len(r) for r in rows) - 1  # each prompt keeps >= 1 token of its own
+    stored = _PREFIXES.get(model)
+    if stored is not None:
+        n = min(_common_prefix([stored[0], *rows]), limit)
+        if n >= MIN_SHARED_PREFIX:
+            return n, [(k[:, :, :n], v[:, :, :n]) for k, v in stored[1]]
+    if len(rows) > 1:
+        n = min(_common_prefix(rows), limit)
+        if n >= MIN_SHARED_PREFIX:
+            _store_prefix(model, rows[0][:n])
+            return n, _PREFIXES[model][1]
+    return 0, None
+
+
+# ---------------------------------------------------------------- the loop
+
+
+def _choose(scores: torch.Tensor, decoding: Decoding, generator) -> tuple[torch.Tensor, torch.Tensor]:
+    """(tokens, log-probabilities) chosen from ``scores`` [rows, vocab] (already penalized and masked)."""
+    logp = torch.log_softmax(scores, dim=-1)
+    if decoding.temperature <= 0:
+        tokens = logp.argmax(dim=-1)
+    else:
+        probs = torch.softmax(scores / decoding.temperature, dim=-1)
+        if decoding.top_p < 1:
+            # nucleus: keep the most likely tokens whose mass reaches top_p (at least one)
+            sorted_p, order = probs.sort(dim=-1, descending=True)
+            drop = sorted_p.cumsum(-1) - sorted_p >= decoding.top_p
+            sorted_p = sorted_p.masked_fill(drop, 0.0)
+            probs = torch.zeros_like(probs).scatter(-1, order, sorted_p)
+        tokens = torch.multinomial(probs, 1, generator=generator).squeeze(-1)
+    return tokens, logp.gather(-1, tokens[:, None]).squeeze(-1)
+
+
+def _penalize(scores: torch.Tensor, seen: list[list[int]], penalty: float) -> torch.Tensor:
+    """HF's repetition penalty: a logit of a token already in the row (prompt or reply) is divided by
+    ``penalty`` when positive, multiplied when negative."""
+    for r, ids in enumerate(seen):
+        idx = torch.tensor(sorted(set(ids)), dtype=torch.long, device=scores.device)
+        got = scores[r, idx]
+        scores[r, idx] = torch.where(got > 0, got / penalty, got * penalty)
+    return scores
+
+
 @torch.inference_mode()
 def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: Decoding = Decoding(),
-             batch_size: int = 32, logits_processor=None,
-             processor_for_batch: Callable[[list[int]], object] | None = None,
-             share_prefix: bool = True, progress: bool | None = None, desc: str = "generate") -> list[Generation]:
-    """One reply per conversation, in input order."""
-    from transformers import GenerationConfig, LogitsProcessorList
+             batch_size: int = 32, constraint_for_batch: Callable[[list[int]], Constraint | None] | None = None,
+             share_prefix: bool = True, fast_forward: bool = True, progress: bool | None = None,
+             desc: str = "generate") -> list[Generation]:
+    """One reply per conversation, in input order.
 
+    ``constraint_for_batch`` is called with the input indices of each batch (in row order) and
+    returns that batch's constraint, or None. ``fast_forward=False`` feeds forced tokens one
+    step at a time (the reference that scripts/check_fast_forward.py compares with).
+    """
     if not conversations:
         return []
     if batch_size < 1:
         raise ValueError(f"batch_size must be >= 1, got {batch_size}")
-    eos = tokenizer.eos_token_id
-    pad = tokenizer.pad_token_id if tokenizer.pad_token_id is not None else eos
-    sampling = decoding.temperature > 0
-    config = GenerationConfig(
-        max_new_tokens=decoding.max_new_tokens, do_sample=sampling, num_beams=1,
-        repetition_penalty=decoding.repetition_penalty, eos_token_id=eos, pad_token_id=pad,
-        **({"temperature": decoding.temperature, "top_p": decoding.top_p, "top_k": 0} if sampling else {}))
-    if sampling:
-        torch.manual_seed(decoding.seed)
-    device = next(model.parameters()).device
-
     rows = render(tokenizer, conversations)
-    n_prefix = _common_prefix(rows) if share_prefix and len(rows) > 1 else 0
-    n_prefix = min(n_prefix, min(len(r) for r in rows) - 1)  # each prompt keeps >= 1 token of its own
-    prefix_cache = None
-    if n_prefix >= MIN_SHARED_PREFIX:
-        prefix = torch.tensor([rows[0][:n_prefix]], device=device)
-        out = model(input_ids=prefix, use_cache=True)
-        prefix_cache = out["cache"] if "cache" in out else out["past_key_values"]
-    else:
-        n_prefix = 0
-
+    n_prefix, prefix = _prefix_for(model, rows, share_prefix)
+    generator = torch.Generator().manual_seed(decoding.seed) if decoding.temperature > 0 else None
     order = sorted(range(len(rows)), key=lambda i: -len(rows[i]))
     results: list[Generation | None] = [None] * len(rows)
     bar = _progress(len(rows), desc, progress)
     try:
         for start in range(0, len(order), batch_size):
             idx = order[start:start + batch_size]
-            tails = [rows[i][n_prefix:] for i in idx]
-            width = max(len(t) for t in tails)
-            ids = torch.full((len(idx), n_prefix + width), pad, dtype=torch.long)
-            mask = torch.zeros_like(ids)
-            for b, (i, tail) in enumerate(zip(idx, tails)):
-                ids[b, :n_prefix] = torch.tensor(rows[i][:n_prefix], dtype=torch.long)
-                ids[b, n_prefix + width - len(tail):] = torch.tensor(tail, dtype=torch.long)
-                mask[b, :n_prefix] = 1
-                mask[b, n_prefix + width - len(tail):] = 1
-            kwargs = {}
-            if prefix_cache is not None:
-                cache = copy.deepcopy(prefix_cache)
-                cache.batch_repeat_interleave(len(idx))
-                kwargs["cache"] = cache
-            processors = LogitsProcessorList()
-            if logits_processor is not None:
-                processors.append(logits_processor)
-            if processor_for_batch is not None:
-                made = processor_for_batch(list(idx))
-                if made is not None:
-                    processors.append(made)
-            out = model.generate(input_ids=ids.to(device), attention_mask=mask.to(device), generation_config=config,
-                                 logits_processor=processors, **kwargs)
-            new = out[:, ids.shape[1]:].tolist()
-            for i, tokens in zip(idx, new):
-                finished = eos in tokens
-                if finished:
-                    tokens = tokens[:tokens.index(eos) + 1]
-                else:
-                    tokens = [t for t in tokens if t != pad]
-                text = tokenizer.decode(tokens, skip_special_tokens=True).strip()
-                results[i] = Generation(text, len(tokens), finished)
+            constraint = constraint_for_batch(list(idx)) if constraint_for_batch is not None else None
+            for i, g in zip(idx, _generate_batch(model, tokenizer, [rows[i] for i in idx], n_prefix, prefix, decoding,
+                                                 constraint, fast_forward, generator)):
+                results[i] = g
             bar.update(len(idx))
     finally:
         bar.close()
     return results  # type: ignore[return-value]
+
+
+def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, prefix, decoding: Decoding,
+                    constraint: Constraint | None, fast_forward: bool, generator) -> list[Generation]:
+    from transformers import DynamicCache
+
+    device = next(model.parameters()).device
+    eos = tokenizer.eos_token_id
+    pad = tokenizer.pad_token_id if tokenizer.pad_token_id is not None else eos
+    batch = len(prompts)
+    tails = [p[n_prefix:] for p in prompts]
+    width = max(len(t) for t in tails)
+    ids = torch.full((batch, width), pad, dtype=torch.long)
+    mask = torch.zeros((batch, n_prefix + width), dtype=torch.long)
+    mask[:, :n_prefix] = 1
+    for b, tail in enumerate(tails):
+        ids[b, width - len(tail):] = torch.tensor(tail, dtype=torch.long)
+        mask[b, n_prefix + width - len(tail):] = 1
+    cache = DynamicCache(ddp_cache_data=[(k.expand(batch, -1, -1, -1).contiguous(), v.expand(batch, -1, -1, -1).contiguous())
+                                         for k, v in prefix]) if prefix else DynamicCache()
+    positions = (mask.cumsum(-1) - 1).clamp(min=0)[:, n_prefix:]
+    logits = _forward(model, ids.to(device), mask.to(device), positions.to(device), cache)
+
+    out_tokens: list[list[int]] = [[] for _ in range(batch)]
+    out_logp: list[list[float]] = [[] for _ in range(batch)]
+    out_forced: list[list[bool]] = [[] for _ in range(batch)]
+    finished = [False] * batch
+    live = list(range(batch))  # rows still in the cache, in cache order
+    budget = decoding.max_new_tokens
+    while live:
+        scores = logits
+        if decoding.repetition_penalty != 1.0:
+            scores = _penalize(scores.clone(), [prompts[r] + out_tokens[r] for r in live], decoding.repetition_penalty)
+        if constraint is not None:
+            allowed = constraint.allowed(live).to(scores.device)
+            vocab = scores.shape[-1]
+            if allowed.shape[1] < vocab:  # logits beyond the tokenizer's vocabulary are never allowed
+                allowed = torch.nn.functional.pad(allowed, (0, vocab - allowed.shape[1]), value=False)
+            scores = scores.masked_fill(~allowed[:, :vocab], float("-inf"))
+        tokens, logps = _choose(scores, decoding, generator)
+        feed: list[list[int]] = []
+        keep: list[int] = []
+        for pos, (r, token, lp) in enumerate(zip(live, tokens.tolist(), logps.tolist())):
+            new = [token]
+            if constraint is not None and token != eos:
+                new += constraint.advance(r, token, fast_forward)
+            lps = [lp] + [0.0] * (len(new) - 1)
+            forced = [bool(allowed[pos].sum() == 1)] + [True] * (len(new) - 1) if constraint is not None \
+                else [False] * len(new)
+            room = budget - len(out_tokens[r])
+            new, lps, forced = new[:room], lps[:room], forced[:room]
+            out_tokens[r] += new
+            out_logp[r] += lps
+            out_forced[r] += forced
+            if eos in new:
+                cut = new.index(eos) + 1 - len(new)
+                if cut:
+                    del out_tokens[r][cut:], out_logp[r][cut:], out_forced[r][cut:]
+                finished[r] = True
+            elif len(out_tokens[r]) < budget:
+                keep.append(pos)
+                feed.append(new)
+        if not keep:
+            break
+        if len(keep) < len(live):
+            cache.batch_select_indices(torch.tensor(keep, device=device))
+            mask = mask[keep]
+            live = [live[p] for p in keep]
+        # this step's tokens, padded on the left: every row's last token is the last column
+        step = max(len(f) for f in feed)
+        ids = torch.full((len(live), step), pad, dtype=torch.long)
+        grow = torch.zeros((len(live), step), dtype=torch.long)
+        for b, f in enumerate(feed):
+            ids[b, step - len(f):] = torch.tensor(f, dtype=torch.long)
+            grow[b, step - len(f):] = 1
+        mask = torch.cat([mask, grow], dim=1)
+        positions = (mask.cumsum(-1) - 1).clamp(min=0)[:, -step:]
+        logits = _forward(model, ids.to(device), mask.to(device), positions.to(device), cache)
+
+    results = []
+    for r in range(batch):
+        tokens = out_tokens[r]
+        text = tokenizer.decode(tokens, skip_special_tokens=True).strip()
+        results.append(Generation(text, len(tokens), finished[r], tuple(tokens), tuple(out_logp[r]), tuple(out_forced[r])))
+    return results

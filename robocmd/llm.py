@@ -8,10 +8,16 @@
   command, the previous reply, the error, the allowed frames) asks again, at most
   ``max_feedback_rounds`` times; then the answer is ``{"frames": []}``.
   ``constrained_first: true`` decodes the first reply under the token-level grammar
-  constraint of robocmd.constrained (``make_logits_processor(tokenizer, sentences)``).
+  constraint of robocmd.constrained (``make_constraint(tokenizer, sentences)``).
+- ``constrained`` (robocmd.constrained) takes the same options and decodes through the same
+  ``robocmd.generate.generate``.
+
+Every result carries ``"confidence"`` in [0, 1]: ``robocmd.generate.confidence`` of the reply
+the method finally used (hybrid: the last round's), 0 for a fallback (no valid command).
 
 Every attempt is kept, in order, in the result's ``attempts``:
-``{"kind": "prompt"|"feedback"|"fallback", "round", "output", "error", "notes", "new_tokens", "finished"}``.
+``{"kind": "prompt"|"feedback"|"fallback", "round", "output", "error", "notes", "new_tokens", "finished",
+"p_sequence", "p_min_token"}`` (the two confidences of that reply; robocmd.generate).
 
 Run from Python, the CLI or DVC (the same CommandParser):
 
@@ -31,7 +37,7 @@ import torch
 
 from robocmd.canonicalize import canonicalize
 from robocmd.command import EMPTY_COMMAND, CommandError, load_action_list, validate
-from robocmd.generate import Decoding, generate
+from robocmd.generate import Decoding, confidence, generate, min_token_confidence, sequence_confidence, warm_prefix
 from robocmd.prompts import chat_messages, feedback_messages
 
 MAX_SENTENCE_CHARS = 2000  # the parser refuses beyond 1000; this guards direct callers of predict_many
@@ -43,7 +49,7 @@ class LLMOptions:
 
     base_model: str = "models/base"        # materialized base model directory (stage base_model)
     adapter: str | None = None             # LoRA adapter directory; finetuned/hybrid need one
-    batch_size: int = 22                   # commands per generate call; 16..32 on a 2-core CPU (66 = 3 x 22)
+    batch_size: int = 33                   # commands per forward pass; 16..66 on a 2-core CPU (66 = 2 x 33)
     max_new_tokens: int = 80               # reply budget; the longest gold command is 68 tokens (SmolLM2)
     temperature: float = 0.0               # 0 = greedy (reproducible)
     top_p: float = 1.0
@@ -51,8 +57,9 @@ class LLMOptions:
     seed: int = 42
     threads: int | None = None             # torch intra-op threads; null = torch's default
     dtype: str = "bfloat16"                # "bfloat16" (fast on AVX512-BF16/AMX CPUs, as trained) or "float32"
-    merge_adapter: bool = True             # fold LoRA into the weights (in fp32, before the dtype cast): faster
-    share_prefix: bool = True              # compute the shared system turn's cache once (robocmd.generate)
+    merge_adapter: bool = True             # fold LoRA into the weights (in fp32, then cast): faster than LoRA layers
+    share_prefix: bool = True              # the shared system turn's cache, once per process (robocmd.generate)
+    fast_forward: bool = True              # constrained: tokens the grammar forces skip the model (same output)
     progress: bool | None = None           # progress bar; None = only for runs of 32+ commands
     # hybrid only
     max_feedback_rounds: int = 2           # feedback re-prompts after the first reply; 0..3
@@ -84,7 +91,7 @@ class LLMOptions:
 
 
 def load_llm(options: LLMOptions, with_adapter: bool):
-    """(model, tokenizer) for the options; the adapter is merged in fp32, then the model cast."""
+    """(model, tokenizer) for the options, in ``options.dtype`` (the adapter merged in fp32, then cast)."""
     from robocmd.models import configure_threads, load_model
 
     configure_threads(options.threads)
@@ -93,15 +100,17 @@ def load_llm(options: LLMOptions, with_adapter: bool):
         if not options.adapter:
             raise ValueError("this method needs an adapter: set infer.<method>.adapter or pass --adapter DIR")
         adapter = Path(options.adapter)
-    model, tokenizer = load_model(Path(options.base_model), adapter=adapter, dtype=torch.float32,
+    model, tokenizer = load_model(Path(options.base_model), adapter=adapter, dtype=getattr(torch, options.dtype),
                                   merge=options.merge_adapter)
-    return model.to(getattr(torch, options.dtype)), tokenizer
+    return model, tokenizer
 
 
 def _attempt(kind: str, round_: int, generation, error: str | None, notes=()) -> dict:
     return {"kind": kind, "round": round_, "output": generation.text if generation else None, "error": error,
             "notes": list(notes), "new_tokens": generation.new_tokens if generation else 0,
-            "finished": generation.finished if generation else None}
+            "finished": generation.finished if generation else None,
+            "p_sequence": round(sequence_confidence(generation), 6) if generation else 0.0,
+            "p_min_token": round(min_token_confidence(generation), 6) if generation else 0.0}
 
 
 def strict_parse(reply: str) -> dict:
@@ -122,15 +131,18 @@ class LLMMethod:
         # ``generator(conversations, processor_for_batch=None) -> [Generation]``; tests pass a scripted one.
         self.generator = generator or self._generate
         self.stats = {"commands": 0, "generate_seconds": 0.0, "feedback_rounds": 0}
+        if model is not None and options.share_prefix:
+            warm_prefix(model, tokenizer, [chat_messages("a"), chat_messages("b")])
 
-    def _generate(self, conversations, processor_for_batch=None, desc="generate", round_=0):
+    def _generate(self, conversations, constraint_for_batch=None, desc="generate", round_=0):
         decoding = self.options.decoding
         if round_ > 0 and self.options.feedback_temperature > 0:
             decoding = dataclasses.replace(decoding, temperature=self.options.feedback_temperature,
                                            seed=decoding.seed + round_)
         return generate(self.model, self.tokenizer, conversations, decoding,
-                        batch_size=self.options.batch_size, processor_for_batch=processor_for_batch,
-                        share_prefix=self.options.share_prefix, progress=self.options.progress, desc=desc)
+                        batch_size=self.options.batch_size, constraint_for_batch=constraint_for_batch,
+                        share_prefix=self.options.share_prefix, fast_forward=self.options.fast_forward,
+                        progress=self.options.progress, desc=desc)
 
     def _run(self, conversations, **kwargs):
         start = time.perf_counter()
@@ -157,27 +169,28 @@ class LLMMethod:
             except CommandError as err:
                 command, error = None, err.feedback()
             attempts = [_attempt("prompt", 0, g, error)]
-            results.append({"output": g.text, "command": command, "attempts": attempts} if command is not None
-                           else self._fallback(attempts, "the reply is not a valid command", g.text))
+            results.append({"output": g.text, "command": command, "attempts": attempts, "confidence": confidence(g)}
+                           if command is not None else self._fallback(attempts, "the reply is not a valid command", g.text))
         return results
 
     def _fallback(self, attempts: list[dict], reason: str | None, output: str | None = None) -> dict:
         attempts = [*attempts, {"kind": "fallback", "round": None, "output": None, "error": reason, "notes": [],
                                 "new_tokens": 0, "finished": None}]
-        return {"output": output, "command": EMPTY_COMMAND, "attempts": attempts}
+        return {"output": output, "command": EMPTY_COMMAND, "attempts": attempts, "confidence": 0.0}
 
     def _processor_for(self, sentences: list[str]):
         if not self.options.constrained_first:
             return None
         from robocmd import constrained
 
-        return lambda idx: constrained.make_logits_processor(self.tokenizer, [sentences[i] for i in idx])
+        return lambda idx: constrained.make_constraint(self.tokenizer, [sentences[i] for i in idx])
 
     def _hybrid(self, sentences: list[str]) -> list[dict]:
         rounds = self.options.max_feedback_rounds
         attempts: list[list[dict]] = [[] for _ in sentences]
         commands: list[dict | None] = [None] * len(sentences)
         replies: list[str | None] = [None] * len(sentences)
+        used: list = [None] * len(sentences)   # the generation each command's answer came from
         errors: list[str | None] = [None] * len(sentences)
         try:
             processor = self._processor_for(sentences)
@@ -194,7 +207,7 @@ class LLMMethod:
             if round_ == 0:
                 # round 0 asks for every command, so batch indices are sentence indices
                 conversations = [chat_messages(s) for s in sentences]
-                kwargs, desc = {"processor_for_batch": processor}, "hybrid"
+                kwargs, desc = {"constraint_for_batch": processor}, "hybrid"
             else:
                 self.stats["feedback_rounds"] += len(todo)
                 conversations = [feedback_messages(sentences[i], replies[i] or "", errors[i] or "", self.actions)
@@ -215,14 +228,15 @@ class LLMMethod:
                 attempts[i].append(_attempt("prompt" if round_ == 0 else "feedback", round_, g, error, result.notes))
                 replies[i], errors[i] = g.text, error
                 if result.command is not None:
-                    commands[i] = result.command
+                    commands[i], used[i] = result.command, g
                 else:
                     still.append(i)
             todo = still
         results = []
         for i in range(len(sentences)):
             if commands[i] is not None:
-                results.append({"output": replies[i], "command": commands[i], "attempts": attempts[i]})
+                results.append({"output": replies[i], "command": commands[i], "attempts": attempts[i],
+                                "confidence": confidence(used[i])})
             else:
                 results.append(self._fallback(attempts[i], f"no valid command after {rounds} feedback round(s): "
                                               f"{errors[i]}; answered with no frames", replies[i]))

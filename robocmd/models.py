@@ -17,7 +17,9 @@ import hashlib
 import importlib.metadata
 import importlib.util
 import json
+import math
 import os
+import re
 import shutil
 import tempfile
 from dataclasses import dataclass
@@ -134,14 +136,17 @@ def _load_pretrained(name: str):
     return model, tokenizer, {"model": name}
 
 
-def materialize_base_model(name: str, out_dir: Path) -> Path:
+def materialize_base_model(name: str, out_dir: Path, dtype: torch.dtype | None = None) -> Path:
     """Write ``name`` (embedded name, hub id or local directory) to ``out_dir`` as a plain model directory.
 
-    Written to a temporary sibling and renamed at the end, so an interrupted run leaves no
-    half-written model. Returns ``out_dir``.
+    The weights are stored in ``dtype`` (default ``STORED_DTYPE``, bfloat16: the dtype the LLM
+    methods run in, and the one bf16 training multiplies in), so a start loads them without a
+    cast, from half the bytes. Written to a temporary sibling and renamed at the end, so an
+    interrupted run leaves no half-written model. Returns ``out_dir``.
     """
     out_dir = Path(out_dir)
     model, tokenizer, source = _load_embedded(name) if name in EMBEDDED else _load_pretrained(name)
+    model = model.to(dtype or STORED_DTYPE)
     if tokenizer.pad_token is None:
         # Llama 3 has no pad token; padding positions are masked, so any token does.
         tokenizer.pad_token = tokenizer.eos_token
@@ -166,37 +171,102 @@ def materialize_base_model(name: str, out_dir: Path) -> Path:
 
 # ---------------------------------------------------------------- loading
 
+STORED_DTYPE = torch.bfloat16  # materialized weights: the inference dtype, so a start loads them with no cast
+
+
+def cpu_has_bf16() -> bool:
+    """Whether this CPU computes bfloat16 natively (AVX512-BF16 or AMX); without it bf16 is emulated and slow."""
+    checks = [getattr(torch.cpu, name, None) for name in ("_is_avx512_bf16_supported", "_is_amx_tile_supported")]
+    return any(check() for check in checks if check is not None)
+
+
+def resolve_dtype(dtype: torch.dtype | str, device: str | None = None) -> torch.dtype:
+    """``dtype`` as a torch dtype; bfloat16 becomes float32 on a CPU without native bf16.
+
+    Example: resolve_dtype("bfloat16") -> torch.bfloat16 on this AMX CPU, torch.float32 on an older one
+    """
+    dtype = getattr(torch, dtype) if isinstance(dtype, str) else dtype
+    if dtype == torch.bfloat16 and (device or "cpu") == "cpu" and not cpu_has_bf16():
+        return torch.float32
+    return dtype
+
 
 def load_model(path: str | Path, adapter: Path | None = None, dtype: torch.dtype | str = torch.float32,
                device: str | None = None, merge: bool = False):
     """A materialized model directory (and optionally a LoRA adapter) -> ``(model, tokenizer)`` in eval mode.
 
     The tokenizer pads on the left, as batched generation needs. ``merge=True`` folds the
-    adapter into the weights (faster generation; logits equal up to float rounding).
+    adapter into the weights, in fp32 and then cast to ``dtype`` (``merge_lora``; faster
+    generation than LoRA layers, logits equal up to float rounding).
     """
     from transformers import AutoModelForCausalLM, AutoTokenizer
 
     path = Path(path)
     if not (path / "config.json").is_file():
         raise FileNotFoundError(f"{path}: no model directory (config.json missing); run `dvc repro base_model`")
+    dtype = getattr(torch, dtype) if isinstance(dtype, str) else dtype
     tokenizer = AutoTokenizer.from_pretrained(path)
     tokenizer.padding_side = "left"
     if tokenizer.pad_token is None:
         tokenizer.pad_token = tokenizer.eos_token
     model = AutoModelForCausalLM.from_pretrained(path, dtype=dtype)
     if adapter is not None:
-        from peft import PeftModel
-
         adapter = Path(adapter)
         if not (adapter / "adapter_config.json").is_file():
             raise FileNotFoundError(f"{adapter}: no LoRA adapter (adapter_config.json missing); run `dvc repro train`")
-        model = PeftModel.from_pretrained(model, adapter)
-        if merge:
-            model = model.merge_and_unload()
+        if not (merge and merge_lora(model, adapter)):
+            from peft import PeftModel
+
+            model = PeftModel.from_pretrained(model, adapter)
+            if merge:
+                model = model.merge_and_unload()
     if device:
         model.to(device)
     model.eval()
     return model, tokenizer
+
+
+def merge_lora(model, adapter: Path) -> bool:
+    """Fold a plain LoRA adapter into ``model`` in place: W += (alpha / r) B A, computed in fp32.
+
+    Without importing peft (~0.6 s of every start) or wrapping the model. Returns False, having
+    changed nothing, for anything but plain LoRA on Linear layers (DoRA, patterns, extra
+    modules, biases): the caller then uses peft.
+    Example: a rank-2 adapter with alpha 4 on q_proj adds 2 * B @ A to every q_proj weight.
+    """
+    from safetensors.torch import load_file
+
+    config = json.loads((adapter / "adapter_config.json").read_text(encoding="utf-8"))
+    weights_file = adapter / "adapter_model.safetensors"
+    plain = (config.get("peft_type") == "LORA" and not config.get("use_dora") and config.get("bias", "none") == "none"
+             and not config.get("modules_to_save") and not config.get("rank_pattern") and not config.get("alpha_pattern")
+             and not config.get("fan_in_fan_out") and not config.get("lora_bias") and weights_file.is_file())
+    if not plain:
+        return False
+    r, alpha = config["r"], config["lora_alpha"]
+    scale = alpha / math.sqrt(r) if config.get("use_rslora") else alpha / r
+    tensors = load_file(weights_file)
+    pairs: dict[str, dict[str, torch.Tensor]] = {}
+    for key, value in tensors.items():
+        match = re.fullmatch(r"base_model\.model\.(.+)\.lora_([AB])\.weight", key)
+        if match is None:
+            return False
+        pairs.setdefault(match.group(1), {})[match.group(2)] = value
+    targets = []
+    for name, ab in pairs.items():
+        try:
+            module = model.get_submodule(name)
+        except AttributeError:
+            return False
+        if set(ab) != {"A", "B"} or not isinstance(module, torch.nn.Linear) \
+                or module.weight.shape != (ab["B"].shape[0], ab["A"].shape[1]):
+            return False
+        targets.append((module, ab))
+    with torch.no_grad():
+        for module, ab in targets:
+            merged = module.weight.float() + scale * (ab["B"].float() @ ab["A"].float())
+            module.weight.copy_(merged.to(module.weight.dtype))
+    return True
 
 
 def configure_threads(n: int | None) -> int:
