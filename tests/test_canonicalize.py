@@ -76,6 +76,17 @@ def test_light_constraint(reply, sentence, expected):
     assert result.command == expected and result.error is None
 
 
+@pytest.mark.parametrize("reply", [
+    '{"frames":[]}', '{"frames": []}', '{ "frames" : [ ] }',
+    'This is not a command.\n```json\n{"frames": []}\n```',   # in a fence, after prose
+    'Nothing to do here: {"frames": []}',
+])
+def test_an_intended_empty_command_is_a_valid_answer(reply):
+    """{"frames": []} is how the LLM abstains (a non-command): a valid command, not an error to feed back."""
+    result = canonicalize(reply, "what a nice day")
+    assert result.command == {"frames": []} and result.error is None
+
+
 @pytest.mark.parametrize("reply, fragment", [
     ("", "no JSON"),
     ("I am sorry, I cannot do that.", "no JSON"),

@@ -21,12 +21,16 @@ from robocmd.command import canonical_text, element_values, is_valid, validate
 from robocmd.constrained import (
     ConstrainedDecoder,
     build_grammar,
+    finish,
     ll_tokenizer,
-    make_logits_processor,
+    make_constraint,
     new_matcher,
     salvage,
     spans,
 )
+from robocmd.generate import CONFIDENCE
+from robocmd.llm import LLMOptions
+from robocmd.parser import is_failure
 
 CHAT_TEMPLATE = ("{% for m in messages %}<|im_start|>{{ m['role'] }}\n{{ m['content'] }}<|im_end|>\n{% endfor %}"
                  "{% if add_generation_prompt %}<|im_start|>assistant\n{% endif %}")
@@ -230,13 +234,15 @@ SENTENCES = ["bring the book to the kitchen", "hello", 'put the "red" box in C:\
 
 
 def test_random_weights_still_give_valid_commands(tokenizer, tiny_model):
-    decoder = ConstrainedDecoder(tiny_model, tokenizer, batch_size=3, max_new_tokens=48)
+    decoder = ConstrainedDecoder(tiny_model, tokenizer, options(batch_size=3, max_new_tokens=48))
     results = decoder.predict_many(SENTENCES)
     assert len({r["output"] for r in results}) > 2  # the model's choices differ by input: the test is not vacuous
     for sentence, result in zip(SENTENCES, results):
         assert is_valid(result["command"]), result
         assert_values_are_spans(result["command"], sentence)
         attempt = result["attempts"][0]
+        chosen = attempt["p_min_token" if CONFIDENCE == "min_token" else "p_sequence"]
+        assert 0 <= result["confidence"] <= 1 and result["confidence"] == pytest.approx(chosen, abs=1e-6)
         if attempt["error"] is None:  # complete: the output is the command, already canonical
             assert result["output"] == canonical_text(result["command"])
         else:  # cut by max_new_tokens: the output is a prefix, the command its complete frames
@@ -244,23 +250,49 @@ def test_random_weights_still_give_valid_commands(tokenizer, tiny_model):
 
 
 def test_batch_and_single_decoding_give_identical_outputs(tokenizer, tiny_model):
-    batched = ConstrainedDecoder(tiny_model, tokenizer, batch_size=5, max_new_tokens=40).predict_many(SENTENCES)
-    single = ConstrainedDecoder(tiny_model, tokenizer, batch_size=1, max_new_tokens=40).predict_many(SENTENCES)
+    batched = ConstrainedDecoder(tiny_model, tokenizer, options(batch_size=5, max_new_tokens=40)).predict_many(SENTENCES)
+    single = ConstrainedDecoder(tiny_model, tokenizer, options(batch_size=1, max_new_tokens=40)).predict_many(SENTENCES)
     assert [r["output"] for r in batched] == [r["output"] for r in single]
 
 
-def test_processor_refuses_a_batch_that_does_not_match_its_grammars(tokenizer):
-    proc = make_logits_processor(tokenizer, ["go", "stop"])
-    with pytest.raises(ValueError, match="2 grammars"):
-        proc(torch.zeros((3, 4), dtype=torch.long), torch.zeros((3, len(tokenizer))))
+def options(**kw) -> LLMOptions:
+    return LLMOptions.of("constrained", {"dtype": "float32", **kw})
 
 
-def test_processor_masks_a_row_to_its_grammar(tokenizer):
-    """First step: only tokens that begin '{"frames":[' survive; logits beyond the vocabulary are masked."""
-    proc = make_logits_processor(tokenizer, ["go"])
-    scores = proc(torch.zeros((1, 4), dtype=torch.long), torch.zeros((1, len(tokenizer) + 7)))
-    kept = torch.isfinite(scores[0]).nonzero().flatten().tolist()
+def test_constraint_masks_a_row_to_its_grammar(tokenizer):
+    """First step: only tokens that begin '{"frames":[' are allowed."""
+    constraint = make_constraint(tokenizer, ["go"])
+    kept = constraint.allowed([0])[0].nonzero().flatten().tolist()
     assert kept and all('{"frames":['.startswith(tokenizer.decode([t])) for t in kept)
+
+
+def test_constraint_fast_forwards_exactly_the_forced_tokens(tokenizer):
+    """After '{"frames":[{"frame":"Tak' the grammar of "take it" forces at least 'ing"' (Taking is the only
+    frame that starts so); every forced token is the only one its mask allows, and the run stops at the
+    first mask that allows more than one."""
+    text = '{"frames":[{"frame":"Tak'
+    ids = tokenizer.encode(text, add_special_tokens=False)
+    constraint = make_constraint(tokenizer, ["take it"])
+    for token in ids[:-1]:
+        constraint.allowed([0])
+        constraint.advance(0, token, fast_forward=False)
+    constraint.allowed([0])
+    forced = constraint.advance(0, ids[-1], fast_forward=True)
+    assert tokenizer.decode(ids + forced).startswith(text + 'ing"')
+    check = new_matcher(ll_tokenizer(tokenizer), build_grammar("take it"))
+    assert check.consume_tokens(ids)
+    for token in forced:
+        assert allowed_tokens(check) == [token]
+        assert check.consume_token(token)
+    assert len(allowed_tokens(check)) > 1
+
+
+def test_the_empty_command_is_an_answer_not_a_failure():
+    """'{"frames":[]}' is in every grammar: decoded, it is a valid answer with no error, so neither
+    the parser nor the metrics count it as failed."""
+    command, attempt = finish('{"frames":[]}', True, None)
+    assert command == {"frames": []} and attempt["error"] is None
+    assert not is_failure({"command": command, "attempts": [attempt]})
 
 
 def test_parser_loads_the_constrained_method(tokenizer, tiny_model, tmp_path):

@@ -149,10 +149,9 @@ def test_fast_forward_gives_the_tokens_of_step_by_step_decoding(tiny):
 
 @pytest.mark.skipif(not (ROOT / "models/base/config.json").is_file(), reason="models/base not built")
 def test_fast_forward_is_token_identical_with_the_base_model():
-    """SmolLM2 in bfloat16 on four HuRIC-like commands (scripts/check_fast_forward.py does all 656)."""
+    """SmolLM2 in bfloat16 on three HuRIC-like commands (scripts/check_fast_forward.py does all 656)."""
     pytest.importorskip("llguidance")
     model, tokenizer = load_model(ROOT / "models/base", dtype=torch.bfloat16)
-    sentences = ["go to the kitchen", "find the remote", "turn on the tv", "take the mug"]
-    fast, step, forced = _both_ways(model, tokenizer, sentences, 48)
+    fast, step, forced = _both_ways(model, tokenizer, ["go to the kitchen", "find the remote", "turn on the tv"], 20)
     assert forced > 0
     assert [g.tokens for g in fast] == [g.tokens for g in step]

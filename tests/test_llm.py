@@ -31,7 +31,7 @@ class Scripted:
     def __init__(self, script: dict[str, list[str]]):
         self.script, self.calls, self.asked = script, [], {}
 
-    def __call__(self, conversations, processor_for_batch=None, desc=""):
+    def __call__(self, conversations, constraint_for_batch=None, desc=""):
         self.calls.append(len(conversations))
         out = []
         for conversation in conversations:
@@ -80,6 +80,38 @@ def test_hybrid_feedback_loop(replies, rounds, expected, kinds):
     assert m.stats["feedback_rounds"] == kinds.count("feedback")
 
 
+@pytest.mark.parametrize("reply", ['{"frames": []}', '{"frames":[]}', 'Not a command for me: ```json\n{"frames": []}\n```'])
+def test_hybrid_keeps_an_intended_empty_command(reply):
+    """The LLM's own {"frames": []} (a non-command) is an answer: no feedback round, no fallback, not failed."""
+    from robocmd.parser import is_failure
+
+    m = method("hybrid", {"how are you today": [reply, canonical_text(BOOK)]})
+    [result] = m.predict_many(["how are you today"])
+    assert result["command"] == EMPTY_COMMAND and [a["kind"] for a in result["attempts"]] == ["prompt"]
+    assert not is_failure(result) and m.stats["feedback_rounds"] == 0
+
+
+def test_confidence_is_that_of_the_reply_finally_used():
+    """Round 0 (p 0.9) fails to canonicalize, the feedback reply (p 0.6 per token, 2 tokens) is used:
+    the confidence is the second reply's; a fallback has confidence 0."""
+    import math
+
+    from robocmd.generate import CONFIDENCE
+
+    replies = iter([Generation(PROSE, 1, True, (5,), (math.log(0.9),), (False,)),
+                    Generation(canonical_text(BOOK), 2, True, (6, 7), (math.log(0.6),) * 2, (False, False))])
+
+    def generator(conversations, constraint_for_batch=None, desc=""):
+        return [next(replies) for _ in conversations]
+
+    m = LLMMethod("hybrid", None, None, LLMOptions.of("hybrid", {"max_feedback_rounds": 1}), generator=generator)
+    [result] = m.predict_many([SENTENCE])
+    assert result["command"] == BOOK
+    assert result["confidence"] == pytest.approx(0.6 if CONFIDENCE == "min_token" else 0.36)
+    [failed] = method("finetuned", {SENTENCE: [PROSE]}).predict_many([SENTENCE])
+    assert failed["confidence"] == 0.0
+
+
 def test_hybrid_batches_each_round_over_the_commands_still_failing():
     script = {"a go to the kitchen": ['{"frames":[{"frame":"Motion","elements":{"Goal":"to the kitchen"}}]}'],
               "b go": [PROSE, '{"frames":[{"frame":"Motion","elements":{}}]}'],
@@ -94,7 +126,7 @@ def test_hybrid_batches_each_round_over_the_commands_still_failing():
 def test_feedback_prompt_carries_reply_error_and_frames():
     seen = []
 
-    def generator(conversations, processor_for_batch=None, desc=""):
+    def generator(conversations, constraint_for_batch=None, desc=""):
         seen.append(conversations)
         return [Generation(PROSE, 10, True) for _ in conversations]
 
@@ -136,20 +168,20 @@ def test_generation_failure_becomes_a_reason_not_an_exception():
 def test_constrained_first_asks_robocmd_constrained(monkeypatch):
     asked = []
     fake = types.ModuleType("robocmd.constrained")
-    fake.make_logits_processor = lambda tokenizer, sentences: asked.append(sentences) or "processor"
+    fake.make_constraint = lambda tokenizer, sentences: asked.append(sentences) or "constraint"
     monkeypatch.setitem(sys.modules, "robocmd.constrained", fake)
     import robocmd
 
     monkeypatch.setattr(robocmd, "constrained", fake, raising=False)
     got = []
 
-    def generator(conversations, processor_for_batch=None, desc=""):
-        got.append(processor_for_batch([1, 0]) if processor_for_batch else None)
+    def generator(conversations, constraint_for_batch=None, desc=""):
+        got.append(constraint_for_batch([1, 0]) if constraint_for_batch else None)
         return [Generation(canonical_text(BOOK), 10, True) for _ in conversations]
 
     m = LLMMethod("hybrid", None, "tok", LLMOptions.of("hybrid", {"constrained_first": True}), generator=generator)
     m.predict_many([SENTENCE, "now " + SENTENCE])
-    assert got == ["processor"] and asked == [["now " + SENTENCE, SENTENCE]]  # one ask, for round 0 only
+    assert got == ["constraint"] and asked == [["now " + SENTENCE, SENTENCE]]  # one ask, for round 0 only
 
 
 def test_unknown_options_fail_loudly():
@@ -250,29 +282,32 @@ def test_shared_prefix_cache_gives_the_same_tokens(tiny):
     assert shared == plain == single
 
 
-def test_processor_for_batch_sees_each_batch(tiny):
-    from transformers import LogitsProcessor
-
+def test_constraint_for_batch_sees_each_batch(tiny):
     from robocmd.models import load_model
     from robocmd.prompts import chat_messages
 
     model, tokenizer = load_model(tiny[0])
     batches = []
 
-    class EndAtOnce(LogitsProcessor):
-        def __call__(self, input_ids, scores):
-            scores[:] = -float("inf")
-            scores[:, tokenizer.eos_token_id] = 0
-            return scores
+    class EndAtOnce:
+        """Allows only eos: every reply is eos alone, at probability 1."""
+
+        def allowed(self, rows):
+            mask = torch.zeros((len(rows), len(tokenizer)), dtype=torch.bool)
+            mask[:, tokenizer.eos_token_id] = True
+            return mask
+
+        def advance(self, row, token, fast_forward):
+            return []
 
     def make(idx):
         batches.append(idx)
         return EndAtOnce()
 
     out = generate(model, tokenizer, [chat_messages(s) for s in ["a", "bb bb", "ccc ccc ccc"]], Decoding(max_new_tokens=5),
-                   batch_size=2, processor_for_batch=make)
+                   batch_size=2, constraint_for_batch=make)
     assert sorted(i for b in batches for i in b) == [0, 1, 2] and len(batches) == 2
-    assert all(g.text == "" and g.finished and g.new_tokens == 1 for g in out)
+    assert all(g.text == "" and g.finished and g.new_tokens == 1 and g.logprobs == (0.0,) for g in out)
 
 
 def test_cli_parses_a_file(tiny, tmp_path):

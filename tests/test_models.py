@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+import json
 from pathlib import Path
 
 import pytest
@@ -49,12 +50,44 @@ def test_materialize_local_directory_and_load(tiny_dir, tmp_path):
     assert out == tmp_path / "base"
     assert (out / "model.safetensors").is_file() and (out / "chat_template.jinja").is_file()
     assert not list(tmp_path.glob(".base.*"))   # no temporary directory left behind
-    model, tokenizer = load_model(out)
+    model, tokenizer = load_model(out, dtype=torch.bfloat16)
     assert tokenizer.padding_side == "left" and not model.training
-    reference, _ = load_model(tiny_dir)
+    assert json.loads((out / "config.json").read_text())["dtype"] == "bfloat16"   # stored as it runs: no cast
+    reference, _ = load_model(tiny_dir, dtype=torch.bfloat16)  # the fp32 original, cast at load
     ids = torch.tensor([[5, 6, 7, 8]])
     with torch.no_grad():
         assert torch.equal(model(ids).logits, reference(ids).logits)
+
+
+@pytest.mark.parametrize("rslora", [False, True])
+def test_merge_lora_equals_peft_merge(tiny_dir, tmp_path, rslora):
+    """W + (alpha / r) B A (rsLoRA: alpha / sqrt r), done without peft, gives peft's merged model."""
+    from peft import LoraConfig, PeftModel, get_peft_model
+
+    base, _ = load_model(tiny_dir)
+    torch.manual_seed(1)
+    lora = get_peft_model(base, LoraConfig(r=4, lora_alpha=8, target_modules="all-linear", init_lora_weights=False,
+                                           use_rslora=rslora))
+    lora.save_pretrained(tmp_path / "adapter")
+    ours, _ = load_model(tiny_dir, adapter=tmp_path / "adapter", merge=True)
+    assert not hasattr(ours, "peft_config")  # merged in place, no peft wrapper
+    theirs = PeftModel.from_pretrained(load_model(tiny_dir)[0], tmp_path / "adapter").merge_and_unload()
+    ids = torch.tensor([[5, 6, 7, 8]])
+    with torch.no_grad():
+        assert torch.allclose(ours(ids).logits, theirs(ids).logits, atol=1e-5)
+        assert not torch.allclose(ours(ids).logits, load_model(tiny_dir)[0](ids).logits, atol=1e-3)  # it did change
+
+
+def test_merge_lora_leaves_other_adapters_to_peft(tiny_dir, tmp_path):
+    """A DoRA adapter is not plain LoRA: merge_lora changes nothing and says so."""
+    from peft import LoraConfig, get_peft_model
+
+    base, _ = load_model(tiny_dir)
+    get_peft_model(base, LoraConfig(r=2, target_modules=["q_proj"], use_dora=True)).save_pretrained(tmp_path / "dora")
+    model, _ = load_model(tiny_dir)
+    before = {k: v.clone() for k, v in model.state_dict().items()}
+    assert models.merge_lora(model, tmp_path / "dora") is False
+    assert all(torch.equal(before[k], v) for k, v in model.state_dict().items())
 
 
 def test_load_model_without_config_says_run_stage(tmp_path):
