@@ -210,6 +210,26 @@ def _prefix_for(model, rows: list[list[int]], share: bool) -> tuple[int, list | 
 
 # ---------------------------------------------------------------- the loop
 
+# The cost of one forward pass beyond its token positions, in positions (bench_latency.py: a pass of
+# one 33-row step costs about as much as ~12 extra positions). A step feeds each row up to ``width``
+# of its forced tokens; a wide step pads the rows that have fewer, so the width is the one that
+# feeds the most tokens per unit of cost: one command alone takes all its forced tokens at once.
+STEP_OVERHEAD = 12
+
+
+def _step_width(lengths: list[int]) -> int:
+    """The step width that feeds the most tokens per cost (``STEP_OVERHEAD`` + rows x width).
+
+    Example: _step_width([5]) == 5 (one row: no padding); _step_width([1] * 32 + [5]) == 1
+    (width 5 would feed 36 tokens for 12 + 165 positions, width 1 feeds 33 for 12 + 33).
+    """
+    best, best_rate = 1, -1.0
+    for width in range(1, max(lengths) + 1):
+        rate = sum(min(n, width) for n in lengths) / (STEP_OVERHEAD + len(lengths) * width)
+        if rate > best_rate:
+            best, best_rate = width, rate
+    return best
+
 
 def _choose(scores: torch.Tensor, decoding: Decoding, generator) -> tuple[torch.Tensor, torch.Tensor]:
     """(tokens, log-probabilities) chosen from ``scores`` [rows, vocab] (already penalized and masked)."""
@@ -297,54 +317,53 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
     out_logp: list[list[float]] = [[] for _ in range(batch)]
     out_forced: list[list[bool]] = [[] for _ in range(batch)]
     finished = [False] * batch
-    live = list(range(batch))  # rows still in the cache, in cache order
+    live = list(range(batch))       # rows still in the cache, in cache order
+    pending = {r: [] for r in live}  # tokens taken but not yet fed to the model
     budget = decoding.max_new_tokens
     while live:
-        scores = logits
+        # rows that fed everything they took choose their next token from the last logits
+        ready = [p for p, r in enumerate(live) if not pending[r]]
+        rows = [live[p] for p in ready]
+        scores = logits[ready]
         if decoding.repetition_penalty != 1.0:
-            scores = _penalize(scores.clone(), [prompts[r] + out_tokens[r] for r in live], decoding.repetition_penalty)
-        if constraint is not None:
-            allowed = constraint.allowed(live).to(scores.device)
+            scores = _penalize(scores.clone(), [prompts[r] + out_tokens[r] for r in rows], decoding.repetition_penalty)
+        allowed = None
+        if constraint is not None and rows:
+            allowed = constraint.allowed(rows).to(scores.device)
             vocab = scores.shape[-1]
             if allowed.shape[1] < vocab:  # logits beyond the tokenizer's vocabulary are never allowed
                 allowed = torch.nn.functional.pad(allowed, (0, vocab - allowed.shape[1]), value=False)
-            scores = scores.masked_fill(~allowed[:, :vocab], float("-inf"))
-        tokens, logps = _choose(scores, decoding, generator)
-        feed: list[list[int]] = []
-        keep: list[int] = []
-        for pos, (r, token, lp) in enumerate(zip(live, tokens.tolist(), logps.tolist())):
-            new = [token]
-            if constraint is not None and token != eos:
-                new += constraint.advance(r, token, fast_forward)
-            lps = [lp] + [0.0] * (len(new) - 1)
-            forced = [bool(allowed[pos].sum() == 1)] + [True] * (len(new) - 1) if constraint is not None \
-                else [False] * len(new)
-            room = budget - len(out_tokens[r])
-            new, lps, forced = new[:room], lps[:room], forced[:room]
-            out_tokens[r] += new
-            out_logp[r] += lps
-            out_forced[r] += forced
-            if eos in new:
-                cut = new.index(eos) + 1 - len(new)
-                if cut:
-                    del out_tokens[r][cut:], out_logp[r][cut:], out_forced[r][cut:]
-                finished[r] = True
-            elif len(out_tokens[r]) < budget:
-                keep.append(pos)
-                feed.append(new)
+            allowed = allowed[:, :vocab]
+            scores = scores.masked_fill(~allowed, float("-inf"))
+        if rows:
+            tokens, logps = _choose(scores, decoding, generator)
+            singles = (allowed.sum(-1) == 1).tolist() if allowed is not None else [False] * len(rows)
+            for r, token, lp, single in zip(rows, tokens.tolist(), logps.tolist(), singles):
+                new = [token]
+                if constraint is not None and token != eos:
+                    new += constraint.advance(r, token, fast_forward)
+                new = new[:budget - len(out_tokens[r])]
+                out_tokens[r] += new
+                out_logp[r] += [lp] + [0.0] * (len(new) - 1)
+                out_forced[r] += [single] + [True] * (len(new) - 1)
+                finished[r] = eos in new
+                pending[r] = new
+        keep = [p for p, r in enumerate(live) if not finished[r] and len(out_tokens[r]) < budget]
         if not keep:
             break
         if len(keep) < len(live):
             cache.batch_select_indices(torch.tensor(keep, device=device))
             mask = mask[keep]
             live = [live[p] for p in keep]
-        # this step's tokens, padded on the left: every row's last token is the last column
-        step = max(len(f) for f in feed)
+        # this step's tokens, padded on the left: every row's last fed token is in the last column
+        step = _step_width([len(pending[r]) for r in live])
         ids = torch.full((len(live), step), pad, dtype=torch.long)
         grow = torch.zeros((len(live), step), dtype=torch.long)
-        for b, f in enumerate(feed):
-            ids[b, step - len(f):] = torch.tensor(f, dtype=torch.long)
-            grow[b, step - len(f):] = 1
+        for b, r in enumerate(live):
+            fed, pending[r] = pending[r][:step], pending[r][step:]
+            if fed:
+                ids[b, step - len(fed):] = torch.tensor(fed, dtype=torch.long)
+                grow[b, step - len(fed):] = 1
         mask = torch.cat([mask, grow], dim=1)
         positions = (mask.cumsum(-1) - 1).clamp(min=0)[:, -step:]
         logits = _forward(model, ids.to(device), mask.to(device), positions.to(device), cache)

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 import torch
-
 from fixtures.tiny_llama import build_tiny_model_dir
+
 from robocmd import generate as gen
 from robocmd.generate import Decoding, Generation, generate, min_token_confidence, render, sequence_confidence
 from robocmd.models import load_model
@@ -155,3 +155,14 @@ def test_fast_forward_is_token_identical_with_the_base_model():
     fast, step, forced = _both_ways(model, tokenizer, ["go to the kitchen", "find the remote", "turn on the tv"], 20)
     assert forced > 0
     assert [g.tokens for g in fast] == [g.tokens for g in step]
+
+
+@pytest.mark.parametrize("lengths, width", [
+    ([5], 5),              # one command: every forced token in one pass, no padding
+    ([1] * 32 + [5], 1),   # width 5: 36 tokens for 12 + 165 positions (0.20); width 1: 33 for 12 + 33 (0.73)
+    ([3, 3], 3),           # no padding at any width: the widest feeds most per pass (6 / 18)
+    ([1, 4], 4),           # width 4: 5 / 20 = 0.25 beats width 1: 2 / 14 = 0.14
+])
+def test_step_width_feeds_the_most_tokens_per_cost(lengths, width):
+    assert gen.STEP_OVERHEAD == 12
+    assert gen._step_width(lengths) == width

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 import torch
-
 from fixtures.tiny_llama import build_tiny_model_dir
+
 from robocmd import models
 from robocmd.models import ModelSourceError, configure_threads, load_model, materialize_base_model
 

@@ -1,0 +1,112 @@
+"""Benchmark what a robot waits for: cold start, one-command latency, batched throughput; constrained and finetuned.
+
+    PYTHONPATH=. python scripts/bench_latency.py --adapter models/adapters/smollm2-lora
+    PYTHONPATH=. python scripts/bench_latency.py --adapter A --methods constrained --n 50 --set merge_adapter=false
+
+For each method, with its params.yaml ``infer.<method>`` options (then ``--set KEY=VALUE``):
+- cold start: a fresh ``python`` subprocess, from its start to the first parsed command
+  (imports, model and adapter load, grammar tokenizer, shared-prefix cache, one command);
+  the median of ``--cold`` runs, with the parts the subprocess reports;
+- latency: the model loaded once, a few warm-up commands, then ``--n`` TRAINING commands
+  one at a time (``parse``), p50 and p95 of the seconds each took;
+- throughput: ``predict_many`` over the first ``--batch`` training commands at once, in the
+  method's own batch_size, as commands per second.
+Targets (2-core CPU): constrained p50 <= 0.40 s, p95 <= 0.60 s, cold start <= 3 s, batched
+constrained >= finetuned and >= 10 commands/s. Prints one JSON object per method.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+
+# Run in the fresh subprocess: the time from the interpreter's start to the first parsed command.
+COLD = """
+import json, sys, time
+t0 = time.perf_counter()
+from robocmd.parser import CommandParser
+t1 = time.perf_counter()
+parser = CommandParser(sys.argv[1], **json.loads(sys.argv[2]))
+t2 = time.perf_counter()
+command = parser.parse(sys.argv[3])
+t3 = time.perf_counter()
+print(json.dumps({"import_s": t1 - t0, "load_s": t2 - t1, "first_command_s": t3 - t2, "command": command}))
+"""
+
+
+def options_for(method: str, params: dict, adapter: str | None, extra: dict) -> dict:
+    options = dict(params["infer"][method])
+    if adapter and method != "zero_shot":
+        options["adapter"] = adapter
+    return {**options, "progress": False, **extra}
+
+
+def cold_start(method: str, options: dict, sentence: str, runs: int) -> dict:
+    results = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        out = subprocess.run([sys.executable, "-c", COLD, method, json.dumps(options), sentence], cwd=ROOT,
+                             capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)}, check=True)
+        total = time.perf_counter() - start
+        results.append({"total_s": total, **json.loads(out.stdout.strip().splitlines()[-1])})
+    best = sorted(results, key=lambda r: r["total_s"])[len(results) // 2]
+    return {k: round(v, 2) if isinstance(v, float) else v for k, v in best.items() if k != "command"}
+
+
+def main(argv: list[str] | None = None) -> None:
+    from robocmd.jsonl import read_jsonl
+    from robocmd.parser import CommandParser
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--adapter")
+    ap.add_argument("--methods", default="constrained,finetuned")
+    ap.add_argument("--input", type=Path, default=ROOT / "data/split/train.jsonl", help="training commands (never test)")
+    ap.add_argument("--n", type=int, default=60, help="one-at-a-time commands timed (>= 50)")
+    ap.add_argument("--batch", type=int, default=66, help="commands in the throughput run")
+    ap.add_argument("--cold", type=int, default=3, help="cold-start subprocesses per method")
+    ap.add_argument("--params", type=Path, default=ROOT / "params.yaml")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="an LLMOptions field, value as YAML")
+    args = ap.parse_args(argv)
+
+    params = yaml.safe_load(args.params.read_text(encoding="utf-8"))
+    extra = {k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.set)}
+    sentences = [r["sentence"] for r in read_jsonl(args.input, required=("sentence",))]
+    for method in args.methods.split(","):
+        options = options_for(method, params, args.adapter, extra)
+        cold = cold_start(method, options, sentences[0], args.cold) if args.cold else None
+        parser = CommandParser(method, **options)
+        for s in sentences[-3:]:  # warm-up: first-call allocations
+            parser.parse(s)
+        seconds = []
+        for s in sentences[:args.n]:
+            start = time.perf_counter()
+            parser.parse(s)
+            seconds.append(time.perf_counter() - start)
+        seconds.sort()
+        batch = sentences[:args.batch]
+        start = time.perf_counter()
+        parser.predict_many(batch)
+        batched = time.perf_counter() - start
+        print(json.dumps({
+            "method": method, "options": {k: v for k, v in options.items() if k != "progress"},
+            "cold_start": cold,
+            "latency": {"commands": len(seconds), "p50_s": round(statistics.median(seconds), 3),
+                        "p95_s": round(seconds[min(len(seconds) - 1, round(0.95 * (len(seconds) - 1)))], 3),
+                        "max_s": round(seconds[-1], 3)},
+            "throughput": {"commands": len(batch), "seconds": round(batched, 2),
+                           "commands_per_s": round(len(batch) / batched, 2)},
+        }), flush=True)
+
+
+if __name__ == "__main__":
+    main()
