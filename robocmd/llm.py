@@ -33,8 +33,6 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import torch
-
 from robocmd.canonicalize import canonicalize
 from robocmd.command import EMPTY_COMMAND, CommandError, load_action_list, validate
 from robocmd.generate import Decoding, confidence, generate, min_token_confidence, sequence_confidence, warm_prefix
@@ -63,7 +61,7 @@ class LLMOptions:
     progress: bool | None = None           # progress bar; None = only for runs of 32+ commands
     # hybrid only
     max_feedback_rounds: int = 2           # feedback re-prompts after the first reply; 0..3
-    constrained_first: bool = False        # first reply under robocmd.constrained's logits processor
+    constrained_first: bool = False        # first reply under robocmd.constrained's grammar constraint
     feedback_temperature: float = 0.0      # > 0 samples the feedback replies (seeded), so a retry can differ from a
                                            # greedy reply that the same prompt would only repeat; 0 = greedy
     ground_values: bool = True             # canonicalizer: snap values to the command's words or drop them
@@ -91,8 +89,9 @@ class LLMOptions:
 
 
 def load_llm(options: LLMOptions, with_adapter: bool):
-    """(model, tokenizer) for the options, in ``options.dtype`` (the adapter merged in fp32, then cast)."""
-    from robocmd.models import configure_threads, load_model
+    """(model, tokenizer) for the options, in ``options.dtype`` (bfloat16 only where the CPU has it natively;
+    the adapter merged in fp32, then cast)."""
+    from robocmd.models import configure_threads, load_model, resolve_dtype
 
     configure_threads(options.threads)
     adapter = None
@@ -100,7 +99,7 @@ def load_llm(options: LLMOptions, with_adapter: bool):
         if not options.adapter:
             raise ValueError("this method needs an adapter: set infer.<method>.adapter or pass --adapter DIR")
         adapter = Path(options.adapter)
-    model, tokenizer = load_model(Path(options.base_model), adapter=adapter, dtype=getattr(torch, options.dtype),
+    model, tokenizer = load_model(Path(options.base_model), adapter=adapter, dtype=resolve_dtype(options.dtype),
                                   merge=options.merge_adapter)
     return model, tokenizer
 

@@ -46,7 +46,8 @@ EMBEDDED = {
         sha256="b179c9523d0e6a0f98a330c7562b682750a6f8c8c15e5bc70ea373728110db53",
     ),
 }
-SOURCE_FILE = "robocmd_source.json"  # written into a materialized directory: where it came from
+SOURCE_FILE = "robocmd_source.json"
+STORED_DTYPE = torch.bfloat16  # materialized weights: the inference dtype, so a start loads them with no cast  # written into a materialized directory: where it came from
 
 
 class ModelSourceError(RuntimeError):
@@ -170,8 +171,6 @@ def materialize_base_model(name: str, out_dir: Path, dtype: torch.dtype | None =
 
 
 # ---------------------------------------------------------------- loading
-
-STORED_DTYPE = torch.bfloat16  # materialized weights: the inference dtype, so a start loads them with no cast
 
 
 def cpu_has_bf16() -> bool:

@@ -27,7 +27,7 @@ from robocmd.parser import CommandParser
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--method", default="finetuned", choices=["zero_shot", "finetuned", "hybrid"])
+    ap.add_argument("--method", default="finetuned", choices=["zero_shot", "finetuned", "hybrid", "constrained"])
     ap.add_argument("--base-model", default="models/base")
     ap.add_argument("--adapter")
     ap.add_argument("--input", type=Path, default=Path("data/split/test.jsonl"))

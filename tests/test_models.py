@@ -116,3 +116,11 @@ def test_materialize_embedded_smollm2(tmp_path):
                                         add_generation_prompt=True, return_tensors="pt", return_dict=True)
     reply = model.generate(**ids, max_new_tokens=8, do_sample=False)[0, ids["input_ids"].shape[1]:]
     assert "Paris" in tokenizer.decode(reply)
+
+
+@pytest.mark.parametrize("native, expected", [(True, torch.bfloat16), (False, torch.float32)])
+def test_bfloat16_only_where_the_cpu_has_it(monkeypatch, native, expected):
+    """Emulated bf16 is slower than fp32, so a CPU without AVX512-BF16/AMX runs fp32; fp32 stays fp32."""
+    monkeypatch.setattr(models, "cpu_has_bf16", lambda: native)
+    assert models.resolve_dtype("bfloat16") == expected
+    assert models.resolve_dtype(torch.float32) == torch.float32
