@@ -92,11 +92,15 @@ infer:
     feedback_temperature: 0.0
     constrained_first: false # true: the first reply is decoded under robocmd.constrained's grammar
     min_confidence: 0.0
-  constrained:
+  constrained:  # the same options and decoding loop (robocmd.generate) as the other LLM methods, plus the grammar
     base_model: models/base
-    batch_size: 8            # rows per generate call
-    max_new_tokens: 128      # the grammar bounds a command at 3 frames; a cut reply keeps its complete frames
+    batch_size: 33
+    max_new_tokens: 80       # the grammar bounds a command at 3 frames; a cut reply keeps its complete frames
+    temperature: 0.0
+    top_p: 1.0
+    repetition_penalty: 1.0
     threads: null
+    dtype: bfloat16
     min_confidence: 0.0
 
 evaluate:

@@ -94,6 +94,17 @@ def test_load_missing_says_what_to_do(tmp_path):
         load_lexicon(tmp_path / "nope.json")
 
 
+def _stage(monkeypatch, train, output):
+    """The lexicon stage module, its params pointed at ``train`` and ``output``."""
+    import importlib
+
+    monkeypatch.syspath_prepend(str(ROOT / "stages"))
+    sys.modules.pop("lexicon", None)
+    stage = importlib.import_module("lexicon")
+    monkeypatch.setattr(stage, "load_params", lambda name, cls: cls(train=str(train), output=str(output)))
+    return stage
+
+
 def test_stage_never_reads_the_test_split(tmp_path, monkeypatch):
     """The stage opens only lexicon.train; a test split beside it is never opened."""
     split = tmp_path / "data" / "split"
@@ -102,8 +113,7 @@ def test_stage_never_reads_the_test_split(tmp_path, monkeypatch):
         for r in RECORDS:
             f.write(json.dumps(r) + "\n")
     (split / "test.jsonl").write_text("this file must not be read\n")
-    params = tmp_path / "params.yaml"
-    params.write_text(f"lexicon:\n  train: {split / 'train.jsonl'}\n  output: {tmp_path / 'lexicon.json'}\n")
+    stage = _stage(monkeypatch, split / "train.jsonl", tmp_path / "lexicon.json")
     opened = []
     real_open, real_path_open = builtins.open, Path.open
 
@@ -117,27 +127,15 @@ def test_stage_never_reads_the_test_split(tmp_path, monkeypatch):
 
     monkeypatch.setattr(builtins, "open", spy_open)
     monkeypatch.setattr(Path, "open", spy_path_open)
-    sys.path.insert(0, str(ROOT / "stages"))
-    try:
-        import importlib
-        stage = importlib.import_module("lexicon")
-        stage.main(str(params))
-    finally:
-        sys.path.remove(str(ROOT / "stages"))
-        sys.modules.pop("lexicon", None)
+    stage.main()
+    monkeypatch.undo()
+    assert any(Path(p).name == "train.jsonl" for p in opened), opened  # the spy sees what the stage reads
     assert not any("test" in Path(p).name for p in opened), opened
     assert load_lexicon(tmp_path / "lexicon.json")["records"] == len(RECORDS)
 
 
-def test_stage_refuses_a_test_split(tmp_path):
-    params = tmp_path / "params.yaml"
-    params.write_text(f"lexicon:\n  train: {tmp_path / 'test.jsonl'}\n  output: {tmp_path / 'l.json'}\n")
-    sys.path.insert(0, str(ROOT / "stages"))
-    try:
-        import importlib
-        stage = importlib.import_module("lexicon")
-        with pytest.raises(SystemExit, match="training split only"):
-            stage.main(str(params))
-    finally:
-        sys.path.remove(str(ROOT / "stages"))
-        sys.modules.pop("lexicon", None)
+@pytest.mark.parametrize("name", ["test.jsonl", "dev.jsonl"])
+def test_stage_refuses_anything_but_the_training_split(tmp_path, monkeypatch, name):
+    stage = _stage(monkeypatch, tmp_path / name, tmp_path / "l.json")
+    with pytest.raises(SystemExit, match="training split only"):
+        stage.main()

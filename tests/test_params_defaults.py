@@ -27,7 +27,7 @@ def test_train_section_equals_trainconfig_defaults():
     assert from_params == dataclasses.asdict(TrainConfig())
 
 
-@pytest.mark.parametrize("method", ["zero_shot", "finetuned", "hybrid"])
+@pytest.mark.parametrize("method", ["zero_shot", "finetuned", "hybrid", "constrained"])
 def test_llm_sections_equal_llmoptions_defaults(method):
     from robocmd.llm import LLMOptions
 

@@ -86,7 +86,8 @@ def test_outputs_shared_through_a_local_remote(project, tmp_path):
     _run([*dvc, "remote", "add", "-d", "team", str(tmp_path / "remote")], project)
     _run([*dvc, "push"], project)
     before = (project / "data/split/train.jsonl").read_bytes()
-    shutil.rmtree(project / "data")
+    shutil.rmtree(project / "data/split")  # the DVC outputs; data/noncommands is git's
+    (project / "data/huric.jsonl").unlink()
     _run([*dvc, "pull"], project)
     assert (project / "data/split/train.jsonl").read_bytes() == before
     assert "up to date" in _run([*dvc, "status"], project)
