@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from _params import ROOT, load_params
 
 from robocmd.jsonl import read_jsonl, write_jsonl
-from robocmd.noncommands import read_noncommands, split_noncommands
+from robocmd.noncommands import CATEGORIES, read_noncommands, split_noncommands
 from robocmd.normalize import as_typed
 from robocmd.splitting import shuffled_ids, train_test_split
 
@@ -48,8 +48,10 @@ def main() -> None:
     write_jsonl(out / "test_typed.jsonl", ({**r, "sentence": as_typed(r["sentence"])} for r in test))
 
     noncommands = read_noncommands(ROOT / params.noncommands)
-    if params.max_commands:
-        keep = set(shuffled_ids(noncommands, params.seed + 1)[: params.max_commands])
+    if params.max_commands:  # the same number, spread over the categories so that every part has each one
+        per_category = max(3, params.max_commands // len(CATEGORIES))
+        keep = {i for c in CATEGORIES
+                for i in shuffled_ids([r for r in noncommands if r["category"] == c], params.seed + 1)[:per_category]}
         noncommands = [r for r in noncommands if r["id"] in keep]
     parts = split_noncommands(noncommands, params.seed, params.noncommand_dev, params.noncommand_test)
     for part, rows in parts.items():

@@ -19,19 +19,23 @@ from robocmd.training import TrainConfig, train
 TRAIN_FILES = ("data/split/train.jsonl", "data/split/noncommands_train.jsonl")
 
 
-def dvclive_callback():
+def dvclive_callbacks() -> list:
     from dvclive import Live
     from transformers.integrations import DVCLiveCallback
 
-    # dvcyaml=None: dvc.yaml declares these plots itself; DVCLive must not edit it
-    return DVCLiveCallback(live=Live(dir=str(ROOT / "dvclive"), dvcyaml=None, save_dvc_exp=False))
+    try:  # dvcyaml=None: dvc.yaml declares these plots itself; DVCLive must not edit it
+        return [DVCLiveCallback(live=Live(dir=str(ROOT / "dvclive"), dvcyaml=None, save_dvc_exp=False))]
+    except Exception as err:  # e.g. a git repository without a commit yet: train anyway, without the curve
+        print(f"train: DVCLive cannot log here ({type(err).__name__}: {err}); the loss curve is not written. "
+              "Commit once (git commit) to have it.", flush=True)
+        return []
 
 
 def main(out: str) -> None:
     config = TrainConfig.from_params({**section("train"), "base_model": str(ROOT / "models/base")})
     records = [r for name in TRAIN_FILES for r in read_jsonl(ROOT / name, required=("sentence", "frames"))]
     print(f"train: {len(records)} examples ({', '.join(TRAIN_FILES)}), {config}", flush=True)
-    result = train(config, records, ROOT / out, callbacks=[dvclive_callback()])
+    result = train(config, records, ROOT / out, callbacks=dvclive_callbacks())
     write_json(ROOT / "metrics/details/train.json", result["metrics"])
     print(f"train: adapter -> {out}; {result['metrics']}")
 

@@ -26,7 +26,7 @@ METHODS = ["grammar_nlu", "zero_shot", "finetuned", "hybrid", "constrained"]
 # Runs a stage script with an audit hook that prints every file it opens (to prove what it never reads).
 AUDITED = ("import runpy, sys; sys.addaudithook(lambda e, a: e == 'open' and isinstance(a[0], str) and "
            "print('OPEN', a[0], file=sys.stderr)); script = sys.argv[1]; sys.argv = sys.argv[1:]; "
-           "runpy.run_path(script, run_name='__main__')")
+           "sys.path.insert(0, script.rsplit('/', 1)[0]); runpy.run_path(script, run_name='__main__')")
 
 
 def _run(args, cwd):
@@ -54,7 +54,13 @@ def project(tmp_path_factory):
     (project / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False))
     _run(["git", "init", "-q"], project)
     _run([sys.executable, "-m", "dvc", "init", "-q"], project)
+    _commit(project, "reduced")  # as in a clone: DVCLive needs a commit to log against
     return project
+
+
+def _commit(project, message):
+    _run(["git", "add", "-A"], project)
+    _run(["git", "-c", "user.name=ci", "-c", "user.email=ci@localhost", "commit", "-qm", message], project)
 
 
 def test_reduced_pipeline_runs_every_stage(project):
@@ -66,6 +72,7 @@ def test_reduced_pipeline_runs_every_stage(project):
     assert "split: 24 train / 3 dev / 3 test" in out
     assert "cv_fold" not in out  # cross-validation is not part of the default pipeline
     assert (project / "models/adapters/smollm2-lora/adapter_config.json").is_file()
+    assert (project / "dvclive/plots/metrics/train/loss.tsv").is_file()  # the loss curve, through DVCLive
 
     # the headline table: one file per figure, one key per method, equal to a rescoring of the predictions
     em = json.loads((project / "metrics/em.json").read_text())
@@ -78,7 +85,7 @@ def test_reduced_pipeline_runs_every_stage(project):
         assert rescored["exact_match"] == pytest.approx(em[method], abs=1e-4)
     assert json.loads((project / "metrics/failed.json").read_text())["constrained"] == 0.0
     assert set(json.loads((project / "metrics/false_action.json").read_text())) == set(METHODS)
-    assert "up to date" in _run([*dvc, "status"], project).stdout
+    assert "up to date" in _run([*dvc, "status", "dvc.yaml"], project).stdout
 
     # dvc plots show draws every method
     plots = json.loads(_run([*dvc, "plots", "show", "--json"], project).stdout)
@@ -87,8 +94,7 @@ def test_reduced_pipeline_runs_every_stage(project):
         assert method in text, method
 
     # comparing adapters: an experiment with another LoRA rank reruns train and what depends on it, not grammar_nlu
-    _run(["git", "add", "-A"], project)
-    _run(["git", "-c", "user.name=ci", "-c", "user.email=ci@localhost", "commit", "-qm", "reduced"], project)
+    _commit(project, "reduced pipeline run")
     out = _run([*dvc, "exp", "run", "-S", "train.lora.r=8"], project).stdout
     assert "Running stage 'train'" in out and "Running stage 'infer@grammar_nlu'" not in out
     table = _run([*dvc, "exp", "show", "--csv", "--only-changed"], project).stdout
