@@ -37,3 +37,24 @@ def test_folds_partition():
 def test_bad_test_size(size):
     with pytest.raises(ValueError):
         train_test_split(RECORDS, size, seed=1)
+
+
+def test_the_study_comparable_test_split_never_moves():
+    """The 66 test commands of seed 42 are the ones every earlier figure was read on (dev came out of the
+    other 590). Pinned by the sha256 of their sorted ids, on the real corpus."""
+    import hashlib
+    import os
+
+    from conftest import SHARED_HURIC
+
+    from robocmd.huric import read_corpus, resolve_corpus_dir
+
+    folder = os.environ.get("HURIC_DIR") or str(SHARED_HURIC)
+    if not os.path.isdir(folder):
+        pytest.skip("the HuRIC corpus is not available")
+    records = read_corpus(resolve_corpus_dir(folder))
+    rest, test = train_test_split(records, 0.1, seed=42)
+    ids = " ".join(sorted(r["id"] for r in test))
+    assert hashlib.sha256(ids.encode()).hexdigest()[:16] == "dcc414c33013b324"
+    train, dev = train_test_split(rest, 0.1, seed=42)
+    assert (len(train), len(dev), len(test)) == (531, 59, 66)
