@@ -57,7 +57,7 @@ infer:
     head_weight: 1.0    # weight of P(element | frame, head word); 0 = off (chosen by 5-fold CV on train)
     max_words: 60       # longer inputs -> {"frames": []} with a reason
     memo_size: 4096     # per-sentence result cache
-    min_confidence: 0.0
+    min_confidence: 0.3996   # chosen on dev (scripts/tune_confidence.py): dev false action 0.040, false abstain 0.034
   # The LLM methods share one set of decoding options (robocmd.llm.LLMOptions; unknown keys fail loudly).
   zero_shot:
     base_model: models/base
