@@ -34,6 +34,7 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
 
     options = dict(yaml.safe_load(args.params.read_text(encoding="utf-8"))["infer"]["constrained"])
+    options.pop("min_confidence", None)  # the parser's option, not the decoder's
     options.update({k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.set)})
     if args.adapter:
         options["adapter"] = args.adapter
