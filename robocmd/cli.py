@@ -37,7 +37,7 @@ def _parse(args) -> int:
 
     options = {k: v for k, v in {"lexicon": args.lexicon, "base_model": args.base_model,
                                  "adapter": args.adapter}.items() if v is not None}
-    parser = CommandParser(args.method, **options)
+    parser = CommandParser(args.method, min_confidence=args.min_confidence, **options)
     if args.input:
         lines = [line.rstrip("\n") for line in Path(args.input).read_text(encoding="utf-8").splitlines()]
         lines = [line for line in lines if line.strip()]
@@ -84,6 +84,8 @@ def main(argv: list[str] | None = None) -> int:
     parse.add_argument("--lexicon", help="grammar_nlu: the lexicon (default data/lexicon.json)")
     parse.add_argument("--base-model", help="LLM methods: base model directory or hub id (default models/base)")
     parse.add_argument("--adapter", help="LLM methods: LoRA adapter directory")
+    parse.add_argument("--min-confidence", type=float, default=0.0,
+                       help="below it a command becomes {\"frames\": []}, reason unsure (params.yaml infer.<method>.min_confidence)")
     parse.set_defaults(run=_parse)
 
     args = ap.parse_args(argv)
