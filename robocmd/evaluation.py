@@ -13,6 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from robocmd.jsonl import read_jsonl
+from robocmd.parser import is_failure
 from robocmd.metrics import PREDICTION_FIELDS, aggregate, headline as accuracy_headline, score_predictions
 from robocmd.stats import expected_calibration_error, reliability_bins
 
@@ -27,6 +28,13 @@ def score_file(predictions_path: str | Path, references: list[dict], **aggregate
     predictions = read_jsonl(predictions_path, required=PREDICTION_FIELDS)
     scores = score_predictions(predictions, references, source=str(predictions_path))
     return aggregate(scores, **aggregate_options), scores
+
+
+def prediction_row(record: dict, result: dict) -> dict:
+    """One line of a predictions file: the record's id and sentence, the result, and ``command: null``
+    for a failure, so that the metrics count a fallback as a failed output rather than an answer."""
+    return {"id": record["id"], "sentence": record["sentence"], **result,
+            "command": None if is_failure(result) else result["command"]}
 
 
 def acts(prediction: dict) -> bool:

@@ -17,7 +17,8 @@ from _params import ROOT, load_params, section
 from robocmd.jsonl import read_jsonl, write_json, write_jsonl
 from robocmd.lexicon import build_lexicon, save_lexicon
 from robocmd.metrics import score_predictions
-from robocmd.parser import CommandParser, is_failure
+from robocmd.evaluation import prediction_row
+from robocmd.parser import CommandParser
 from robocmd.splitting import k_folds, shuffled_ids
 from robocmd.training import TrainConfig, train
 
@@ -60,8 +61,7 @@ def main(fold: int) -> None:
         options = {**section(f"infer.{method}"), **models[method]}
         start = time.perf_counter()
         results = CommandParser(method, strict=True, **options).predict_many([r["sentence"] for r in test_records])
-        rows = [{"id": r["id"], "sentence": r["sentence"], **res, "command": None if is_failure(res) else res["command"]}
-                for r, res in zip(test_records, results)]
+        rows = [prediction_row(r, res) for r, res in zip(test_records, results)]
         write_jsonl(out / f"predictions/{method}.jsonl", rows)
         write_jsonl(out / f"scores/{method}.jsonl", score_predictions(rows, test_records, source=f"cv fold {fold}"))
         print(f"cv fold {fold}: {method} in {time.perf_counter() - start:.1f} s", flush=True)

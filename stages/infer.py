@@ -17,7 +17,8 @@ import yaml
 from _params import ROOT, section
 
 from robocmd.jsonl import read_jsonl, write_jsonl
-from robocmd.parser import CommandParser, is_failure
+from robocmd.evaluation import prediction_row
+from robocmd.parser import CommandParser
 
 # set name -> the split file it reads. test, typed and noncommands report; dev and dev_noncommands tune.
 SETS = {
@@ -43,10 +44,8 @@ def main(method: str, overrides: list[str]) -> None:
     results = iter(parser.predict_many([r["sentence"] for r in flat]))  # one call: the model batches across sets
     seconds = time.perf_counter() - start
     for name, rows in records.items():
-        # a fallback is written as command null, so that the metrics count it as a failed output
         write_jsonl(ROOT / f"data/predictions/{method}/{name}.jsonl",
-                    ({"id": r["id"], "sentence": r["sentence"], **res, "command": None if is_failure(res) else res["command"]}
-                     for r, res in zip(rows, results)))
+                    (prediction_row(r, res) for r, res in zip(rows, results)))
     print(f"infer {method}: {len(flat)} inputs ({', '.join(f'{len(v)} {k}' for k, v in records.items())}) "
           f"in {seconds:.1f} s ({len(flat) / seconds:.1f}/s)")
 
