@@ -45,10 +45,24 @@ train:  # LoRA SFT with TRL (robocmd/training.py: TrainConfig documents every fi
     dropout: 0.0                 # 0.05 made training 1.3x slower here: a random mask on every LoRA input
     target_modules: all-linear   # mean loss over steps 31-40: all-linear 0.380 vs q,k,v 0.579
 
+guided:  # the guided method's adapter (stage train_guided): trained with the train params above on prompts that
+         # carry grammar_nlu's parse of each command (robocmd/guided.py)
+  hint_folds: 5                  # cross-fitting: each training command's hint comes from a lexicon of the other folds
+  lexicon: data/lexicon.json     # the full training lexicon: the guided method's hints at inference
+  grammar:                       # the hint grammar's params: infer.grammar_nlu's, less min_confidence
+    alpha: 0.5
+    min_verb_count: 1
+    min_slot_count: 1
+    beam: 24
+    head_weight: 1.0
+    max_words: 60
+    memo_size: 4096
+
 infer:
   # Each method's options (one mapping per method, no YAML aliases, so `dvc exp run -S infer.finetuned.X=...`
   # changes that method alone). The model artefact each one loads (lexicon or adapter) is passed by dvc.yaml.
-  # min_confidence: below it the parser answers {"frames": []} with reason "unsure"; chosen on dev (scripts/tune_confidence.py).
+  # confidence_power and min_confidence are the parser's (robocmd.parser), both chosen on dev (scripts/tune_confidence.py):
+  # confidence = raw ** confidence_power (calibration); below min_confidence the answer is {"frames": []}, reason "unsure".
   grammar_nlu:
     alpha: 0.5          # add-alpha smoothing of the training counts; 0.1 .. 2
     min_verb_count: 1   # training count for a verb -> frame entry; 1 .. 3
@@ -57,7 +71,8 @@ infer:
     head_weight: 1.0    # weight of P(element | frame, head word); 0 = off (chosen by 5-fold CV on train)
     max_words: 60       # longer inputs -> {"frames": []} with a reason
     memo_size: 4096     # per-sentence result cache
-    min_confidence: 0.3996   # chosen on dev (scripts/tune_confidence.py): dev false action 0.040, false abstain 0.034
+    confidence_power: 2.55   # calibration: confidence = raw ** power, fitted on dev commands (scripts/tune_confidence.py)
+    min_confidence: 0.0964     # chosen on dev, on the calibrated scale: dev false action 0.040, false abstain 0.034
   # The LLM methods share one set of decoding options (robocmd.llm.LLMOptions; unknown keys fail loudly).
   zero_shot:
     base_model: models/base
@@ -68,6 +83,7 @@ infer:
     repetition_penalty: 1.0  # 1 = off
     threads: null            # null = one per core (finetuned, idle 2-core CPU: 2 threads 4.1/s, 1 thread 2.5/s)
     dtype: bfloat16          # float32 is ~2x slower, EM within one command
+    confidence_power: 1.0
     min_confidence: 0.0
   finetuned:
     base_model: models/base
@@ -78,6 +94,7 @@ infer:
     repetition_penalty: 1.0
     threads: null
     dtype: bfloat16
+    confidence_power: 1.8
     min_confidence: 0.0
   hybrid:
     base_model: models/base
@@ -91,6 +108,7 @@ infer:
     max_feedback_rounds: 2   # feedback re-prompts after the first reply; then {"frames": []}
     feedback_temperature: 0.0
     constrained_first: false # true: the first reply is decoded under robocmd.constrained's grammar
+    confidence_power: 1.6
     min_confidence: 0.0
   constrained:  # the same options and decoding loop (robocmd.generate) as the other LLM methods, plus the grammar
     base_model: models/base
@@ -101,6 +119,18 @@ infer:
     repetition_penalty: 1.0
     threads: null
     dtype: bfloat16
+    confidence_power: 2.15
+    min_confidence: 0.0
+  guided:  # the constrained decoder over the guided adapter; the hint grammar comes with the adapter
+    base_model: models/base
+    batch_size: 33
+    max_new_tokens: 80
+    temperature: 0.0
+    top_p: 1.0
+    repetition_penalty: 1.0
+    threads: null
+    dtype: bfloat16
+    confidence_power: 1.0
     min_confidence: 0.0
 
 evaluate:
@@ -111,5 +141,5 @@ evaluate:
 cv:  # k-fold cross-validation over all 656 commands (cv/dvc.yaml; not part of the default `dvc repro`)
   folds: [0, 1, 2, 3, 4]   # the fold ids; k = their number (5). Reduced CI runs: [0, 1]
   seed: 42
-  methods: [grammar_nlu, zero_shot, finetuned, hybrid, constrained]
+  methods: [grammar_nlu, zero_shot, finetuned, hybrid, constrained, guided]
   max_commands: null       # a seeded sample of the corpus (reduced CI runs)

@@ -4,6 +4,7 @@
     robocmd compare data/predictions/finetuned.jsonl data/predictions/hybrid.jsonl  # is B better than A?
     robocmd parse "go to the kitchen"                        # command JSON
     robocmd parse --input commands.txt --output parsed.jsonl # one command per line -> JSONL
+    robocmd parse --method guided --adapter models/adapters/smollm2-guided "go to the kitchen"
 """
 
 from __future__ import annotations
@@ -37,7 +38,8 @@ def _parse(args) -> int:
 
     options = {k: v for k, v in {"lexicon": args.lexicon, "base_model": args.base_model,
                                  "adapter": args.adapter}.items() if v is not None}
-    parser = CommandParser(args.method, min_confidence=args.min_confidence, **options)
+    parser = CommandParser(args.method, min_confidence=args.min_confidence, confidence_power=args.confidence_power,
+                           **options)
     if args.input:
         lines = [line.rstrip("\n") for line in Path(args.input).read_text(encoding="utf-8").splitlines()]
         lines = [line for line in lines if line.strip()]
@@ -83,9 +85,11 @@ def main(argv: list[str] | None = None) -> int:
     parse.add_argument("--output", type=Path, help="where --input results go (default: standard output)")
     parse.add_argument("--lexicon", help="grammar_nlu: the lexicon (default data/lexicon.json)")
     parse.add_argument("--base-model", help="LLM methods: base model directory or hub id (default models/base)")
-    parse.add_argument("--adapter", help="LLM methods: LoRA adapter directory")
+    parse.add_argument("--adapter", help="LLM methods: LoRA adapter directory (guided: models/adapters/smollm2-guided)")
     parse.add_argument("--min-confidence", type=float, default=0.0,
                        help="below it a command becomes {\"frames\": []}, reason unsure (params.yaml infer.<method>.min_confidence)")
+    parse.add_argument("--confidence-power", type=float, default=1.0,
+                       help="calibration: confidence = raw ** power (params.yaml infer.<method>.confidence_power)")
     parse.set_defaults(run=_parse)
 
     args = ap.parse_args(argv)

@@ -307,9 +307,12 @@ class ConstrainedDecoder:
             warm_prefix(model, tokenizer, [chat_messages("a"), chat_messages("b")])
         self.stats = {"commands": 0, "steps": 0, "forced_tokens": 0, "mask_seconds": 0.0}
 
-    def generate(self, sentences: list[str], constrained: bool = True, fast_forward: bool | None = None):
+    def generate(self, sentences: list[str], constrained: bool = True, fast_forward: bool | None = None,
+                 prompts: list[list[dict]] | None = None, drafts: list[str] | None = None):
         """Generations for the sentences (input order), under their grammars unless ``constrained=False``,
-        and the constraint of each batch."""
+        and the constraint of each batch. ``prompts``: the chat turns per sentence (default: ``chat_messages``;
+        robocmd.guided passes its own); the grammar always comes from the sentence. ``drafts``: the reply text
+        expected per sentence (robocmd.guided: the grammar's parse), checked by speculative decoding."""
         from robocmd.generate import generate
         from robocmd.prompts import chat_messages
 
@@ -323,23 +326,31 @@ class ConstrainedDecoder:
             return c
 
         o = self.options
-        generations = generate(self.model, self.tokenizer, [chat_messages(s) for s in sentences], o.decoding,
+        conversations = prompts if prompts is not None else [chat_messages(s) for s in sentences]
+        if len(conversations) != len(sentences):
+            raise ValueError(f"{len(conversations)} prompts for {len(sentences)} sentences")
+        generations = generate(self.model, self.tokenizer, conversations, o.decoding,
                                batch_size=o.batch_size, constraint_for_batch=constraint_for if constrained else None,
                                share_prefix=o.share_prefix,
                                fast_forward=o.fast_forward if fast_forward is None else fast_forward,
-                               progress=o.progress, desc="constrained")
+                               progress=o.progress, desc="constrained",
+                               drafts=None if drafts is None else [self._draft(d) for d in drafts])
         for c in {id(c): c for c in made.values()}.values():
             self.stats["steps"] += c.steps
             self.stats["forced_tokens"] += c.forced
             self.stats["mask_seconds"] += c.mask_seconds
         return generations, [(made.get(i), rows.get(i)) for i in range(len(sentences))]
 
-    def predict_many(self, sentences: list[str]) -> list[dict]:
-        """Per sentence ``{"output", "command", "attempts", "confidence"}``."""
+    def _draft(self, text: str) -> list[int]:
+        return self.tokenizer(text, add_special_tokens=False)["input_ids"] + [self.lltok.eos_token]
+
+    def predict_many(self, sentences: list[str], prompts: list[list[dict]] | None = None,
+                     drafts: list[str] | None = None) -> list[dict]:
+        """Per sentence ``{"output", "command", "attempts", "confidence"}`` (``prompts``, ``drafts``: see ``generate``)."""
         from robocmd.generate import confidence
 
         self.stats["commands"] += len(sentences)
-        generations, where = self.generate(sentences)
+        generations, where = self.generate(sentences, prompts=prompts, drafts=drafts)
         results = []
         for g, (c, r) in zip(generations, where):
             body = [t for t in g.tokens if t != self.lltok.eos_token]

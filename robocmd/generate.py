@@ -152,7 +152,8 @@ def _progress(total: int, desc: str, enabled: bool | None):
 _PREFIXES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def _forward(model, ids, mask, positions, cache):
+def _forward(model, ids, mask, positions, cache, keep: int = 1):
+    """Float logits of the last ``keep`` positions, [rows, keep, vocab]."""
     name = getattr(model, "_robocmd_cache_kwarg", None)
     if name is None:  # transformers 5 renamed past_key_values to cache
         base = model.get_base_model() if hasattr(model, "get_base_model") else model
@@ -161,9 +162,9 @@ def _forward(model, ids, mask, positions, cache):
             model._robocmd_cache_kwarg = name
         except AttributeError:
             pass
-    out = model(input_ids=ids, attention_mask=mask, position_ids=positions, use_cache=True, logits_to_keep=1,
+    out = model(input_ids=ids, attention_mask=mask, position_ids=positions, use_cache=True, logits_to_keep=keep,
                 **{name: cache})
-    return out.logits[:, -1, :].float()
+    return out.logits[:, -keep:, :].float()
 
 
 def warm_prefix(model, tokenizer, conversations: Sequence[list[dict]]) -> int:
@@ -262,12 +263,15 @@ def _penalize(scores: torch.Tensor, seen: list[list[int]], penalty: float) -> to
 def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: Decoding = Decoding(),
              batch_size: int = 32, constraint_for_batch: Callable[[list[int]], Constraint | None] | None = None,
              share_prefix: bool = True, fast_forward: bool = True, progress: bool | None = None,
-             desc: str = "generate") -> list[Generation]:
+             desc: str = "generate", drafts: Sequence[list[int]] | None = None) -> list[Generation]:
     """One reply per conversation, in input order.
 
     ``constraint_for_batch`` is called with the input indices of each batch (in row order) and
     returns that batch's constraint, or None. ``fast_forward=False`` feeds forced tokens one
     step at a time (the reference that scripts/check_fast_forward.py compares with).
+    ``drafts``: per conversation, the reply it is expected to be (token ids), or []. Greedy decoding
+    then feeds the rest of a draft with the next step and keeps the part the model would have chosen
+    itself (speculative decoding; the output is the greedy output, with fewer forward passes).
     """
     if not conversations:
         return []
@@ -284,7 +288,8 @@ def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: De
             idx = order[start:start + batch_size]
             constraint = constraint_for_batch(list(idx)) if constraint_for_batch is not None else None
             for i, g in zip(idx, _generate_batch(model, tokenizer, [rows[i] for i in idx], n_prefix, prefix, decoding,
-                                                 constraint, fast_forward, generator)):
+                                                 constraint, fast_forward, generator,
+                                                 None if drafts is None else [list(drafts[i]) for i in idx])):
                 results[i] = g
             bar.update(len(idx))
     finally:
@@ -292,8 +297,16 @@ def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: De
     return results  # type: ignore[return-value]
 
 
+def _fit(allowed: torch.Tensor, vocab: int) -> torch.Tensor:
+    """A constraint's mask cut or padded to the logits' width (tokens beyond the tokenizer's vocabulary: never)."""
+    if allowed.shape[-1] < vocab:
+        allowed = torch.nn.functional.pad(allowed, (0, vocab - allowed.shape[-1]), value=False)
+    return allowed[..., :vocab]
+
+
 def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, prefix, decoding: Decoding,
-                    constraint: Constraint | None, fast_forward: bool, generator) -> list[Generation]:
+                    constraint: Constraint | None, fast_forward: bool, generator,
+                    drafts: list[list[int]] | None = None) -> list[Generation]:
     from transformers import DynamicCache
 
     device = next(model.parameters()).device
@@ -319,35 +332,55 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
     finished = [False] * batch
     live = list(range(batch))       # rows still in the cache, in cache order
     pending = {r: [] for r in live}  # tokens taken but not yet fed to the model
+    proposed = {r: [] for r in live}  # draft tokens fed after the pending ones in the last step, not yet verified
     budget = decoding.max_new_tokens
+    speculate = drafts is not None and decoding.temperature <= 0 and decoding.repetition_penalty == 1.0
+
+    def take(r: int, scores: torch.Tensor, allowed) -> list[int]:
+        """Choose row r's next token from its scores [1, vocab] (masked); record it and what it forces."""
+        tokens, logps = _choose(scores, decoding, generator)
+        token, lp = tokens.item(), logps.item()
+        single = bool(allowed is not None and allowed.sum().item() == 1)
+        new = [token]
+        if constraint is not None and token != eos:
+            new += constraint.advance(r, token, fast_forward)
+        new = new[:budget - len(out_tokens[r])]
+        out_tokens[r] += new
+        out_logp[r] += [lp] + [0.0] * (len(new) - 1)
+        out_forced[r] += [single] + [True] * (len(new) - 1)
+        finished[r] = eos in new
+        return new
+
+    def masked(r: int, scores: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
+        if constraint is None:
+            return scores, None
+        allowed = _fit(constraint.allowed([r]).to(scores.device), scores.shape[-1])
+        return scores.masked_fill(~allowed, float("-inf")), allowed
+
     while live:
-        # rows that fed everything they took choose their next token from the last logits
+        # rows that fed everything they took choose their next token from the logits after their last
+        # pending token; a row that also fed draft tokens then walks on through them while they agree
         ready = [p for p, r in enumerate(live) if not pending[r]]
         rows = [live[p] for p in ready]
-        scores = logits[ready]
-        if decoding.repetition_penalty != 1.0:
+        scores = torch.stack([logits[p, logits.shape[1] - 1 - len(proposed[live[p]])] for p in ready]) if rows else None
+        if decoding.repetition_penalty != 1.0 and rows:
             scores = _penalize(scores.clone(), [prompts[r] + out_tokens[r] for r in rows], decoding.repetition_penalty)
         allowed = None
         if constraint is not None and rows:
-            allowed = constraint.allowed(rows).to(scores.device)
-            vocab = scores.shape[-1]
-            if allowed.shape[1] < vocab:  # logits beyond the tokenizer's vocabulary are never allowed
-                allowed = torch.nn.functional.pad(allowed, (0, vocab - allowed.shape[1]), value=False)
-            allowed = allowed[:, :vocab]
+            allowed = _fit(constraint.allowed(rows).to(scores.device), scores.shape[-1])
             scores = scores.masked_fill(~allowed, float("-inf"))
-        if rows:
-            tokens, logps = _choose(scores, decoding, generator)
-            singles = (allowed.sum(-1) == 1).tolist() if allowed is not None else [False] * len(rows)
-            for r, token, lp, single in zip(rows, tokens.tolist(), logps.tolist(), singles):
-                new = [token]
-                if constraint is not None and token != eos:
-                    new += constraint.advance(r, token, fast_forward)
-                new = new[:budget - len(out_tokens[r])]
-                out_tokens[r] += new
-                out_logp[r] += [lp] + [0.0] * (len(new) - 1)
-                out_forced[r] += [single] + [True] * (len(new) - 1)
-                finished[r] = eos in new
-                pending[r] = new
+        for k, (p, r) in enumerate(zip(ready, rows)):
+            draft = proposed[r]
+            made = take(r, scores[k:k + 1], None if allowed is None else allowed[k])
+            # draft[:i] matched what was chosen: their cache entries are right, the logits after them are used
+            while (draft and not finished[r] and len(out_tokens[r]) < budget and len(made) <= len(draft)
+                   and made == draft[:len(made)]):
+                row_scores, row_allowed = masked(r, logits[p, logits.shape[1] - 1 - len(draft) + len(made)][None])
+                made += take(r, row_scores, row_allowed)
+            agree = _common_prefix([made, draft]) if draft else 0
+            if len(draft) > agree:  # the draft tokens after the first disagreement were never said: hide them
+                mask[p, mask.shape[1] - (len(draft) - agree):] = 0
+            pending[r], proposed[r] = made[agree:], []
         keep = [p for p, r in enumerate(live) if not finished[r] and len(out_tokens[r]) < budget]
         if not keep:
             break
@@ -357,16 +390,25 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
             live = [live[p] for p in keep]
         # this step's tokens, padded on the left: every row's last fed token is in the last column
         step = _step_width([len(pending[r]) for r in live])
+        if speculate:  # a row whose reply so far is the draft's start feeds the rest of the draft to be checked
+            for r in live:
+                done = out_tokens[r]
+                if len(pending[r]) <= step and drafts[r][:len(done)] == done:
+                    proposed[r] = drafts[r][len(done):budget - 1]
+            step = max(step, *(len(pending[r]) + len(proposed[r]) for r in live if proposed[r]), 1) \
+                if any(proposed[r] for r in live) else step
         ids = torch.full((len(live), step), pad, dtype=torch.long)
         grow = torch.zeros((len(live), step), dtype=torch.long)
         for b, r in enumerate(live):
             fed, pending[r] = pending[r][:step], pending[r][step:]
+            fed += proposed[r]
             if fed:
                 ids[b, step - len(fed):] = torch.tensor(fed, dtype=torch.long)
                 grow[b, step - len(fed):] = 1
         mask = torch.cat([mask, grow], dim=1)
         positions = (mask.cumsum(-1) - 1).clamp(min=0)[:, -step:]
-        logits = _forward(model, ids.to(device), mask.to(device), positions.to(device), cache)
+        width = 1 + max(len(proposed[r]) for r in live)
+        logits = _forward(model, ids.to(device), mask.to(device), positions.to(device), cache, keep=width)
 
     results = []
     for r in range(batch):

@@ -13,6 +13,8 @@ What the parser adds to every method:
 - a valid command, always: oversized input, an exception inside the method or an invalid
   command become ``{"frames": []}`` with the reason in the trace (``strict=True``, used by the
   DVC stages, raises the method's exception instead, so that a crash is never cached as a result);
+- a calibrated confidence: the method's confidence c becomes c ** ``confidence_power`` (fitted on
+  dev by robocmd.thresholds.fit_power; 1 = as the method says), the method's own kept as ``raw_confidence``;
 - abstention when unsure: a command with frames whose confidence is below ``min_confidence``
   becomes ``{"frames": []}``, and the trace holds an attempt of kind "unsure" with what it replaced.
 """
@@ -31,6 +33,7 @@ METHODS = {
     "zero_shot": "robocmd.llm:load_zero_shot",   # options: robocmd.llm.LLMOptions (base_model, batch_size, ...)
     "finetuned": "robocmd.llm:load_finetuned",   # ... plus adapter
     "hybrid": "robocmd.llm:load_hybrid",         # ... plus max_feedback_rounds, constrained_first
+    "guided": "robocmd.guided:load_guided",      # grammar_nlu's parse in the prompt, then constrained decoding
 }
 
 MAX_CHARS = 1000  # HuRIC's longest command has ~150 characters; beyond this, refuse rather than guess
@@ -64,15 +67,19 @@ def is_failure(result: dict) -> bool:
 class CommandParser:
     """Load a method once, then parse any number of commands.
 
-    ``min_confidence``: below it a command with frames is replaced by ``{"frames": []}`` ("unsure");
-    0 never abstains. ``strict``: let a method's exception propagate (DVC stages) instead of
+    ``confidence_power``: the calibration exponent (confidence = raw ** power, chosen on dev);
+    ``min_confidence``: below it (calibrated) a command with frames is replaced by ``{"frames": []}``
+    ("unsure"); 0 never abstains. ``strict``: let a method's exception propagate (DVC stages) instead of
     answering ``{"frames": []}`` (robots at run time).
     """
 
     def __init__(self, method: str = "grammar_nlu", max_chars: int = MAX_CHARS, min_confidence: float = 0.0,
-                 strict: bool = False, **options):
+                 strict: bool = False, confidence_power: float = 1.0, **options):
         if not 0.0 <= min_confidence <= 1.0:
             raise ValueError(f"min_confidence must be between 0 and 1, got {min_confidence}")
+        if not confidence_power > 0:
+            raise ValueError(f"confidence_power must be > 0, got {confidence_power}")
+        self.confidence_power = float(confidence_power)
         self.method_name = method
         self.max_chars = max_chars
         self.min_confidence = min_confidence
@@ -114,7 +121,10 @@ class CommandParser:
 
     def _checked(self, out: dict) -> dict:
         confidence = out.get("confidence")
-        out = {**out, "confidence": None if confidence is None else min(1.0, max(0.0, float(confidence)))}
+        raw = None if confidence is None else min(1.0, max(0.0, float(confidence)))
+        out = {**out, "confidence": None if raw is None else raw ** self.confidence_power}
+        if raw is not None and self.confidence_power != 1.0:
+            out["raw_confidence"] = raw
         if not is_valid(out.get("command")):
             return {**out, "command": EMPTY_COMMAND, "confidence": 0.0,
                     "attempts": [*out.get("attempts", []), {"kind": "guard", "output": out.get("output"),

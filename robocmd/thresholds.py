@@ -14,8 +14,37 @@ t = 0.25 keeps the right one (EM 1/2), rejects the non-command (1/1): score (0.5
 
 from __future__ import annotations
 
+import math
+
 from robocmd.command import validate
 from robocmd.metrics import exact_match
+
+POWERS = tuple(round(0.25 + 0.05 * i, 2) for i in range(96))  # 0.25 .. 5.0: the calibration exponents tried
+
+
+def raw_confidence(prediction: dict) -> float | None:
+    """The method's own confidence, before the parser's calibration (robocmd.parser ``confidence_power``)."""
+    return prediction.get("raw_confidence", prediction.get("confidence"))
+
+
+def log_loss(confidences: list[float], correct: list[bool]) -> float:
+    eps = 1e-6
+    return -sum(math.log(min(max(c if y else 1 - c, eps), 1.0)) for c, y in zip(confidences, correct)) / len(correct)
+
+
+def fit_power(confidences: list[float], correct: list[bool], powers=POWERS) -> float:
+    """The calibration exponent T (confidence -> confidence ** T) of least log-loss; ties go to the T nearest 1.
+
+    One parameter, monotone: the order of the confidences (so any threshold's decisions) stays the same,
+    and 59 dev commands are enough to fit it. T > 1 lowers an over-confident method's confidences.
+
+    Example: a hundred commands at confidence 0.9, 81 of them right: 0.9 ** 2 = 0.81, so T = 2.
+        >>> fit_power([0.9] * 100, [True] * 81 + [False] * 19)
+        2.0
+    """
+    if not correct:
+        return 1.0
+    return min(powers, key=lambda t: (round(log_loss([c ** t for c in confidences], correct), 9), abs(t - 1)))
 
 
 def original_command(prediction: dict) -> dict | None:
@@ -47,7 +76,24 @@ def replay(t: float, dev: list[dict], references: dict[str, dict], noncommands: 
 
 def choose_threshold(dev: list[dict], references: dict[str, dict], noncommands: list[dict]) -> tuple[dict, list[dict]]:
     """(the chosen row, every candidate row). Candidates: 0 and each distinct confidence seen on dev."""
-    seen = {round(p["confidence"], 4) for p in dev + noncommands if p.get("confidence") is not None}
+    # exact values: a candidate rounded up would drop the very predictions that sit at it
+    seen = {p["confidence"] for p in dev + noncommands if p.get("confidence") is not None}
     rows = [replay(t, dev, references, noncommands) for t in sorted({0.0, *seen})]
     best = max(rows, key=lambda r: (r["score"], -r["min_confidence"]))
     return best, rows
+
+
+def calibrate(dev: list[dict], references: dict[str, dict], noncommands: list[dict]) -> dict:
+    """A method's parser settings from its dev predictions: ``confidence_power`` fitted on the dev commands
+    (confidence against exact match of the command it came with), then ``min_confidence`` chosen on the
+    calibrated confidences (``choose_threshold``). Returns the chosen threshold's dev row plus the power."""
+    scored = [(raw_confidence(p), original_command(p), references[p["id"]]) for p in dev]
+    scored = [(c, cmd, ref) for c, cmd, ref in scored if c is not None and cmd is not None]
+    power = fit_power([c for c, _, _ in scored], [exact_match(cmd, ref) for _, cmd, ref in scored])
+
+    def calibrated(p: dict) -> dict:
+        raw = raw_confidence(p)
+        return {**p, "confidence": None if raw is None else raw ** power}
+
+    best, _ = choose_threshold([calibrated(p) for p in dev], references, [calibrated(p) for p in noncommands])
+    return {"confidence_power": power, **best}

@@ -1,6 +1,7 @@
 """Benchmark what a robot waits for: cold start, one-command latency, batched throughput; constrained and finetuned.
 
     PYTHONPATH=. python scripts/bench_latency.py --adapter models/adapters/smollm2-lora
+    PYTHONPATH=. python scripts/bench_latency.py --methods constrained,guided --cold 0   # guided: its own adapter
     PYTHONPATH=. python scripts/bench_latency.py --adapter A --methods constrained --n 50 --set merge_adapter=false
 
 For each method, with its params.yaml ``infer.<method>`` options (then ``--set KEY=VALUE``):
@@ -44,9 +45,11 @@ print(json.dumps({"import_s": t1 - t0, "load_s": t2 - t1, "first_command_s": t3 
 """
 
 
-def options_for(method: str, params: dict, adapter: str | None, extra: dict) -> dict:
+def options_for(method: str, params: dict, adapter: str | None, extra: dict, guided_adapter: str) -> dict:
     options = dict(params["infer"][method])
-    if adapter and method != "zero_shot":
+    if method == "guided":
+        options["adapter"] = guided_adapter
+    elif adapter and method != "zero_shot":
         options["adapter"] = adapter
     return {**options, "progress": False, **extra}
 
@@ -68,7 +71,8 @@ def main(argv: list[str] | None = None) -> None:
     from robocmd.parser import CommandParser
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--adapter")
+    ap.add_argument("--adapter", default="models/adapters/smollm2-lora", help="the adapter of every LLM method but guided")
+    ap.add_argument("--guided-adapter", default="models/adapters/smollm2-guided", help="guided's adapter (stage train_guided)")
     ap.add_argument("--methods", default="constrained,finetuned")
     ap.add_argument("--input", type=Path, default=ROOT / "data/split/train.jsonl", help="training commands (never test)")
     ap.add_argument("--n", type=int, default=60, help="one-at-a-time commands timed (>= 50)")
@@ -82,7 +86,7 @@ def main(argv: list[str] | None = None) -> None:
     extra = {k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.set)}
     sentences = [r["sentence"] for r in read_jsonl(args.input, required=("sentence",))]
     for method in args.methods.split(","):
-        options = options_for(method, params, args.adapter, extra)
+        options = options_for(method, params, args.adapter, extra, args.guided_adapter)
         cold = cold_start(method, options, sentences[0], args.cold) if args.cold else None
         parser = CommandParser(method, **options)
         for s in sentences[-3:]:  # warm-up: first-call allocations

@@ -1,15 +1,17 @@
-"""Choose each method's min_confidence on the dev parts (robocmd/thresholds.py), after `dvc repro`.
+"""Choose each method's confidence_power and min_confidence on the dev parts (robocmd/thresholds.py), after `dvc repro`.
 
     python scripts/tune_confidence.py                 # every method with dev predictions
     python scripts/tune_confidence.py hybrid --all    # one method, every candidate threshold
 
 Reads data/predictions/<method>/{dev,dev_noncommands}.jsonl and data/split/dev.jsonl only: the test split is
-never opened. Prints the threshold to copy into params.yaml (infer.<method>.min_confidence).
+never opened. Prints the calibration exponent and the threshold to copy into params.yaml
+(infer.<method>.confidence_power and infer.<method>.min_confidence), with the dev figures at them.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -17,7 +19,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from robocmd.jsonl import read_jsonl  # noqa: E402
-from robocmd.thresholds import choose_threshold  # noqa: E402
+from robocmd.thresholds import calibrate, choose_threshold  # noqa: E402
 
 
 def main() -> int:
@@ -27,13 +29,15 @@ def main() -> int:
     args = ap.parse_args()
     references = {r["id"]: r["command"] for r in read_jsonl(ROOT / "data/split/dev.jsonl", required=("id", "command"))}
     methods = args.methods or sorted(p.name for p in (ROOT / "data/predictions").iterdir() if (p / "dev.jsonl").is_file())
-    print(f"{'method':12} {'min_confidence':>14} {'dev EM':>7} {'false abstain':>13} {'false action':>12}")
+    print(f"{'method':12} {'confidence_power':>16} {'min_confidence':>14} {'dev EM':>7} {'false abstain':>13} "
+          f"{'false action':>12}")
     for method in methods:
         folder = ROOT / f"data/predictions/{method}"
-        best, rows = choose_threshold(read_jsonl(folder / "dev.jsonl"), references,
-                                      read_jsonl(folder / "dev_noncommands.jsonl"))
-        for row in rows if args.all else [best]:
-            print(f"{method:12} {row['min_confidence']:14.4f} {row['exact_match']:7.3f} "
+        dev, noncommands = read_jsonl(folder / "dev.jsonl"), read_jsonl(folder / "dev_noncommands.jsonl")
+        best = calibrate(dev, references, noncommands)
+        rows = choose_threshold(dev, references, noncommands)[1] if args.all else [best]
+        for row in rows:
+            print(f"{method:12} {best['confidence_power']:16.2f} {math.floor(row['min_confidence'] * 1e4) / 1e4:14.4f} {row['exact_match']:7.3f} "
                   f"{row['false_abstain_rate']:13.3f} {row['false_action_rate']:12.3f}")
     return 0
 

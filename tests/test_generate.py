@@ -166,3 +166,65 @@ def test_fast_forward_is_token_identical_with_the_base_model():
 def test_step_width_feeds_the_most_tokens_per_cost(lengths, width):
     assert gen.STEP_OVERHEAD == 12
     assert gen._step_width(lengths) == width
+
+
+# ---------------------------------------------------------------- drafts (speculative decoding)
+
+
+def _counting(monkeypatch):
+    passes = [0]
+    real = gen._forward
+
+    def counted(*args, **kwargs):
+        passes[0] += 1
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(gen, "_forward", counted)
+    return passes
+
+
+def test_a_right_draft_gives_the_same_tokens_in_fewer_passes(tiny, monkeypatch):
+    model, tokenizer = tiny
+    decoding = Decoding(max_new_tokens=12)
+    passes = _counting(monkeypatch)
+    plain = generate(model, tokenizer, conversations(), decoding, batch_size=3)
+    without = passes[0]
+    passes[0] = 0
+    drafted = generate(model, tokenizer, conversations(), decoding, batch_size=3, drafts=[g.tokens for g in plain])
+    assert [g.tokens for g in drafted] == [g.tokens for g in plain]
+    for d, p in zip(drafted, plain):
+        assert torch.allclose(torch.tensor(d.logprobs), torch.tensor(p.logprobs), atol=1e-4)
+    # two batches: one prefill and one pass that checks each whole draft (vs one pass per token)
+    assert passes[0] == 4 and without > 10
+
+
+def test_a_wrong_draft_is_corrected_and_the_reply_is_unchanged(tiny):
+    """Drafts that agree for a few tokens and then go wrong, or are wrong from the start: greedy output anyway."""
+    model, tokenizer = tiny
+    decoding = Decoding(max_new_tokens=12)
+    plain = generate(model, tokenizer, conversations(), decoding, batch_size=3)
+    bad = [list(g.tokens[:2]) + [5, 6, 7] + list(g.tokens[2:]) for g in plain[:3]] + [[9, 9, 9], []]
+    drafted = generate(model, tokenizer, conversations(), decoding, batch_size=3, drafts=bad)
+    assert [g.tokens for g in drafted] == [g.tokens for g in plain]
+    single = [generate(model, tokenizer, [c], decoding, drafts=[d])[0] for c, d in zip(conversations(), bad)]
+    assert [g.tokens for g in single] == [g.tokens for g in plain]
+
+
+def test_drafts_under_the_grammar_constraint_change_nothing(tiny):
+    pytest.importorskip("llguidance")
+    from robocmd.constrained import make_constraint
+
+    model, tokenizer = tiny
+    decoding = Decoding(max_new_tokens=40)
+
+    def constraint(idx):
+        return make_constraint(tokenizer, [SENTENCES[i] for i in idx])
+
+    plain = generate(model, tokenizer, conversations(), decoding, batch_size=3, constraint_for_batch=constraint)
+    hint = tokenizer('{"frames":[{"frame":"Bringing","elements":{"Theme":"the book","Goal":"to the kitchen"}}]}',
+                     add_special_tokens=False)["input_ids"] + [tokenizer.eos_token_id]
+    for drafts in ([list(g.tokens) for g in plain], [hint] * len(SENTENCES)):
+        drafted = generate(model, tokenizer, conversations(), decoding, batch_size=3, constraint_for_batch=constraint,
+                           drafts=drafts)
+        assert [g.tokens for g in drafted] == [g.tokens for g in plain]
+        assert [g.forced for g in drafted] == [g.forced for g in plain]

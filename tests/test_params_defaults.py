@@ -13,7 +13,7 @@ import yaml
 from conftest import ROOT
 
 PARAMS = yaml.safe_load((ROOT / "params.yaml").read_text())
-PARSER_OPTIONS = {"min_confidence"}  # CommandParser's, not the method's
+PARSER_OPTIONS = {"min_confidence", "confidence_power"}  # CommandParser's, not the method's
 
 
 def defaults(cls) -> dict:
@@ -27,7 +27,7 @@ def test_train_section_equals_trainconfig_defaults():
     assert from_params == dataclasses.asdict(TrainConfig())
 
 
-@pytest.mark.parametrize("method", ["zero_shot", "finetuned", "hybrid", "constrained"])
+@pytest.mark.parametrize("method", ["zero_shot", "finetuned", "hybrid", "constrained", "guided"])
 def test_llm_sections_equal_llmoptions_defaults(method):
     from robocmd.llm import LLMOptions
 
@@ -42,6 +42,12 @@ def test_grammar_nlu_section_equals_nluparams_defaults():
     section = {k: v for k, v in PARAMS["infer"]["grammar_nlu"].items() if k not in PARSER_OPTIONS}
     expected = defaults(NLUParams)
     assert {k: expected[k] for k in section} == section
+
+
+def test_guided_hint_grammar_equals_nluparams_defaults():
+    from robocmd.nlu import NLUParams
+
+    assert PARAMS["guided"]["grammar"] == {k: v for k, v in defaults(NLUParams).items() if k in PARAMS["guided"]["grammar"]}
 
 
 def test_every_method_section_sets_min_confidence_in_range():

@@ -55,6 +55,18 @@ def test_below_min_confidence_a_command_becomes_unsure(monkeypatch):
     assert kept["command"] == GO
 
 
+def test_the_confidence_is_calibrated_before_the_threshold(monkeypatch):
+    """raw 0.8 with power 2 -> 0.64: kept at min_confidence 0.6, unsure at 0.7; the raw value stays in the trace."""
+    kept = make(monkeypatch, Echo(confidence=0.8), confidence_power=2.0, min_confidence=0.6).predict_many(["go"])[0]
+    assert kept["confidence"] == pytest.approx(0.64) and kept["raw_confidence"] == 0.8 and kept["command"] == GO
+    unsure = make(monkeypatch, Echo(confidence=0.8), confidence_power=2.0, min_confidence=0.7).predict_many(["go"])[0]
+    assert unsure["command"] == {"frames": []} and unsure["attempts"][-1]["kind"] == "unsure"
+    plain = make(monkeypatch, Echo(confidence=0.8)).predict_many(["go"])[0]
+    assert plain["confidence"] == 0.8 and "raw_confidence" not in plain
+    with pytest.raises(ValueError, match="confidence_power"):
+        make(monkeypatch, Echo(), confidence_power=0.0)
+
+
 def test_an_exception_is_a_fallback_at_run_time_and_raises_when_strict(monkeypatch):
     result = make(monkeypatch, Echo(error=RuntimeError("boom"))).predict_many(["go to the kitchen"])[0]
     assert result["command"] == {"frames": []} and is_failure(result) and "boom" in result["attempts"][0]["error"]

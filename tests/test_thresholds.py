@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from robocmd.command import canonical_text
-from robocmd.thresholds import choose_threshold, original_command, replay
+from robocmd.thresholds import calibrate, choose_threshold, fit_power, original_command, replay
 
 GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
 TAKE = {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug"}}]}
@@ -51,3 +51,21 @@ def test_an_unsure_answer_is_replayed_from_the_command_it_replaced():
 def test_a_failed_output_is_neither_right_nor_an_abstention(failed):
     row = replay(0.0, [failed], REFS, [])
     assert (row["exact_match"], row["false_abstain_rate"]) == (0.0, 0.0)
+
+
+def test_fit_power_finds_the_exponent_that_matches_accuracy():
+    """100 commands at 0.9 with 81 right: 0.9 ** 2 = 0.81 is calibrated, so T = 2; at 0.5 with 50 right, T = 1."""
+    assert fit_power([0.9] * 100, [True] * 81 + [False] * 19) == 2.0
+    assert fit_power([0.5] * 10, [True] * 5 + [False] * 5) == 1.0
+
+
+def test_calibrate_fits_the_power_then_thresholds_the_calibrated_confidence():
+    """Dev "a" right and "b" wrong, both at raw 0.9: accuracy 1/2, and 0.9 ** T = 0.5 at T = 6.58, beyond the grid,
+    so T = 5 (0.9 ** 5 = 0.59). The threshold 0.59 keeps both (EM 1/2) and drops the non-command acted on at raw
+    0.2 (0.2 ** 5 = 0.00032): score (0.5 + 1) / 2 = 0.75, the best."""
+    dev = [{"id": "a", "command": GO, "raw_confidence": 0.9, "confidence": 0.9, "attempts": []},
+           {"id": "b", "command": TAKE, "raw_confidence": 0.9, "confidence": 0.9, "attempts": []}]
+    row = calibrate(dev, REFS, [NONCOMMANDS[0]])
+    assert row["confidence_power"] == 5.0
+    assert row["min_confidence"] == pytest.approx(0.9 ** 5) and row["false_action_rate"] == 0.0
+    assert row["exact_match"] == 0.5 and row["score"] == 0.75
