@@ -2,8 +2,7 @@
 # Every stage's code deps are checked against what its command imports and reads (tests/test_dvc_wiring.py).
 # Cross-validation is a separate pipeline, cv/dvc.yaml (`dvc repro cv/dvc.yaml`), too long for every `dvc repro`.
 vars:
-  - adapter: &adapter models/adapters/smollm2-lora   # the LoRA adapter of stage train; every LLM method but guided loads it
-  - guided_adapter: &guided_adapter models/adapters/smollm2-guided   # stage train_guided: prompts carry grammar hints
+  - adapter: &adapter models/adapters/smollm2-lora   # the LoRA adapter of stage train; every LLM method loads it
   # The one list of methods: infer@<method> and evaluate@<method> are made from it. `option` names the loader
   # argument that receives `model`, the artefact the method loads (robocmd.parser.METHODS documents the loaders).
   - methods:
@@ -12,7 +11,8 @@ vars:
       finetuned: {option: adapter, model: *adapter}
       hybrid: {option: adapter, model: *adapter}
       constrained: {option: adapter, model: *adapter}
-      guided: {option: adapter, model: *guided_adapter}
+  # every method evaluated and reported: the ones above, and guided, which loads two artefacts (stage infer_guided)
+  - evaluated: [grammar_nlu, zero_shot, finetuned, hybrid, constrained, guided]
 
 stages:
   convert:  # HuRIC .hrc XML -> one JSON record per command, with its gold command
@@ -59,22 +59,6 @@ stages:
     plots:
       - dvclive/plots/metrics: {cache: false, x: step}
 
-  train_guided:  # the same LoRA SFT, on prompts that carry grammar_nlu's cross-fitted parse of each command
-    cmd: python stages/train_guided.py ${guided_adapter}
-    params: [train, guided]
-    deps: [stages/train_guided.py, stages/train.py, stages/_params.py, robocmd/training.py, robocmd/prompts.py, robocmd/models.py,
-           robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/parser.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark,
-           robocmd/hints.py, robocmd/lexicon.py, robocmd/nlu.py, robocmd/nlu_earley.py, robocmd/nlu_forest.py,
-           robocmd/nlu_grammar.py, robocmd/nlu_tagger.py, robocmd/nlu_trust.py, grammars/nlu.lark,
-           data/split/train.jsonl, data/split/noncommands_train.jsonl, models/base, "${guided.lexicon}"]
-    outs:
-      - "${guided_adapter}"
-      - metrics/details/train_guided.json: {cache: false}
-      - dvclive/guided/metrics.json: {cache: false}
-      - dvclive/guided/params.yaml: {cache: false}
-    plots:
-      - dvclive/guided/plots/metrics: {cache: false, x: step}
-
   infer:  # every method on the test split, its as-typed variant, the non-commands' test part, and the dev parts
     foreach: ${methods}
     do:
@@ -83,15 +67,21 @@ stages:
       deps: [stages/infer.py, stages/_params.py, robocmd, grammars, data/split, "${item.model}"]
       outs: ["data/predictions/${key}"]
 
+  infer_guided:  # guided = grammar_nlu + constrained: it reads the lexicon and the adapter (robocmd/guided.py)
+    cmd: python stages/infer.py guided lexicon=data/lexicon.json adapter=${adapter}
+    params: [infer.guided]
+    deps: [stages/infer.py, stages/_params.py, robocmd, grammars, data/split, data/lexicon.json, "${adapter}"]
+    outs: [data/predictions/guided]
+
   evaluate:  # per method: exact match, similarity, failed rate, intervals, trust figures -> metrics/details/<method>.json
-    foreach: ${methods}
+    foreach: ${evaluated}
     do:
-      cmd: python stages/evaluate.py ${key}
+      cmd: python stages/evaluate.py ${item}
       params: [evaluate]
-      deps: [stages/evaluate.py, stages/_params.py, robocmd, grammars, data/split, "data/predictions/${key}"]
+      deps: [stages/evaluate.py, stages/_params.py, robocmd, grammars, data/split, "data/predictions/${item}"]
       outs:
-        - "data/scores/${key}"
-        - "metrics/details/${key}.json": {cache: false}
+        - "data/scores/${item}"
+        - "metrics/details/${item}.json": {cache: false}
 
   report:  # the headline table (one file per figure, one column per method) and the plots across methods
     cmd: python stages/report.py

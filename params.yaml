@@ -45,19 +45,6 @@ train:  # LoRA SFT with TRL (robocmd/training.py: TrainConfig documents every fi
     dropout: 0.0                 # 0.05 made training 1.3x slower here: a random mask on every LoRA input
     target_modules: all-linear   # mean loss over steps 31-40: all-linear 0.380 vs q,k,v 0.579
 
-guided:  # the guided method's adapter (stage train_guided): trained with the train params above on prompts that
-         # carry grammar_nlu's parse of each command (robocmd/guided.py)
-  hint_folds: 5                  # cross-fitting: each training command's hint comes from a lexicon of the other folds
-  lexicon: data/lexicon.json     # the full training lexicon: the guided method's hints at inference
-  grammar:                       # the hint grammar's params: infer.grammar_nlu's, less min_confidence
-    alpha: 0.5
-    min_verb_count: 1
-    min_slot_count: 1
-    beam: 24
-    head_weight: 1.0
-    max_words: 60
-    memo_size: 4096
-
 infer:
   # Each method's options (one mapping per method, no YAML aliases, so `dvc exp run -S infer.finetuned.X=...`
   # changes that method alone). The model artefact each one loads (lexicon or adapter) is passed by dvc.yaml.
@@ -121,7 +108,12 @@ infer:
     dtype: bfloat16
     confidence_power: 2.15
     min_confidence: 0.0
-  guided:  # the constrained decoder over the guided adapter; the hint grammar comes with the adapter
+  guided:  # grammar_nlu + constrained (robocmd/guided.py): the grammar's parse is the decoder's draft, the surer answer wins
+    # grammar_nlu's side: infer.grammar_nlu's settings (tests/test_params_defaults.py keeps them equal); the lexicon and
+    # the adapter are passed by dvc.yaml (stage infer_guided)
+    grammar: {alpha: 0.5, min_verb_count: 1, min_slot_count: 1, beam: 24, head_weight: 1.0, max_words: 60, memo_size: 4096}
+    grammar_power: 2.55    # = infer.grammar_nlu.confidence_power: the two confidences are compared calibrated
+    llm_power: 2.15        # = infer.constrained.confidence_power
     base_model: models/base
     batch_size: 33
     max_new_tokens: 80
@@ -130,7 +122,8 @@ infer:
     repetition_penalty: 1.0
     threads: null
     dtype: bfloat16
-    confidence_power: 1.0
+    draft_hint: true       # the grammar's parse as the decoder's draft (speculative decoding: same output, fewer passes)
+    confidence_power: 1.7  # the selected (per-side calibrated) confidence is still over-confident on dev: fitted there
     min_confidence: 0.0
 
 evaluate:

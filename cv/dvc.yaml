@@ -8,7 +8,7 @@ stages:
     do:
       wdir: ..
       cmd: python stages/cv_fold.py ${item}
-      params: [cv, lexicon, train, guided, infer, evaluate]
+      params: [cv, lexicon, train, infer, evaluate]
       deps: [stages/cv_fold.py, stages/_params.py, stages/infer.py, robocmd, grammars, data/huric.jsonl,
              data/split/noncommands_train.jsonl, models/base]
       outs: ["data/cv/${item}"]

@@ -308,11 +308,10 @@ class ConstrainedDecoder:
         self.stats = {"commands": 0, "steps": 0, "forced_tokens": 0, "mask_seconds": 0.0}
 
     def generate(self, sentences: list[str], constrained: bool = True, fast_forward: bool | None = None,
-                 prompts: list[list[dict]] | None = None, drafts: list[str] | None = None):
+                 drafts: list[str] | None = None):
         """Generations for the sentences (input order), under their grammars unless ``constrained=False``,
-        and the constraint of each batch. ``prompts``: the chat turns per sentence (default: ``chat_messages``;
-        robocmd.guided passes its own); the grammar always comes from the sentence. ``drafts``: the reply text
-        expected per sentence (robocmd.guided: the grammar's parse), checked by speculative decoding."""
+        and the constraint of each batch. ``drafts``: the reply text expected per sentence (robocmd.guided:
+        the grammar's parse), checked by speculative decoding (robocmd.generate)."""
         from robocmd.generate import generate
         from robocmd.prompts import chat_messages
 
@@ -326,10 +325,7 @@ class ConstrainedDecoder:
             return c
 
         o = self.options
-        conversations = prompts if prompts is not None else [chat_messages(s) for s in sentences]
-        if len(conversations) != len(sentences):
-            raise ValueError(f"{len(conversations)} prompts for {len(sentences)} sentences")
-        generations = generate(self.model, self.tokenizer, conversations, o.decoding,
+        generations = generate(self.model, self.tokenizer, [chat_messages(s) for s in sentences], o.decoding,
                                batch_size=o.batch_size, constraint_for_batch=constraint_for if constrained else None,
                                share_prefix=o.share_prefix,
                                fast_forward=o.fast_forward if fast_forward is None else fast_forward,
@@ -344,13 +340,12 @@ class ConstrainedDecoder:
     def _draft(self, text: str) -> list[int]:
         return self.tokenizer(text, add_special_tokens=False)["input_ids"] + [self.lltok.eos_token]
 
-    def predict_many(self, sentences: list[str], prompts: list[list[dict]] | None = None,
-                     drafts: list[str] | None = None) -> list[dict]:
-        """Per sentence ``{"output", "command", "attempts", "confidence"}`` (``prompts``, ``drafts``: see ``generate``)."""
+    def predict_many(self, sentences: list[str], drafts: list[str] | None = None) -> list[dict]:
+        """Per sentence ``{"output", "command", "attempts", "confidence"}`` (``drafts``: see ``generate``)."""
         from robocmd.generate import confidence
 
         self.stats["commands"] += len(sentences)
-        generations, where = self.generate(sentences, prompts=prompts, drafts=drafts)
+        generations, where = self.generate(sentences, drafts=drafts)
         results = []
         for g, (c, r) in zip(generations, where):
             body = [t for t in g.tokens if t != self.lltok.eos_token]

@@ -1,60 +1,72 @@
-"""The ``guided`` method: the grammar's parse goes into the LLM's prompt, and the LLM decodes under the grammar.
+"""The ``guided`` method: grammar_nlu and constrained on every command, each helping the other.
 
-Stacking, in two steps per command:
-1. ``grammar_nlu`` parses the command; its answer (frames, or ``{"frames":[]}`` when it
-   abstains or finds nothing) is the *hint*;
-2. the guided adapter reads the command and the hint, and answers under the per-command
-   constraint of ``robocmd.constrained`` (every value a span of the command, every frame and
-   element in the action list), so the answer is valid by construction.
+1. ``grammar_nlu`` parses the command (3 ms);
+2. ``constrained`` decodes it with the grammar's parse as its *draft*: where the LLM agrees with
+   the parse, which is most of the time, the parse's tokens are checked in one forward pass
+   instead of one pass each (speculative decoding in robocmd.generate; the LLM's output is its
+   greedy output, token for token, so the draft changes the speed only);
+3. the answer is the one of the two with the higher *calibrated* confidence: each method's
+   confidence raised to its own ``confidence_power``, both fitted on dev
+   (scripts/tune_confidence.py), so that the two are on one scale. When both agree, that is the
+   answer, with the higher of the two confidences.
 
-The adapter learns when to copy the hint and when to overrule it, because it is trained on
-*cross-fitted* hints (``robocmd.hints.cross_fitted_hints``): the hint of a training command comes from a
-lexicon counted without that command, so its errors are the errors the grammar makes on
-commands it has not seen, as at inference. The confidence is the constrained decoder's.
-
-The hint is also the decoder's draft (``draft_hint``): where the adapter copies it, which is most
-of the time, its tokens are checked in one forward pass instead of one pass each (speculative
-decoding; the output is the greedy output token for token, scripts/check_fast_forward.py --guided).
-The prompt is ``robocmd.prompts.guided_messages``.
+Designs tried on dev (the README, "guided"): stacking, the grammar's parse in the prompt of an
+adapter trained on cross-fitted parses, copied the parse on 56 of 59 dev commands and scored
+below either method; this selector scored above both.
 """
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
+from robocmd.command import canonical_text
+from robocmd.parser import is_failure
 
-from robocmd.hints import HINT_FILES
-from robocmd.prompts import guided_messages
+
+def calibrated(result: dict, power: float) -> float:
+    """A method's confidence on the shared scale; a failed output has none."""
+    confidence = result.get("confidence")
+    return 0.0 if confidence is None or is_failure(result) else float(confidence) ** power
 
 
 class GuidedMethod:
-    """grammar_nlu's parse as the hint, then the guided adapter under the grammar constraint."""
+    """grammar_nlu and the constrained decoder, with the grammar's parse as the draft; the surer answer wins."""
 
-    def __init__(self, nlu, decoder):
+    def __init__(self, nlu, decoder, grammar_power: float = 1.0, llm_power: float = 1.0):
+        if grammar_power <= 0 or llm_power <= 0:
+            raise ValueError(f"guided: confidence powers must be > 0, got {grammar_power}, {llm_power}")
         self.nlu, self.decoder = nlu, decoder
+        self.grammar_power, self.llm_power = grammar_power, llm_power
 
     def predict_many(self, sentences: list[str]) -> list[dict]:
         parses = self.nlu.predict_many(sentences)
         drafts = [p["output"] for p in parses] if self.decoder.options.draft_hint else None
-        results = self.decoder.predict_many(
-            sentences, prompts=[guided_messages(s, p["command"]) for s, p in zip(sentences, parses)], drafts=drafts)
-        for parse, result in zip(parses, results):
-            error = "; ".join(a["error"] for a in parse["attempts"] if a.get("error")) or None
-            result["attempts"].insert(0, {"kind": "hint", "output": parse["output"], "error": error,
-                                          "confidence": parse["confidence"]})
-        return results
+        replies = self.decoder.predict_many(sentences, drafts=drafts)
+        return [self._select(p, r) for p, r in zip(parses, replies)]
+
+    def _select(self, parse: dict, reply: dict) -> dict:
+        confidences = {"grammar_nlu": calibrated(parse, self.grammar_power),
+                       "constrained": calibrated(reply, self.llm_power)}
+        agree = not is_failure(parse) and parse["command"] == reply["command"]
+        chose = "grammar_nlu" if confidences["grammar_nlu"] > confidences["constrained"] else "constrained"
+        winner = parse if chose == "grammar_nlu" else reply
+        # each side's trace is kept under its method's name: a grammar no-parse is not a failure of guided
+        attempts = [{"kind": "grammar_nlu", "output": parse["output"], "confidence": confidences["grammar_nlu"],
+                     "error": "; ".join(a["error"] for a in parse["attempts"] if a.get("error")) or None},
+                    *reply["attempts"],
+                    {"kind": "select", "output": canonical_text(winner["command"]), "error": None, "chose": chose,
+                     "agree": agree, "confidences": confidences}]
+        if is_failure(winner):  # both failed: the decoder's fallback stands
+            attempts.append({"kind": "fallback", "output": None, "error": "neither method gave a valid command"})
+        return {"output": winner["output"], "command": winner["command"], "attempts": attempts,
+                "confidence": max(confidences.values()) if agree else confidences[chose]}
 
 
-def load_guided(**options) -> GuidedMethod:
-    """The parser registry's entry point: robocmd.llm.LLMOptions (params.yaml ``infer.guided``), whose
-    ``adapter`` is a guided adapter (stage train_guided): its folder holds the hint grammar too."""
+def load_guided(lexicon: str = "data/lexicon.json", grammar: dict | None = None, grammar_power: float = 1.0,
+                llm_power: float = 1.0, **options) -> GuidedMethod:
+    """The parser registry's entry point (params.yaml ``infer.guided``): ``lexicon`` and ``grammar`` (NLUParams
+    fields) for grammar_nlu, ``grammar_power``/``llm_power`` the two methods' dev-fitted confidence powers, and
+    the rest robocmd.llm.LLMOptions for the constrained decoder (adapter, batch_size, draft_hint, ...)."""
     from robocmd.constrained import load_constrained
     from robocmd.nlu import load_grammar_nlu
 
-    adapter = Path(options.get("adapter") or "")
-    missing = [name for name in HINT_FILES if not (adapter / name).is_file()]
-    if missing:
-        raise FileNotFoundError(f"guided: {adapter} is not a guided adapter (no {', '.join(missing)}); "
-                                "train one with `dvc repro train_guided` and pass adapter=models/adapters/smollm2-guided")
-    grammar = json.loads((adapter / HINT_FILES[1]).read_text())["grammar"]
-    return GuidedMethod(load_grammar_nlu(adapter / HINT_FILES[0], **grammar), load_constrained(**options))
+    return GuidedMethod(load_grammar_nlu(lexicon, **(grammar or {})), load_constrained(**options),
+                        grammar_power, llm_power)

@@ -58,8 +58,8 @@ class LLMOptions:
     merge_adapter: bool = True             # fold LoRA into the weights (in fp32, then cast): faster than LoRA layers
     share_prefix: bool = True              # the shared system turn's cache, once per process (robocmd.generate)
     fast_forward: bool = True              # constrained: tokens the grammar forces skip the model (same output)
-    draft_hint: bool = True                # guided: the grammar's parse is fed as a draft and kept where the model
-                                           # agrees (speculative decoding: the same greedy output, fewer passes)
+    draft_hint: bool = True                # guided: grammar_nlu's parse is the constrained decoder's draft, kept where
+                                           # the model agrees (speculative decoding: the same greedy output, fewer passes)
     progress: bool | None = None           # progress bar; None = only for runs of 32+ commands
     # hybrid only
     max_feedback_rounds: int = 2           # feedback re-prompts after the first reply; 0..3

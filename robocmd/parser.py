@@ -33,7 +33,7 @@ METHODS = {
     "zero_shot": "robocmd.llm:load_zero_shot",   # options: robocmd.llm.LLMOptions (base_model, batch_size, ...)
     "finetuned": "robocmd.llm:load_finetuned",   # ... plus adapter
     "hybrid": "robocmd.llm:load_hybrid",         # ... plus max_feedback_rounds, constrained_first
-    "guided": "robocmd.guided:load_guided",      # grammar_nlu's parse in the prompt, then constrained decoding
+    "guided": "robocmd.guided:load_guided",      # grammar_nlu + constrained: ... plus lexicon, grammar, powers
 }
 
 MAX_CHARS = 1000  # HuRIC's longest command has ~150 characters; beyond this, refuse rather than guess

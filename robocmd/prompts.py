@@ -32,22 +32,6 @@ def chat_messages(sentence: str) -> list[dict]:
     ]
 
 
-HINT_LABEL = "grammar:"
-
-
-def guided_messages(sentence: str, hint: dict) -> list[dict]:
-    """The guided method's turns (robocmd.guided): the command, then the grammar's parse of it as the hint.
-
-    Example:
-        >>> guided_messages("go to the kitchen", {"frames": []})[1]["content"]
-        'go to the kitchen\\ngrammar: {"frames":[]}'
-    """
-    return [
-        {"role": "system", "content": SYSTEM_PROMPT},
-        {"role": "user", "content": f"{' '.join(sentence.split())}\n{HINT_LABEL} {canonical_text(hint)}"},
-    ]
-
-
 def target_text(command: dict) -> str:
     """The exact text the LLM is trained to answer with: the command's canonical text."""
     return canonical_text(command)

@@ -43,7 +43,7 @@ import torch
 from robocmd.huric import gold_command
 from robocmd.models import configure_threads
 from robocmd.normalize import normalize
-from robocmd.prompts import chat_messages, guided_messages, target_text
+from robocmd.prompts import chat_messages, target_text
 
 OOM_ADVICE = ("out of GPU memory. Lower, in params.yaml (train section): batch_size (raise grad_accum to keep the "
               "effective batch), max_length, lora.r; or set quantize_4bit: true, gradient_checkpointing: true, "
@@ -118,8 +118,7 @@ def sft_examples(records: list[dict]) -> list[dict]:
     """Records -> TRL conversational prompt-completion examples.
 
     The sentence goes through ``robocmd.normalize``, as every method's input does at inference;
-    a record with no frames (a non-command) gets the target ``{"frames":[]}``. A record with a
-    ``hint`` (the grammar's parse, robocmd.guided) gets the guided prompt instead of the plain one.
+    a record with no frames (a non-command) gets the target ``{"frames":[]}``.
 
     Example:
         >>> ex = sft_examples([{"sentence": "go to the kitchen", "frames": [{"frame": "Motion",
@@ -127,11 +126,7 @@ def sft_examples(records: list[dict]) -> list[dict]:
         >>> ex["completion"][0]["content"]
         '{"frames":[{"frame":"Motion","elements":{"Goal":"to the kitchen"}}]}'
     """
-    def prompt(r: dict) -> list[dict]:
-        text = normalize(r["sentence"]).text
-        return chat_messages(text) if r.get("hint") is None else guided_messages(text, r["hint"])
-
-    return [{"prompt": prompt(r),
+    return [{"prompt": chat_messages(normalize(r["sentence"]).text),
              "completion": [{"role": "assistant", "content": target_text(gold_command(r))}]} for r in records]
 
 

@@ -1,7 +1,7 @@
 """Benchmark what a robot waits for: cold start, one-command latency, batched throughput; constrained and finetuned.
 
     PYTHONPATH=. python scripts/bench_latency.py --adapter models/adapters/smollm2-lora
-    PYTHONPATH=. python scripts/bench_latency.py --methods constrained,guided --cold 0   # guided: its own adapter
+    PYTHONPATH=. python scripts/bench_latency.py --methods constrained,guided     # guided: + the lexicon
     PYTHONPATH=. python scripts/bench_latency.py --adapter A --methods constrained --n 50 --set merge_adapter=false
 
 For each method, with its params.yaml ``infer.<method>`` options (then ``--set KEY=VALUE``):
@@ -12,7 +12,7 @@ For each method, with its params.yaml ``infer.<method>`` options (then ``--set K
   one at a time (``parse``), p50 and p95 of the seconds each took;
 - throughput: ``predict_many`` over the first ``--batch`` training commands at once, in the
   method's own batch_size, as commands per second.
-Targets (2-core CPU): constrained p50 <= 0.40 s, p95 <= 0.60 s, cold start <= 3 s, batched
+guided runs constrained with grammar_nlu's parse as the draft, and selects. Targets (2-core CPU): constrained p50 <= 0.40 s, p95 <= 0.60 s, cold start <= 3 s, batched
 constrained >= finetuned and >= 10 commands/s. Prints one JSON object per method.
 """
 
@@ -45,12 +45,12 @@ print(json.dumps({"import_s": t1 - t0, "load_s": t2 - t1, "first_command_s": t3 
 """
 
 
-def options_for(method: str, params: dict, adapter: str | None, extra: dict, guided_adapter: str) -> dict:
+def options_for(method: str, params: dict, adapter: str | None, extra: dict, lexicon: str) -> dict:
     options = dict(params["infer"][method])
-    if method == "guided":
-        options["adapter"] = guided_adapter
-    elif adapter and method != "zero_shot":
+    if adapter and method != "zero_shot":
         options["adapter"] = adapter
+    if method == "guided":
+        options["lexicon"] = lexicon
     return {**options, "progress": False, **extra}
 
 
@@ -71,8 +71,8 @@ def main(argv: list[str] | None = None) -> None:
     from robocmd.parser import CommandParser
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--adapter", default="models/adapters/smollm2-lora", help="the adapter of every LLM method but guided")
-    ap.add_argument("--guided-adapter", default="models/adapters/smollm2-guided", help="guided's adapter (stage train_guided)")
+    ap.add_argument("--adapter", default="models/adapters/smollm2-lora", help="the LLM methods' adapter")
+    ap.add_argument("--lexicon", default="data/lexicon.json", help="guided's grammar_nlu lexicon")
     ap.add_argument("--methods", default="constrained,finetuned")
     ap.add_argument("--input", type=Path, default=ROOT / "data/split/train.jsonl", help="training commands (never test)")
     ap.add_argument("--n", type=int, default=60, help="one-at-a-time commands timed (>= 50)")
@@ -86,7 +86,7 @@ def main(argv: list[str] | None = None) -> None:
     extra = {k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.set)}
     sentences = [r["sentence"] for r in read_jsonl(args.input, required=("sentence",))]
     for method in args.methods.split(","):
-        options = options_for(method, params, args.adapter, extra, args.guided_adapter)
+        options = options_for(method, params, args.adapter, extra, args.lexicon)
         cold = cold_start(method, options, sentences[0], args.cold) if args.cold else None
         parser = CommandParser(method, **options)
         for s in sentences[-3:]:  # warm-up: first-call allocations

@@ -1,7 +1,12 @@
-"""Check that fast-forward of forced tokens changes nothing: constrained decoding with and without it, on every command.
+"""Check that fast-forward of forced tokens, or a draft, changes nothing: constrained decoding with and without, on every command.
 
     PYTHONPATH=. python scripts/check_fast_forward.py --adapter models/adapters/smollm2-lora
     PYTHONPATH=. python scripts/check_fast_forward.py --input data/split/train.jsonl --n 66 --set dtype=float32
+    PYTHONPATH=. python scripts/check_fast_forward.py --adapter A --drafts data/lexicon.json --batch-size 1
+
+--drafts LEXICON compares decoding with grammar_nlu's parse as the draft (the guided method's speculative
+decoding) against decoding without one, both with fast-forward; --batch-size 1 decodes one command at a
+time, as a robot asks.
 
 Options are params.yaml ``infer.constrained`` (then ``--set KEY=VALUE``). Both runs decode the
 same batches greedily; fast-forward appends the tokens the grammar forces (a mask that admits
@@ -20,8 +25,10 @@ from pathlib import Path
 
 import yaml
 
+import robocmd.generate as generate_module
 from robocmd.constrained import load_constrained
 from robocmd.jsonl import read_jsonl
+from robocmd.normalize import normalize
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -30,36 +37,60 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--input", type=Path, default=Path("data/huric.jsonl"), help="all 656 HuRIC commands by default")
     ap.add_argument("--n", type=int, default=None, help="only the first N commands")
     ap.add_argument("--params", type=Path, default=Path("params.yaml"))
+    ap.add_argument("--drafts", type=Path, help="a lexicon: compare with grammar_nlu's parse as the draft, not fast-forward")
+    ap.add_argument("--batch-size", type=int, help="commands per batch (default: infer.constrained.batch_size)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="an LLMOptions field, value as YAML")
     args = ap.parse_args(argv)
 
     options = dict(yaml.safe_load(args.params.read_text(encoding="utf-8"))["infer"]["constrained"])
-    options.pop("min_confidence", None)  # the parser's option, not the decoder's
+    for parser_option in ("min_confidence", "confidence_power"):  # the parser's options, not the decoder's
+        options.pop(parser_option, None)
+    if args.batch_size:
+        options["batch_size"] = args.batch_size
     options.update({k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.set)})
     if args.adapter:
         options["adapter"] = args.adapter
     options["progress"] = False
-    sentences = [r["sentence"] for r in read_jsonl(args.input, required=("sentence",))][:args.n]
+    sentences = [normalize(r["sentence"]).text for r in read_jsonl(args.input, required=("sentence",))][:args.n]
     method = load_constrained(**options)
+    drafts = None
+    if args.drafts:
+        from robocmd.nlu import load_grammar_nlu
 
+        nlu = load_grammar_nlu(args.drafts)
+        drafts = [nlu.predict(s)["output"] for s in sentences]
+
+    passes = [0]
+    forward = generate_module._forward
+
+    def counted(*a, **k):
+        passes[0] += 1
+        return forward(*a, **k)
+
+    generate_module._forward = counted
     runs = {}
-    for fast_forward in (True, False):
-        before = dict(method.stats)
+    for first in (True, False):  # True: fast-forward (or the draft); False: the reference
+        passes[0] = 0
         start = time.perf_counter()
-        generations, _ = method.generate(sentences, fast_forward=fast_forward)
-        runs[fast_forward] = (generations, time.perf_counter() - start, method.stats["steps"] - before["steps"])
+        if drafts is None:
+            generations, _ = method.generate(sentences, fast_forward=first)
+        else:
+            generations, _ = method.generate(sentences, drafts=drafts if first else None)
+        runs[first] = (generations, time.perf_counter() - start, passes[0])
     fast, step = runs[True][0], runs[False][0]
     same = [f.tokens == s.tokens for f, s in zip(fast, step)]
     tokens = sum(g.new_tokens for g in fast)
     forced = sum(sum(g.forced) for g in fast)
+    names = ("fast_forward", "step_by_step") if drafts is None else ("grammar_draft", "no_draft")
     print(json.dumps({
         "commands": len(sentences), "identical": sum(same), "options": {k: v for k, v in options.items() if k != "progress"},
         "tokens": tokens, "forced_tokens": forced,
-        "fast_forward": {"seconds": round(runs[True][1], 1), "forward_passes": runs[True][2]},
-        "step_by_step": {"seconds": round(runs[False][1], 1), "forward_passes": runs[False][2]},
+        **({} if drafts is None else {"draft_is_the_output": sum(f.text == d for f, d in zip(fast, drafts))}),
+        names[0]: {"seconds": round(runs[True][1], 1), "forward_passes": runs[True][2]},
+        names[1]: {"seconds": round(runs[False][1], 1), "forward_passes": runs[False][2]},
     }))
     for i in [i for i, ok in enumerate(same) if not ok][:5]:
-        print(json.dumps({"sentence": sentences[i], "fast_forward": fast[i].text, "step_by_step": step[i].text}))
+        print(json.dumps({"sentence": sentences[i], names[0]: fast[i].text, names[1]: step[i].text}))
 
 
 if __name__ == "__main__":

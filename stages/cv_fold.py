@@ -2,8 +2,7 @@
 
 The folds partition the corpus (robocmd.splitting.k_folds, seed cv.seed, k = len(cv.folds)). For fold i,
 everything a method learns comes from the other folds: the grammar NLU's lexicon, and one LoRA adapter
-trained with the train params (plus the non-commands' train part, as in the main pipeline), and for `guided`
-a second adapter on hints cross-fitted inside those folds (as stage train_guided does). Every method in
+trained with the train params (plus the non-commands' train part, as in the main pipeline). Every method in
 cv.methods then parses fold i's commands -> data/cv/<i>/predictions/<method>.jsonl and data/cv/<i>/scores/.
 """
 
@@ -15,7 +14,6 @@ from dataclasses import dataclass, field
 
 from _params import ROOT, load_params, section
 
-from robocmd.hints import cross_fitted_hints, save_hint_grammar
 from robocmd.jsonl import read_jsonl, write_json, write_jsonl
 from robocmd.lexicon import build_lexicon, save_lexicon
 from robocmd.metrics import score_predictions
@@ -24,7 +22,7 @@ from robocmd.parser import CommandParser
 from robocmd.splitting import k_folds, shuffled_ids
 from robocmd.training import TrainConfig, train
 
-NEEDS_ADAPTER = {"finetuned", "hybrid", "constrained"}
+NEEDS_ADAPTER = {"finetuned", "hybrid", "constrained", "guided"}
 
 
 @dataclass
@@ -45,12 +43,6 @@ def fold_records(params: CVParams, fold: int) -> tuple[list[dict], list[dict]]:
     return k_folds(records, len(params.folds), params.seed)[params.folds.index(fold)]
 
 
-def train_fold_adapter(config: TrainConfig, records: list[dict], adapter, metrics) -> None:
-    start = time.perf_counter()
-    result = train(config, records, adapter)
-    write_json(metrics, {**result["metrics"], "wall_s": round(time.perf_counter() - start, 1)})
-
-
 def main(fold: int) -> None:
     params = load_params("cv", CVParams)
     train_records, test_records = fold_records(params, fold)
@@ -58,18 +50,14 @@ def main(fold: int) -> None:
     print(f"cv fold {fold}: {len(train_records)} train / {len(test_records)} test", flush=True)
     save_lexicon(build_lexicon(train_records), out / "lexicon.json")
     models = {"grammar_nlu": {"lexicon": str(out / "lexicon.json")}, "zero_shot": {}}
-    noncommands = read_jsonl(ROOT / "data/split/noncommands_train.jsonl", required=("sentence", "frames"))
-    config = TrainConfig.from_params({**section("train"), "base_model": str(ROOT / "models/base")})
     if NEEDS_ADAPTER & set(params.methods):
-        train_fold_adapter(config, train_records + noncommands, out / "adapter", out / "train.json")
+        noncommands = read_jsonl(ROOT / "data/split/noncommands_train.jsonl", required=("sentence", "frames"))
+        config = TrainConfig.from_params({**section("train"), "base_model": str(ROOT / "models/base")})
+        start = time.perf_counter()
+        result = train(config, train_records + noncommands, out / "adapter")
+        write_json(out / "train.json", {**result["metrics"], "wall_s": round(time.perf_counter() - start, 1)})
         models.update({m: {"adapter": str(out / "adapter")} for m in NEEDS_ADAPTER})
-    if "guided" in params.methods:
-        guided, records = section("guided"), [dict(r) for r in train_records + noncommands]
-        for record, hint in zip(records, cross_fitted_hints(records, guided["hint_folds"], config.seed, **guided["grammar"])):
-            record["hint"] = hint
-        train_fold_adapter(config, records, out / "guided", out / "train_guided.json")
-        save_hint_grammar(out / "guided", out / "lexicon.json", guided["grammar"])
-        models["guided"] = {"adapter": str(out / "guided")}
+        models["guided"] = {"lexicon": str(out / "lexicon.json"), "adapter": str(out / "adapter")}
     for method in params.methods:
         options = {**section(f"infer.{method}"), **models[method]}
         start = time.perf_counter()

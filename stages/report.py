@@ -2,7 +2,7 @@
 
 The table is one small file per figure with one key per method (metrics/em.json: {"grammar_nlu": 0.712, ...}),
 so that `dvc metrics show` prints one row per figure and one column per method, and stays narrow however many
-figures are added. The methods are those of dvc.yaml's `methods`, in that order.
+figures are added. The methods are those of dvc.yaml's `evaluated`, in that order.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from robocmd.plots import write_plots
 
 def methods() -> list[str]:
     dvc = yaml.safe_load((ROOT / "dvc.yaml").read_text(encoding="utf-8"))
-    return [m for entry in dvc["vars"] if isinstance(entry, dict) and "methods" in entry for m in entry["methods"]]
+    return [m for entry in dvc["vars"] if isinstance(entry, dict) and "evaluated" in entry for m in entry["evaluated"]]
 
 
 def main() -> None:

@@ -19,34 +19,28 @@ from robocmd.training import TrainConfig, train
 TRAIN_FILES = ("data/split/train.jsonl", "data/split/noncommands_train.jsonl")
 
 
-def dvclive_callbacks(live_dir: str) -> list:
+def dvclive_callbacks() -> list:
     from dvclive import Live
     from transformers.integrations import DVCLiveCallback
 
     try:  # dvcyaml=None: dvc.yaml declares these plots itself; DVCLive must not edit it
-        return [DVCLiveCallback(live=Live(dir=str(ROOT / live_dir), dvcyaml=None, save_dvc_exp=False))]
+        return [DVCLiveCallback(live=Live(dir=str(ROOT / "dvclive"), dvcyaml=None, save_dvc_exp=False))]
     except Exception as err:  # e.g. a git repository without a commit yet: train anyway, without the curve
         print(f"train: DVCLive cannot log here ({type(err).__name__}: {err}); the loss curve is not written. "
               "Commit once (git commit) to have it.", flush=True)
         return []
 
 
-def config() -> TrainConfig:
-    return TrainConfig.from_params({**section("train"), "base_model": str(ROOT / "models/base")})
-
-
-def training_records() -> list[dict]:
-    return [r for name in TRAIN_FILES for r in read_jsonl(ROOT / name, required=("sentence", "frames"))]
-
-
-def train_adapter(config: TrainConfig, records: list[dict], out: str, live_dir: str, metrics_file: str) -> None:
+def main(out: str) -> None:
+    config = TrainConfig.from_params({**section("train"), "base_model": str(ROOT / "models/base")})
+    records = [r for name in TRAIN_FILES for r in read_jsonl(ROOT / name, required=("sentence", "frames"))]
     print(f"train: {len(records)} examples ({', '.join(TRAIN_FILES)}), {config}", flush=True)
-    result = train(config, records, ROOT / out, callbacks=dvclive_callbacks(live_dir))
-    write_json(ROOT / metrics_file, result["metrics"])
+    result = train(config, records, ROOT / out, callbacks=dvclive_callbacks())
+    write_json(ROOT / "metrics/details/train.json", result["metrics"])
     print(f"train: adapter -> {out}; {result['metrics']}")
 
 
 if __name__ == "__main__":
     if len(sys.argv) != 2:
         sys.exit("usage: python stages/train.py ADAPTER_DIR")
-    train_adapter(config(), training_records(), sys.argv[1], "dvclive", "metrics/details/train.json")
+    main(sys.argv[1])

@@ -27,11 +27,14 @@ def test_train_section_equals_trainconfig_defaults():
     assert from_params == dataclasses.asdict(TrainConfig())
 
 
+GUIDED_OPTIONS = {"grammar", "grammar_power", "llm_power"}  # guided's own, beside the decoder's LLMOptions
+
+
 @pytest.mark.parametrize("method", ["zero_shot", "finetuned", "hybrid", "constrained", "guided"])
 def test_llm_sections_equal_llmoptions_defaults(method):
     from robocmd.llm import LLMOptions
 
-    section = {k: v for k, v in PARAMS["infer"][method].items() if k not in PARSER_OPTIONS}
+    section = {k: v for k, v in PARAMS["infer"][method].items() if k not in PARSER_OPTIONS | GUIDED_OPTIONS}
     expected = defaults(LLMOptions)
     assert {k: expected[k] for k in section} == section
 
@@ -44,10 +47,15 @@ def test_grammar_nlu_section_equals_nluparams_defaults():
     assert {k: expected[k] for k in section} == section
 
 
-def test_guided_hint_grammar_equals_nluparams_defaults():
-    from robocmd.nlu import NLUParams
-
-    assert PARAMS["guided"]["grammar"] == {k: v for k, v in defaults(NLUParams).items() if k in PARAMS["guided"]["grammar"]}
+def test_guided_runs_grammar_nlu_and_constrained_as_they_are_set():
+    """guided's grammar settings and confidence powers are those of infer.grammar_nlu and infer.constrained."""
+    guided, infer = PARAMS["infer"]["guided"], PARAMS["infer"]
+    assert guided["grammar"] == {k: v for k, v in infer["grammar_nlu"].items() if k not in PARSER_OPTIONS}
+    assert guided["grammar_power"] == infer["grammar_nlu"]["confidence_power"]
+    assert guided["llm_power"] == infer["constrained"]["confidence_power"]
+    llm = {k: v for k, v in guided.items() if k not in PARSER_OPTIONS | GUIDED_OPTIONS}
+    assert {k: infer["constrained"][k] for k in infer["constrained"] if k not in PARSER_OPTIONS} == \
+        {k: v for k, v in llm.items() if k != "draft_hint"}
 
 
 def test_every_method_section_sets_min_confidence_in_range():

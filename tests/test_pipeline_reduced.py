@@ -66,16 +66,13 @@ def _commit(project, message):
 def test_reduced_pipeline_runs_every_stage(project):
     dvc = [sys.executable, "-m", "dvc"]
     out = _run([*dvc, "repro"], project).stdout
-    for stage in ("convert", "split", "lexicon", "base_model", "train", "train_guided", "report",
-                  *(f"{s}@{m}" for m in METHODS for s in ("infer", "evaluate"))):
+    for stage in ("convert", "split", "lexicon", "base_model", "train", "infer_guided", "report",
+                  *(f"infer@{m}" for m in METHODS if m != "guided"), *(f"evaluate@{m}" for m in METHODS)):
         assert f"Running stage '{stage}'" in out, stage
     assert "split: 24 train / 3 dev / 3 test" in out
     assert "cv_fold" not in out  # cross-validation is not part of the default pipeline
     assert (project / "models/adapters/smollm2-lora/adapter_config.json").is_file()
     assert (project / "dvclive/plots/metrics/train/loss.tsv").is_file()  # the loss curve, through DVCLive
-    guided = project / "models/adapters/smollm2-guided"
-    assert (guided / "adapter_config.json").is_file() and (guided / "lexicon.json").is_file()
-    assert (project / "dvclive/guided/plots/metrics/train/loss.tsv").is_file()
 
     # the headline table: one file per figure, one key per method, equal to a rescoring of the predictions
     em = json.loads((project / "metrics/em.json").read_text())
@@ -101,6 +98,7 @@ def test_reduced_pipeline_runs_every_stage(project):
     _commit(project, "reduced pipeline run")
     out = _run([*dvc, "exp", "run", "-S", "train.lora.r=8"], project).stdout
     assert "Running stage 'train'" in out and "Running stage 'infer@grammar_nlu'" not in out
+    assert "Running stage 'infer_guided'" in out  # it loads the adapter too
     table = _run([*dvc, "exp", "show", "--csv", "--only-changed"], project).stdout
     assert "train.lora.r" in table.splitlines()[0] and ",8," in table
 
@@ -110,7 +108,6 @@ def test_training_lexicon_and_tuning_never_open_the_test_split(project):
         pytest.skip("needs the reduced pipeline's outputs")
     opened = []
     for script, *args in (["stages/lexicon.py"], ["stages/train.py", "models/adapters/audit"],
-                          ["stages/train_guided.py", "models/adapters/audit-guided"],
                           ["scripts/tune_confidence.py"]):
         result = _run([sys.executable, "-c", AUDITED, script, *args], project)
         opened += [line.split(" ", 1)[1] for line in result.stderr.splitlines() if line.startswith("OPEN ")]
