@@ -297,6 +297,38 @@ def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: De
     return results  # type: ignore[return-value]
 
 
+DRAFT_MATCH = 3  # tokens: after a disagreement, the draft resumes where it holds the reply's last 3 tokens
+
+
+def draft_continuation(draft: Sequence[int], reply: Sequence[int], limit: int) -> list[int]:
+    """What the draft says comes next after the reply so far, at most ``limit`` tokens.
+
+    While the reply is the draft's start, the rest of the draft. After the reply left it (another
+    element name, say), the draft's text after the last place where it holds the reply's last
+    ``DRAFT_MATCH`` tokens (the same value, the next frame), so one disagreement does not cost
+    the rest of the draft; nothing when there is no such place.
+
+    Example: draft 1 2 3 4 5 6: after the reply 1 2 (its start), 3 4 5 6; after 1 2 9 3 4 5, which
+    left it, [6] (the draft holds 3 4 5, then 6); after 1 2 9 4 5, nothing (no 9 4 5 in the draft).
+        >>> draft_continuation([1, 2, 3, 4, 5, 6], [1, 2], 9), draft_continuation([1, 2, 3, 4, 5, 6], [1, 2, 9, 3, 4, 5], 9)
+        ([3, 4, 5, 6], [6])
+        >>> draft_continuation([1, 2, 3, 4, 5, 6], [1, 2, 9, 4, 5], 9)
+        []
+    """
+    if limit <= 0:
+        return []
+    n = len(reply)
+    if list(draft[:n]) == list(reply):
+        return list(draft[n:n + limit])
+    if n < DRAFT_MATCH:
+        return []
+    tail = list(reply[-DRAFT_MATCH:])
+    for i in range(len(draft) - DRAFT_MATCH, -1, -1):
+        if list(draft[i:i + DRAFT_MATCH]) == tail:
+            return list(draft[i + DRAFT_MATCH:i + DRAFT_MATCH + limit])
+    return []
+
+
 def _fit(allowed: torch.Tensor, vocab: int) -> torch.Tensor:
     """A constraint's mask cut or padded to the logits' width (tokens beyond the tokenizer's vocabulary: never)."""
     if allowed.shape[-1] < vocab:
@@ -390,11 +422,10 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
             live = [live[p] for p in keep]
         # this step's tokens, padded on the left: every row's last fed token is in the last column
         step = _step_width([len(pending[r]) for r in live])
-        if speculate:  # a row whose reply so far is the draft's start feeds the rest of the draft to be checked
+        if speculate:  # a row feeds the rest of its draft after its pending tokens, to be checked next step
             for r in live:
-                done = out_tokens[r]
-                if len(pending[r]) <= step and drafts[r][:len(done)] == done:
-                    proposed[r] = drafts[r][len(done):budget - 1]
+                if len(pending[r]) <= step:
+                    proposed[r] = draft_continuation(drafts[r], out_tokens[r], budget - 1 - len(out_tokens[r]))
             step = max(step, *(len(pending[r]) + len(proposed[r]) for r in live if proposed[r]), 1) \
                 if any(proposed[r] for r in live) else step
         ids = torch.full((len(live), step), pad, dtype=torch.long)
