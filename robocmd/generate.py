@@ -368,11 +368,8 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
     budget = decoding.max_new_tokens
     speculate = drafts is not None and decoding.temperature <= 0 and decoding.repetition_penalty == 1.0
 
-    def take(r: int, scores: torch.Tensor, allowed) -> list[int]:
-        """Choose row r's next token from its scores [1, vocab] (masked); record it and what it forces."""
-        tokens, logps = _choose(scores, decoding, generator)
-        token, lp = tokens.item(), logps.item()
-        single = bool(allowed is not None and allowed.sum().item() == 1)
+    def take(r: int, token: int, lp: float, single: bool) -> list[int]:
+        """Record row r's chosen token and the tokens the constraint then forces; returns them."""
         new = [token]
         if constraint is not None and token != eos:
             new += constraint.advance(r, token, fast_forward)
@@ -383,11 +380,14 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
         finished[r] = eos in new
         return new
 
-    def masked(r: int, scores: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
-        if constraint is None:
-            return scores, None
-        allowed = _fit(constraint.allowed([r]).to(scores.device), scores.shape[-1])
-        return scores.masked_fill(~allowed, float("-inf")), allowed
+    def choose_one(r: int, scores: torch.Tensor) -> tuple[int, float, bool]:
+        """Row r's greedy choice from its scores [vocab] under the constraint (the draft walk)."""
+        single = False
+        if constraint is not None:
+            allowed = _fit(constraint.allowed([r]).to(scores.device), scores.shape[-1])[0]
+            scores, single = scores.masked_fill(~allowed, float("-inf")), allowed.sum().item() == 1
+        tokens, logps = _choose(scores[None], decoding, generator)
+        return tokens.item(), logps.item(), single
 
     while live:
         # rows that fed everything they took choose their next token from the logits after their last
@@ -401,14 +401,18 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
         if constraint is not None and rows:
             allowed = _fit(constraint.allowed(rows).to(scores.device), scores.shape[-1])
             scores = scores.masked_fill(~allowed, float("-inf"))
-        for k, (p, r) in enumerate(zip(ready, rows)):
+        firsts = []
+        if rows:
+            tokens, logps = _choose(scores, decoding, generator)
+            singles = (allowed.sum(-1) == 1).tolist() if allowed is not None else [False] * len(rows)
+            firsts = list(zip(tokens.tolist(), logps.tolist(), singles))
+        for (p, r), first in zip(zip(ready, rows), firsts):
             draft = proposed[r]
-            made = take(r, scores[k:k + 1], None if allowed is None else allowed[k])
+            made = take(r, *first)
             # draft[:i] matched what was chosen: their cache entries are right, the logits after them are used
             while (draft and not finished[r] and len(out_tokens[r]) < budget and len(made) <= len(draft)
                    and made == draft[:len(made)]):
-                row_scores, row_allowed = masked(r, logits[p, logits.shape[1] - 1 - len(draft) + len(made)][None])
-                made += take(r, row_scores, row_allowed)
+                made += take(r, *choose_one(r, logits[p, logits.shape[1] - 1 - len(draft) + len(made)]))
             agree = _common_prefix([made, draft]) if draft else 0
             if len(draft) > agree:  # the draft tokens after the first disagreement were never said: hide them
                 mask[p, mask.shape[1] - (len(draft) - agree):] = 0
