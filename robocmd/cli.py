@@ -4,7 +4,7 @@
     robocmd compare data/predictions/finetuned.jsonl data/predictions/hybrid.jsonl  # is B better than A?
     robocmd parse "go to the kitchen"                        # command JSON
     robocmd parse --input commands.txt --output parsed.jsonl # one command per line -> JSONL
-    robocmd parse --method guided --adapter models/adapters/smollm2-guided "go to the kitchen"
+    robocmd parse --method guided --lexicon data/lexicon.json --adapter models/adapters/smollm2-lora "go to the kitchen"
 """
 
 from __future__ import annotations
@@ -83,9 +83,9 @@ def main(argv: list[str] | None = None) -> int:
     parse.add_argument("--method", default="grammar_nlu")
     parse.add_argument("--input", type=Path, help="a text file, one command per line; writes JSONL")
     parse.add_argument("--output", type=Path, help="where --input results go (default: standard output)")
-    parse.add_argument("--lexicon", help="grammar_nlu: the lexicon (default data/lexicon.json)")
+    parse.add_argument("--lexicon", help="grammar_nlu and guided: the lexicon (default data/lexicon.json)")
     parse.add_argument("--base-model", help="LLM methods: base model directory or hub id (default models/base)")
-    parse.add_argument("--adapter", help="LLM methods: LoRA adapter directory (guided: models/adapters/smollm2-guided)")
+    parse.add_argument("--adapter", help="LLM methods (guided too): LoRA adapter directory")
     parse.add_argument("--min-confidence", type=float, default=0.0,
                        help="below it a command becomes {\"frames\": []}, reason unsure (params.yaml infer.<method>.min_confidence)")
     parse.add_argument("--confidence-power", type=float, default=1.0,

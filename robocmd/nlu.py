@@ -5,7 +5,8 @@ This module is the method: it puts the parts together, in the order one sentence
 
 0. ``CommandGate`` (robocmd/nlu_trust.py): a sentence with neither an action verb of the
    lexicon nor the shape of a HuRIC statement ("there are ...", "this is ...") is not a
-   command: an abstention, ``{"frames": []}`` as the answer, without parsing.
+   command: an abstention, ``{"frames": []}`` as the answer, without parsing. So is one whose
+   action verb is followed only by words neither the lexicon nor the grammar knows ("take care").
 1. ``tokenize``, then ``WordTagger`` (robocmd/nlu_tagger.py): every word carries the set of
    grammar terminals it matches (a word may be "on" and PREP and PREP_BRINGING__GOAL), and
    each base noun phrase becomes one NP token, so Earley runs over phrases.
@@ -40,7 +41,7 @@ from robocmd.nlu_earley import build_parser, first_terminals
 from robocmd.nlu_forest import FrameScorer, Readings
 from robocmd.nlu_grammar import grammar_text, rule_names
 from robocmd.nlu_tagger import WordTagger, tokenize
-from robocmd.nlu_trust import QUESTION_WORDS, CommandGate, posterior_share
+from robocmd.nlu_trust import QUESTION_WORDS, UNSEEN_VERB_CONFIDENCE, CommandGate, posterior_share
 
 __all__ = ["GrammarNLU", "NLUParams", "load_grammar_nlu", "tokenize"]
 
@@ -196,6 +197,9 @@ class GrammarNLU:
         verb = self.gate.action_verb(words)
         if verb is None and not self.gate.is_statement(words):
             return EMPTY_COMMAND, "abstain", "not a command: no action verb", self.gate.abstain_confidence(words)
+        if verb is not None and self.gate.knows_nothing_after(words, verb):
+            return (EMPTY_COMMAND, "abstain", f"not a command: no word after {verb!r} is one the grammar knows",
+                    UNSEEN_VERB_CONFIDENCE)
         readings = self._parse(words)
         if readings:
             return self._command(words, readings[0][1]), "grammar", None, self._confidence(words, readings)

@@ -16,6 +16,9 @@ before parsing, from the lexicon's own verbs:
   in the bedroom"); or a noun subject the lexicon saw in an element ("the living room is very
   light": "room"), so that "the weather is nice" or "she is happy" is not read as a scene.
   Anything else is not a command: an abstention, ``{"frames": []}`` as an answer.
+- an action verb followed only by words the lexicon and the grammar do not know ("take care",
+  "come stai oggi") is not taken for a command either (``knows_nothing_after``): an abstention
+  with the lower confidence of an unsure one.
 
 Confidence (``posterior_share``): the readings of the forest are log scores (robocmd.nlu_forest),
 so exp(score) normalized over the k best readings (k = the beam) is a posterior over them; the
@@ -80,6 +83,21 @@ class CommandGate:
                 if tuple(words[i:i + len(verb)]) == verb:
                     return " ".join(verb)
         return None
+
+    def knows_nothing_after(self, words: list[str], verb: str) -> bool:
+        """Whether words follow the action verb and not one of them is known: no word of a training
+        element, no grammar keyword (determiner, pronoun, preposition, ...), no particle. The verb is
+        then most likely not a command's ("take care", "see ya tomorrow", "come stai oggi").
+
+        Example: knows_nothing_after(["take", "care"], "take") is True ("care" was in no element);
+                 knows_nothing_after(["take", "the", "stapler"], "take") is False ("the" is a determiner);
+                 knows_nothing_after(["stop"], "stop") is False (nothing follows)
+        """
+        n = len(verb.split())
+        start = next(i for i in range(len(words)) if " ".join(words[i:i + n]) == verb
+                     and not (i and self._determiner(words[i - 1])))
+        rest = words[start + n:]
+        return bool(rest) and not any(w in self.span_words or w in PARTICLES or self.tags(w) - OPEN_CLASS for w in rest)
 
     def is_statement(self, words: list[str]) -> bool:
         """A statement verb after a subject, no question word first, and one of the scene shapes.

@@ -1,4 +1,6 @@
-"""Choose a method's ``min_confidence`` on the DEV parts (HuRIC dev + the non-commands' dev part), never on test.
+"""Choose a method's ``confidence_power`` and ``min_confidence`` on the DEV parts (HuRIC dev + the non-commands'
+dev part), never on test. ``fit_power`` calibrates (least log-loss on the dev commands); ``calibrate`` fits it,
+then chooses the threshold on the calibrated scale.
 
 A threshold t turns every command with frames whose confidence is below t into an abstention. On dev,
 raising t trades false actions on non-commands against false abstentions on real commands. The choice is

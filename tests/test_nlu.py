@@ -296,6 +296,19 @@ def test_non_commands_abstain(nlu3, text):
     assert not is_failure(r)
 
 
+@pytest.mark.parametrize("text", ["take care", "grab zzz qqq", "carry mir das buch"])
+def test_an_action_verb_before_only_unknown_words_is_no_command(nlu3, text):
+    """"care", "zzz", "mir das buch" are in no training element, no grammar keyword, no particle."""
+    r = nlu3.predict(text)
+    assert r["command"] == {"frames": []} and r["attempts"][0]["kind"] == "abstain"
+    assert "no word after" in r["attempts"][0]["error"] and r["confidence"] == 0.5 and not is_failure(r)
+
+
+@pytest.mark.parametrize("text", ["take the stapler", "grab it", "take zzz on the table"])
+def test_one_known_word_after_the_verb_is_enough_to_parse(nlu3, text):
+    assert nlu3.predict(text)["command"]["frames"][0]["frame"] == "Taking"
+
+
 @pytest.mark.parametrize("text, expected", [
     ("there are two chairs in the hall", [("Being_located", {"Theme": "two chairs", "Location": "in the hall"})]),
     ("this is a kitchen", [("Being_in_category", {"Item": "this", "Category": "a kitchen"})]),

@@ -108,7 +108,7 @@ def test_training_lexicon_and_tuning_never_open_the_test_split(project):
         pytest.skip("needs the reduced pipeline's outputs")
     opened = []
     for script, *args in (["stages/lexicon.py"], ["stages/train.py", "models/adapters/audit"],
-                          ["scripts/tune_confidence.py"]):
+                          ["scripts/tune_confidence.py"], ["scripts/check_gate.py"]):
         result = _run([sys.executable, "-c", AUDITED, script, *args], project)
         opened += [line.split(" ", 1)[1] for line in result.stderr.splitlines() if line.startswith("OPEN ")]
     split_files = {os.path.basename(p) for p in opened if "data/split" in p}
