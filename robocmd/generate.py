@@ -430,8 +430,7 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
             for r in live:
                 if len(pending[r]) <= step:
                     proposed[r] = draft_continuation(drafts[r], out_tokens[r], budget - 1 - len(out_tokens[r]))
-            step = max(step, *(len(pending[r]) + len(proposed[r]) for r in live if proposed[r]), 1) \
-                if any(proposed[r] for r in live) else step
+            step = max([step] + [len(pending[r]) + len(proposed[r]) for r in live if proposed[r]])
         ids = torch.full((len(live), step), pad, dtype=torch.long)
         grow = torch.zeros((len(live), step), dtype=torch.long)
         for b, r in enumerate(live):
