@@ -36,7 +36,8 @@ def _compare(args) -> int:
 def _parse(args) -> int:
     from robocmd.parser import CommandParser
 
-    options = {k: v for k, v in {"lexicon": args.lexicon, "base_model": args.base_model,
+    lexicon = "draft_lexicon" if args.method == "constrained" else "lexicon"  # constrained: the lexicon only drafts
+    options = {k: v for k, v in {lexicon: args.lexicon, "base_model": args.base_model,
                                  "adapter": args.adapter}.items() if v is not None}
     parser = CommandParser(args.method, min_confidence=args.min_confidence, confidence_power=args.confidence_power,
                            **options)
@@ -83,7 +84,8 @@ def main(argv: list[str] | None = None) -> int:
     parse.add_argument("--method", default="grammar_nlu")
     parse.add_argument("--input", type=Path, help="a text file, one command per line; writes JSONL")
     parse.add_argument("--output", type=Path, help="where --input results go (default: standard output)")
-    parse.add_argument("--lexicon", help="grammar_nlu and guided: the lexicon (default data/lexicon.json)")
+    parse.add_argument("--lexicon", help="grammar_nlu and guided: the lexicon (default data/lexicon.json); constrained: "
+                                         "its parse is the decoder's draft (faster, the same output)")
     parse.add_argument("--base-model", help="LLM methods: base model directory or hub id (default models/base)")
     parse.add_argument("--adapter", help="LLM methods (guided too): LoRA adapter directory")
     parse.add_argument("--min-confidence", type=float, default=0.0,

@@ -23,6 +23,7 @@ Example:
 
 from __future__ import annotations
 
+import collections
 import json
 import re
 import time
@@ -34,6 +35,7 @@ from robocmd.command import EMPTY_COMMAND, ActionList, CommandError, load_action
 MAX_FRAMES = 3        # HuRIC has at most 3 frames per command; 1 .. 5 (each adds a frame to the grammar)
 MAX_LIST = 3          # most values of one repeated element (HuRIC: 2); 1 disables lists
 MASK_THREADS = 1      # llguidance mask threads; on 2 shared cores one thread beats two
+RECENT_REPLIES = 16   # replies kept as drafts of the command language's structure ('"}}]}' after a last value, ...)
 
 
 # ---------------------------------------------------------------- the per-command grammar
@@ -163,6 +165,7 @@ class GrammarConstraint:
     def __init__(self, lltok, grammars: list[str], mask_threads: int = MASK_THREADS):
         import llguidance
 
+        self.lltok = lltok
         self.matchers = [new_matcher(lltok, g) for g in grammars]
         self.eos = lltok.eos_token
         self.vocab = lltok.vocab_size
@@ -234,6 +237,22 @@ class GrammarConstraint:
         self.mask_seconds += time.perf_counter() - start
         return forced
 
+    def forced_text(self, row: int) -> list[int]:
+        """The tokens of the text the grammar forces next, as a draft (the model may split it otherwise).
+
+        After an element's name the grammar forces ``":`` and then a value: a string (``"``) or, rarely, a
+        list (``[``); after ``"elements":`` it forces ``{`` and then an element's name (``"``) or the frame's end.
+        llguidance's canonical tokens stop short of the ``":"`` and ``{"`` tokens the model takes there, so
+        the draft goes on with the quote, which is right as often as the more common branch is taken.
+        """
+        matcher = self.matchers[row]
+        if self.errors[row] is not None or matcher.is_stopped():
+            return []
+        forced = matcher.compute_ff_bytes()
+        if forced.endswith((b":", b"{")):
+            return list(self.lltok.tokenize_bytes(forced + b'"'))
+        return list(matcher.compute_ff_tokens())
+
     def _consume(self, row: int, token: int) -> bool:
         matcher = self.matchers[row]
         if self.errors[row] is None and not matcher.consume_token(token):
@@ -292,7 +311,8 @@ class ConstrainedDecoder:
     dtype, batching and shared-prefix cache), with a ``GrammarConstraint`` per batch.
     """
 
-    def __init__(self, model, tokenizer, options=None, max_frames: int = MAX_FRAMES, mask_threads: int = MASK_THREADS):
+    def __init__(self, model, tokenizer, options=None, max_frames: int = MAX_FRAMES, mask_threads: int = MASK_THREADS,
+                 drafter=None):
         from robocmd.generate import warm_prefix
         from robocmd.llm import LLMOptions
         from robocmd.prompts import chat_messages
@@ -302,16 +322,20 @@ class ConstrainedDecoder:
             raise ValueError(f"constrained: max_new_tokens must be >= 16, got {self.options.max_new_tokens}")
         self.model, self.tokenizer = model, tokenizer
         self.max_frames, self.mask_threads = max_frames, mask_threads
+        self.drafter = drafter  # a method whose outputs are the drafts (options.draft_lexicon: grammar_nlu), or None
+        self.recent: collections.deque = collections.deque(maxlen=RECENT_REPLIES)  # token ids of the last replies
         self.lltok = ll_tokenizer(tokenizer)  # the ~0.6 s build happens once, at load
         if self.options.share_prefix:
             warm_prefix(model, tokenizer, [chat_messages("a"), chat_messages("b")])
         self.stats = {"commands": 0, "steps": 0, "forced_tokens": 0, "mask_seconds": 0.0}
 
     def generate(self, sentences: list[str], constrained: bool = True, fast_forward: bool | None = None,
-                 drafts: list[str] | None = None):
+                 drafts: list[str] | None = None, speculative: bool | None = None):
         """Generations for the sentences (input order), under their grammars unless ``constrained=False``,
         and the constraint of each batch. ``drafts``: the reply text expected per sentence (robocmd.guided:
-        the grammar's parse), checked by speculative decoding (robocmd.generate)."""
+        the grammar's parse), checked by speculative decoding (robocmd.generate), as are, unless
+        ``speculative`` (default: the options') is off, the command's words (``_copies``) and the text the
+        grammar forces (``GrammarConstraint.forced_text``)."""
         from robocmd.generate import generate
         from robocmd.prompts import chat_messages
 
@@ -325,12 +349,21 @@ class ConstrainedDecoder:
             return c
 
         o = self.options
+        speculative = o.speculative if speculative is None else speculative
+        copies = None
+        if speculative and constrained:
+            from robocmd.generate import CopyIndex
+
+            recent = CopyIndex(list(self.recent)[::-1])  # the newest first
+            copies = [CopyIndex(self._copies(s), fallback=recent) for s in sentences]
         generations = generate(self.model, self.tokenizer, [chat_messages(s) for s in sentences], o.decoding,
                                batch_size=o.batch_size, constraint_for_batch=constraint_for if constrained else None,
                                share_prefix=o.share_prefix,
                                fast_forward=o.fast_forward if fast_forward is None else fast_forward,
                                progress=o.progress, desc="constrained",
-                               drafts=None if drafts is None else [self._draft(d) for d in drafts])
+                               drafts=None if drafts is None else [self._draft(d) for d in drafts],
+                               copies=copies)
+        self.recent.extend(g.tokens for g in generations[-RECENT_REPLIES:])
         for c in {id(c): c for c in made.values()}.values():
             self.stats["steps"] += c.steps
             self.stats["forced_tokens"] += c.forced
@@ -340,11 +373,38 @@ class ConstrainedDecoder:
     def _draft(self, text: str) -> list[int]:
         return self.tokenizer(text, add_special_tokens=False)["input_ids"] + [self.lltok.eos_token]
 
+    def _copies(self, sentence: str) -> list[list[int]]:
+        """The token sequences a value of ``sentence`` is made of (``robocmd.generate.CopyIndex``).
+
+        A value is words i..j as JSON writes them: word i with no space before it, then " word" each.
+        Byte-level BPE tokenizes each word on its own, so the reply's tokens are these words' tokens:
+        one sequence per starting word (cut where a draft would stop), then the whole command.
+        """
+        from robocmd.generate import COPY_DRAFT, DRAFT_MATCH
+
+        ws = [_json(w)[1:-1] for w in words(sentence)]
+        if not ws:
+            return []
+        spaced = self.tokenizer([" " + w for w in ws], add_special_tokens=False)["input_ids"]
+        bare = self.tokenizer(ws, add_special_tokens=False)["input_ids"]
+        whole = [t for word in spaced for t in word]
+        starts = []
+        for i, first in enumerate(bare):
+            seq = list(first)
+            for word in spaced[i + 1:]:
+                if len(seq) >= DRAFT_MATCH + COPY_DRAFT:
+                    break
+                seq += word
+            starts.append(seq)
+        return [*starts, whole]
+
     def predict_many(self, sentences: list[str], drafts: list[str] | None = None) -> list[dict]:
         """Per sentence ``{"output", "command", "attempts", "confidence"}`` (``drafts``: see ``generate``)."""
         from robocmd.generate import confidence
 
         self.stats["commands"] += len(sentences)
+        if drafts is None and self.drafter is not None and self.options.speculative:
+            drafts = [d["output"] for d in self.drafter.predict_many(sentences)]
         generations, where = self.generate(sentences, drafts=drafts)
         results = []
         for g, (c, r) in zip(generations, where):
@@ -370,5 +430,10 @@ def load_constrained(**options) -> ConstrainedDecoder:
     from robocmd.llm import LLMOptions, load_llm
 
     opts = LLMOptions.of("constrained", options)
+    drafter = None
+    if opts.draft_lexicon:
+        from robocmd.nlu import load_grammar_nlu
+
+        drafter = load_grammar_nlu(opts.draft_lexicon)
     model, tokenizer = load_llm(opts, with_adapter=bool(opts.adapter))
-    return ConstrainedDecoder(model, tokenizer, opts)
+    return ConstrainedDecoder(model, tokenizer, opts, drafter=drafter)

@@ -263,7 +263,8 @@ def _penalize(scores: torch.Tensor, seen: list[list[int]], penalty: float) -> to
 def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: Decoding = Decoding(),
              batch_size: int = 32, constraint_for_batch: Callable[[list[int]], Constraint | None] | None = None,
              share_prefix: bool = True, fast_forward: bool = True, progress: bool | None = None,
-             desc: str = "generate", drafts: Sequence[list[int]] | None = None) -> list[Generation]:
+             desc: str = "generate", drafts: Sequence[list[int]] | None = None,
+             copies: Sequence[CopyIndex] | None = None) -> list[Generation]:
     """One reply per conversation, in input order.
 
     ``constraint_for_batch`` is called with the input indices of each batch (in row order) and
@@ -272,6 +273,8 @@ def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: De
     ``drafts``: per conversation, the reply it is expected to be (token ids), or []. Greedy decoding
     then feeds the rest of a draft with the next step and keeps the part the model would have chosen
     itself (speculative decoding; the output is the greedy output, with fewer forward passes).
+    ``copies``: per conversation, the token sequences its reply may copy (a ``CopyIndex``), drafted where
+    ``drafts`` propose nothing, at most ``COPY_DRAFT`` tokens at a time.
     """
     if not conversations:
         return []
@@ -289,7 +292,8 @@ def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: De
             constraint = constraint_for_batch(list(idx)) if constraint_for_batch is not None else None
             for i, g in zip(idx, _generate_batch(model, tokenizer, [rows[i] for i in idx], n_prefix, prefix, decoding,
                                                  constraint, fast_forward, generator,
-                                                 None if drafts is None else [list(drafts[i]) for i in idx])):
+                                                 None if drafts is None else [list(drafts[i]) for i in idx],
+                                                 None if copies is None else [copies[i] for i in idx])):
                 results[i] = g
             bar.update(len(idx))
     finally:
@@ -298,6 +302,11 @@ def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: De
 
 
 DRAFT_MATCH = 3  # tokens: after a disagreement, the draft resumes where it holds the reply's last 3 tokens
+COPY_DRAFT = 8   # tokens copied from the command per step: a value rarely has more words, and the pass costs more per token
+# Positions one step may feed in all, drafts included. Up to here a pass costs little more than one token (SmolLM2, bf16,
+# 2 cores: 1 position 42 ms, 8: 48 ms, 32: 61 ms): one command drafts freely; 33 rows, whose pass is already compute-bound,
+# do not draft at all (a batch of 656 HuRIC commands took 92 s with drafts, 68 s without), and a batch's last rows do.
+SPECULATION_POSITIONS = 64
 
 
 def draft_continuation(draft: Sequence[int], reply: Sequence[int], limit: int) -> list[int]:
@@ -329,6 +338,38 @@ def draft_continuation(draft: Sequence[int], reply: Sequence[int], limit: int) -
     return []
 
 
+class CopyIndex:
+    """Where a reply may copy its command from: the token n-grams of ``sequences`` and what follows each.
+
+    The values of a command are spans of its words, so once a reply is inside a value, the
+    command's next words are the likeliest continuation (prompt-lookup decoding). ``sequences``
+    are token sequences the reply may copy (robocmd.constrained: the command's words as they
+    tokenize inside a JSON value); ``continuation`` finds the longest suffix of the reply, up to
+    ``DRAFT_MATCH`` tokens, at its first place in them, and proposes what follows it there.
+
+    Example: sequences [[5, 6, 7, 8]]: after a reply ending 9 6, [7, 8]; after 9, nothing.
+        >>> CopyIndex([[5, 6, 7, 8]]).continuation([9, 6], 4), CopyIndex([[5, 6, 7, 8]]).continuation([9], 4)
+        ([7, 8], [])
+    """
+
+    def __init__(self, sequences: Sequence[Sequence[int]], fallback: CopyIndex | None = None):
+        self.sequences = [list(s) for s in sequences]
+        self.fallback = fallback  # asked when no suffix of the reply is in these sequences
+        self.index: dict[tuple[int, ...], tuple[int, int]] = {}  # n-gram -> (sequence, end) of its first place
+        for k, seq in enumerate(self.sequences):
+            for end in range(1, len(seq)):  # an n-gram at the very end has nothing after it
+                for n in range(1, min(DRAFT_MATCH, end) + 1):
+                    self.index.setdefault(tuple(seq[end - n:end]), (k, end))
+
+    def continuation(self, reply: Sequence[int], limit: int) -> list[int]:
+        for n in range(min(DRAFT_MATCH, len(reply)), 0, -1):
+            found = self.index.get(tuple(reply[-n:]))
+            if found is not None:
+                k, end = found
+                return self.sequences[k][end:end + max(limit, 0)]
+        return self.fallback.continuation(reply, limit) if self.fallback is not None else []
+
+
 def _fit(allowed: torch.Tensor, vocab: int) -> torch.Tensor:
     """A constraint's mask cut or padded to the logits' width (tokens beyond the tokenizer's vocabulary: never)."""
     if allowed.shape[-1] < vocab:
@@ -338,7 +379,7 @@ def _fit(allowed: torch.Tensor, vocab: int) -> torch.Tensor:
 
 def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, prefix, decoding: Decoding,
                     constraint: Constraint | None, fast_forward: bool, generator,
-                    drafts: list[list[int]] | None = None) -> list[Generation]:
+                    drafts: list[list[int]] | None = None, copies: list[CopyIndex] | None = None) -> list[Generation]:
     from transformers import DynamicCache
 
     device = next(model.parameters()).device
@@ -366,7 +407,23 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
     pending = {r: [] for r in live}  # tokens taken but not yet fed to the model
     proposed = {r: [] for r in live}  # draft tokens fed after the pending ones in the last step, not yet verified
     budget = decoding.max_new_tokens
-    speculate = drafts is not None and decoding.temperature <= 0 and decoding.repetition_penalty == 1.0
+    speculate = (drafts is not None or copies is not None) and decoding.temperature <= 0 \
+        and decoding.repetition_penalty == 1.0
+
+    forced_text = getattr(constraint, "forced_text", None)
+
+    def propose(r: int, room: int) -> list[int]:
+        """What comes next after row r's pending tokens, as far as the constraint forces its text, then as its
+        draft, else its command, says (what the next step feeds after its pending tokens): at most ``room``."""
+        limit = min(budget - 1 - len(out_tokens[r]), room)
+        if limit <= 0:
+            return []
+        forced = forced_text(r)[:limit] if forced_text is not None else []
+        reply, limit = out_tokens[r] + forced, limit - len(forced)
+        got = draft_continuation(drafts[r], reply, limit) if drafts is not None else []
+        if not got and copies is not None:
+            got = copies[r].continuation(reply, min(limit, COPY_DRAFT))
+        return forced + got
 
     def take(r: int, token: int, lp: float, single: bool) -> list[int]:
         """Record row r's chosen token and the tokens the constraint then forces; returns them."""
@@ -427,9 +484,10 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
         # this step's tokens, padded on the left: every row's last fed token is in the last column
         step = _step_width([len(pending[r]) for r in live])
         if speculate:  # a row feeds the rest of its draft after its pending tokens, to be checked next step
+            room = SPECULATION_POSITIONS // len(live)
             for r in live:
                 if len(pending[r]) <= step:
-                    proposed[r] = draft_continuation(drafts[r], out_tokens[r], budget - 1 - len(out_tokens[r]))
+                    proposed[r] = propose(r, room - len(pending[r]))
             step = max([step] + [len(pending[r]) + len(proposed[r]) for r in live if proposed[r]])
         ids = torch.full((len(live), step), pad, dtype=torch.long)
         grow = torch.zeros((len(live), step), dtype=torch.long)

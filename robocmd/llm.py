@@ -56,10 +56,16 @@ class LLMOptions:
     threads: int | None = None             # torch intra-op threads; null = torch's default
     dtype: str = "bfloat16"                # "bfloat16" (fast on AVX512-BF16/AMX CPUs, as trained) or "float32"
     merge_adapter: bool = True             # fold LoRA into the weights (in fp32, then cast): faster than LoRA layers
+    merge_cache: bool = True               # keep the merged weights for the next start (robocmd.models.cache_root())
     share_prefix: bool = True              # the shared system turn's cache, once per process (robocmd.generate)
     fast_forward: bool = True              # constrained: tokens the grammar forces skip the model (same output)
     draft_hint: bool = True                # guided: grammar_nlu's parse is the constrained decoder's draft, kept where
                                            # the model agrees (speculative decoding: the same greedy output, fewer passes)
+    speculative: bool = True               # constrained, guided: drafts checked by the model in one pass (the text the
+                                           # grammar forces, the command's next words inside a value, a draft parse):
+                                           # the same greedy output, fewer forward passes (robocmd.generate)
+    draft_lexicon: str | None = None       # constrained: grammar_nlu's parse with this lexicon is the draft too (one
+                                           # command at a time: a fraction of the passes); the output stays the LLM's
     progress: bool | None = None           # progress bar; None = only for runs of 32+ commands
     # hybrid only
     max_feedback_rounds: int = 2           # feedback re-prompts after the first reply; 0..3
@@ -79,6 +85,8 @@ class LLMOptions:
                                    or opts.feedback_temperature != cls.feedback_temperature):
             raise ValueError(f"{method}: max_feedback_rounds, constrained_first and feedback_temperature are options "
                              "of hybrid only")
+        if opts.draft_lexicon and method != "constrained":
+            raise ValueError(f"{method}: draft_lexicon is an option of constrained only (guided drafts with its own parse)")
         if opts.max_feedback_rounds < 0:
             raise ValueError(f"max_feedback_rounds must be >= 0, got {opts.max_feedback_rounds}")
         if opts.dtype not in ("bfloat16", "float32", "float16"):
@@ -102,7 +110,7 @@ def load_llm(options: LLMOptions, with_adapter: bool):
             raise ValueError("this method needs an adapter: set infer.<method>.adapter or pass --adapter DIR")
         adapter = Path(options.adapter)
     model, tokenizer = load_model(Path(options.base_model), adapter=adapter, dtype=resolve_dtype(options.dtype),
-                                  merge=options.merge_adapter)
+                                  merge=options.merge_adapter, cache=options.merge_cache)
     return model, tokenizer
 
 

@@ -191,12 +191,14 @@ def resolve_dtype(dtype: torch.dtype | str, device: str | None = None) -> torch.
 
 
 def load_model(path: str | Path, adapter: Path | None = None, dtype: torch.dtype | str = torch.float32,
-               device: str | None = None, merge: bool = False):
+               device: str | None = None, merge: bool = False, cache: bool = True):
     """A materialized model directory (and optionally a LoRA adapter) -> ``(model, tokenizer)`` in eval mode.
 
     The tokenizer pads on the left, as batched generation needs. ``merge=True`` folds the
     adapter into the weights, in fp32 and then cast to ``dtype`` (``merge_lora``; faster
-    generation than LoRA layers, logits equal up to float rounding).
+    generation than LoRA layers, logits equal up to float rounding). With ``cache``, the merged
+    weights are kept in ``merged_cache_dir`` and later starts load them as they are (the merge
+    takes ~1.2 s of a start for SmolLM2; loading them, what loading the base model takes).
     """
     from transformers import AutoModelForCausalLM, AutoTokenizer
 
@@ -204,25 +206,73 @@ def load_model(path: str | Path, adapter: Path | None = None, dtype: torch.dtype
     if not (path / "config.json").is_file():
         raise FileNotFoundError(f"{path}: no model directory (config.json missing); run `dvc repro base_model`")
     dtype = getattr(torch, dtype) if isinstance(dtype, str) else dtype
+    if adapter is not None and not (Path(adapter) / "adapter_config.json").is_file():
+        raise FileNotFoundError(f"{adapter}: no LoRA adapter (adapter_config.json missing); run `dvc repro train`")
     tokenizer = AutoTokenizer.from_pretrained(path)
     tokenizer.padding_side = "left"
     if tokenizer.pad_token is None:
         tokenizer.pad_token = tokenizer.eos_token
-    model = AutoModelForCausalLM.from_pretrained(path, dtype=dtype)
-    if adapter is not None:
-        adapter = Path(adapter)
-        if not (adapter / "adapter_config.json").is_file():
-            raise FileNotFoundError(f"{adapter}: no LoRA adapter (adapter_config.json missing); run `dvc repro train`")
-        if not (merge and merge_lora(model, adapter)):
-            from peft import PeftModel
+    cached = merged_cache_dir(path, Path(adapter), dtype) if adapter is not None and merge and cache else None
+    if cached is not None and (cached / "config.json").is_file():
+        model = AutoModelForCausalLM.from_pretrained(cached, dtype=dtype)
+    else:
+        model = AutoModelForCausalLM.from_pretrained(path, dtype=dtype)
+        if adapter is not None:
+            if not (merge and merge_lora(model, Path(adapter))):
+                from peft import PeftModel
 
-            model = PeftModel.from_pretrained(model, adapter)
-            if merge:
-                model = model.merge_and_unload()
+                model = PeftModel.from_pretrained(model, adapter)
+                if merge:
+                    model = model.merge_and_unload()
+            if cached is not None:
+                _save_atomically(model, cached)
     if device:
         model.to(device)
     model.eval()
     return model, tokenizer
+
+
+MERGED_FORMAT = 1  # bump when merge_lora's arithmetic changes: old cached merges are then never read
+
+
+def cache_root() -> Path:
+    """Where merged models are kept: $ROBOCMD_CACHE, else $XDG_CACHE_HOME/robocmd, else ~/.cache/robocmd."""
+    if os.environ.get("ROBOCMD_CACHE"):
+        return Path(os.environ["ROBOCMD_CACHE"])
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "robocmd"
+
+
+def merged_cache_dir(base: Path, adapter: Path, dtype: torch.dtype) -> Path:
+    """The cache folder of ``base`` + ``adapter`` merged in ``dtype``, named by what they hold.
+
+    The adapter's files are hashed whole (a few MB); the base's weights by name, size and
+    modification time (hundreds of MB: rewriting them, as ``dvc repro base_model`` does, changes
+    the time), its config whole. Any change gives another folder, so a stale merge is never loaded.
+    """
+    def stat(p: Path) -> list:
+        info = p.stat()
+        return [p.name, info.st_size, info.st_mtime_ns]
+
+    key = {"format": MERGED_FORMAT, "dtype": str(dtype),
+           "base": [_sha256(base / "config.json"), *[stat(p) for p in sorted(base.glob("*.safetensors"))]],
+           "adapter": [_sha256(p) for p in sorted(Path(adapter).glob("adapter_*"))]}
+    digest = hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:20]
+    return cache_root() / "merged" / digest
+
+
+def _save_atomically(model, out_dir: Path) -> None:
+    """Write the model (weights and config, no tokenizer) to ``out_dir`` via a temporary sibling; a failure to
+    write (read-only or full disk) only costs the next start the merge again."""
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=out_dir.parent, prefix=f".{out_dir.name}.", suffix=".tmp"))
+    try:
+        model.save_pretrained(tmp)
+        os.replace(tmp, out_dir)
+    except OSError:
+        shutil.rmtree(tmp, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
 
 
 def merge_lora(model, adapter: Path) -> bool:

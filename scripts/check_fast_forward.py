@@ -1,19 +1,21 @@
-"""Check that fast-forward of forced tokens, or a draft, changes nothing: constrained decoding with and without, on every command.
+"""Check that the decoder's shortcuts change nothing: constrained decoding with and without them, on every command.
 
     PYTHONPATH=. python scripts/check_fast_forward.py --adapter models/adapters/smollm2-lora
     PYTHONPATH=. python scripts/check_fast_forward.py --input data/split/train.jsonl --n 66 --set dtype=float32
     PYTHONPATH=. python scripts/check_fast_forward.py --adapter A --drafts data/lexicon.json --batch-size 1
+    PYTHONPATH=. python scripts/check_fast_forward.py --set speculative=false      # fast-forward alone
 
---drafts LEXICON compares decoding with grammar_nlu's parse as the draft (the guided method's speculative
-decoding) against decoding without one, both with fast-forward; --batch-size 1 decodes one command at a
-time, as a robot asks.
+The shortcuts: fast-forward (a token the grammar forces is appended without a forward pass) and
+speculative drafts (the text the grammar forces, the command's words inside a value, and with
+--drafts LEXICON grammar_nlu's parse, as constrained's draft_lexicon and guided do), each checked by
+the model in one pass. The reference asks the model for every token, one step at a time.
+--batch-size 1 decodes one command at a time, as a robot asks.
 
 Options are params.yaml ``infer.constrained`` (then ``--set KEY=VALUE``). Both runs decode the
-same batches greedily; fast-forward appends the tokens the grammar forces (a mask that admits
-one token) without a forward pass, step-by-step asks the model for each. Prints the count of
-token-identical outputs, the forward passes and the time of each run, and the first differences.
-The two can differ only by float rounding: a multi-token forward pass rounds differently from
-one-token passes, which can flip a near-tie between two allowed tokens (more likely in bf16).
+same batches greedily. Prints the count of token-identical outputs, the forward passes and the
+time of each run, and the first differences. The two can differ only by float rounding: a
+multi-token forward pass rounds differently from one-token passes, which can flip a near-tie
+between two allowed tokens (more likely in bf16).
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--input", type=Path, default=Path("data/huric.jsonl"), help="all 656 HuRIC commands by default")
     ap.add_argument("--n", type=int, default=None, help="only the first N commands")
     ap.add_argument("--params", type=Path, default=Path("params.yaml"))
-    ap.add_argument("--drafts", type=Path, help="a lexicon: compare with grammar_nlu's parse as the draft, not fast-forward")
+    ap.add_argument("--drafts", type=Path, help="a lexicon: grammar_nlu's parse is a draft too (constrained's draft_lexicon)")
     ap.add_argument("--batch-size", type=int, help="commands per batch (default: infer.constrained.batch_size)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="an LLMOptions field, value as YAML")
     args = ap.parse_args(argv)
@@ -69,19 +71,19 @@ def main(argv: list[str] | None = None) -> None:
 
     generate_module._forward = counted
     runs = {}
-    for first in (True, False):  # True: fast-forward (or the draft); False: the reference
+    for first in (True, False):  # True: the shortcuts as configured; False: the reference, one token a step
         passes[0] = 0
         start = time.perf_counter()
-        if drafts is None:
-            generations, _ = method.generate(sentences, fast_forward=first)
+        if first:
+            generations, _ = method.generate(sentences, drafts=drafts)
         else:
-            generations, _ = method.generate(sentences, drafts=drafts if first else None)
+            generations, _ = method.generate(sentences, fast_forward=False, speculative=False)
         runs[first] = (generations, time.perf_counter() - start, passes[0])
     fast, step = runs[True][0], runs[False][0]
     same = [f.tokens == s.tokens for f, s in zip(fast, step)]
     tokens = sum(g.new_tokens for g in fast)
     forced = sum(sum(g.forced) for g in fast)
-    names = ("fast_forward", "step_by_step") if drafts is None else ("grammar_draft", "no_draft")
+    names = ("shortcuts", "step_by_step")
     print(json.dumps({
         "commands": len(sentences), "identical": sum(same), "options": {k: v for k, v in options.items() if k != "progress"},
         "tokens": tokens, "forced_tokens": forced,

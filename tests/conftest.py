@@ -12,6 +12,13 @@ ROOT = Path(__file__).resolve().parent.parent
 SHARED_HURIC = ROOT.parent / "shared" / "huric" / "en"
 
 
+@pytest.fixture(scope="session", autouse=True)
+def merged_model_cache(tmp_path_factory):
+    """Merged adapters go to a folder of this run (subprocesses inherit it), not the user's cache."""
+    os.environ["ROBOCMD_CACHE"] = str(tmp_path_factory.mktemp("robocmd_cache"))
+    return Path(os.environ["ROBOCMD_CACHE"])
+
+
 def venv_env(**extra: str) -> dict:
     """The environment for `dvc` subprocesses: the stages' `python` must be this interpreter,
     also when the tests run as `.venv/bin/python -m pytest` without an activated venv."""

@@ -305,3 +305,61 @@ def test_parser_loads_the_constrained_method(tokenizer, tiny_model, tmp_path):
     assert all(is_valid(r["command"]) for r in results)
     assert results[1]["command"] == {"frames": []}
 
+
+
+# ---------------------------------------------------------------- speculative drafts
+
+
+def test_speculative_drafts_change_nothing(tokenizer, tiny_model):
+    """The grammar's forced text, the command's words and a draft parse, checked by the model: the greedy
+    output of plain step-by-step decoding, token for token, batched and one at a time."""
+    hint = '{"frames":[{"frame":"Bringing","elements":{"Theme":"the book","Goal":"to the kitchen"}}]}'
+    for batch_size in (5, 1):
+        decoder = ConstrainedDecoder(tiny_model, tokenizer, options(batch_size=batch_size, max_new_tokens=48))
+        plain, _ = decoder.generate(SENTENCES, fast_forward=False, speculative=False)
+        for drafts in (None, [hint] * len(SENTENCES)):
+            fast, _ = decoder.generate(SENTENCES, drafts=drafts)
+            assert [g.tokens for g in fast] == [g.tokens for g in plain]
+
+
+def test_forced_text_drafts_the_quote_the_model_takes(tokenizer):
+    """After an element's name the grammar forces '":' (a string or a list follows), after "elements": a '{'
+    (an element or the frame's end): the draft adds the quote, so ':"' and '{"' are drafted whole."""
+    constraint = make_constraint(tokenizer, ["shut off the boiler"])
+    text = '{"frames":[{"frame":"Change_operational_state","elements":'
+    for prefix, drafted in ((text, '{"'), (text + '{"Device', '":"')):
+        constraint = make_constraint(tokenizer, ["shut off the boiler"])
+        for token in tokenizer.encode(prefix, add_special_tokens=False):
+            constraint.advance(0, token, fast_forward=False)
+        assert tokenizer.decode(constraint.forced_text(0)) == drafted
+
+
+def test_copies_are_the_command_words_as_a_value_tokenizes(tokenizer, tiny_model):
+    from robocmd.generate import CopyIndex
+
+    decoder = ConstrainedDecoder(tiny_model, tokenizer, options())
+    copies = decoder._copies('put the "red" box')
+    assert [tokenizer.decode(c) for c in copies] == ['put the \\"red\\" box', 'the \\"red\\" box',
+                                                    '\\"red\\" box', "box", ' put the \\"red\\" box']
+    reply = tokenizer.encode('{"frames":[{"frame":"Placing","elements":{"Theme":"the', add_special_tokens=False)
+    assert tokenizer.decode(CopyIndex(copies).continuation(reply, 8)) == ' \\"red\\" box'
+
+
+def test_draft_lexicon_makes_the_grammar_parse_the_draft(tokenizer, tiny_model):
+    class Drafter:
+        def predict_many(self, sentences):
+            return [{"output": f"draft of {s}"} for s in sentences]
+
+    decoder = ConstrainedDecoder(tiny_model, tokenizer, options(max_new_tokens=32), drafter=Drafter())
+    seen = {}
+    real = decoder.generate
+
+    def spy(sentences, drafts=None, **kw):
+        seen["drafts"] = drafts
+        return real(sentences, drafts=drafts, **kw)
+
+    decoder.generate = spy
+    decoder.predict_many(["go to the kitchen"])
+    assert seen["drafts"] == ["draft of go to the kitchen"]
+    with pytest.raises(ValueError, match="draft_lexicon"):
+        LLMOptions.of("finetuned", {"draft_lexicon": "data/lexicon.json"})

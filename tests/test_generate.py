@@ -228,3 +228,29 @@ def test_drafts_under_the_grammar_constraint_change_nothing(tiny):
                            drafts=drafts)
         assert [g.tokens for g in drafted] == [g.tokens for g in plain]
         assert [g.forced for g in drafted] == [g.forced for g in plain]
+
+
+# ---------------------------------------------------------------- copies (prompt lookup)
+
+
+def test_copy_index_proposes_what_follows_the_longest_matching_suffix():
+    index = gen.CopyIndex([[1, 2, 3, 4], [9, 2, 3, 7, 8]])
+    assert index.continuation([5, 2, 3], 9) == [4]          # 2 3 first appears in the first sequence
+    assert index.continuation([9, 2, 3], 9) == [7, 8]       # 9 2 3 only in the second: the longer match wins
+    assert index.continuation([5, 7], 1) == [8]             # at most limit tokens
+    assert index.continuation([5, 6], 9) == [] and index.continuation([], 9) == []
+    assert index.continuation([5, 4], 9) == []              # 4 ends its sequence: nothing follows it
+
+
+def test_copies_give_the_same_tokens_in_fewer_passes(tiny, monkeypatch):
+    """Copies that hold the reply itself: the lookup drafts most of it, and the output is still the greedy one."""
+    model, tokenizer = tiny
+    decoding = Decoding(max_new_tokens=12)
+    passes = _counting(monkeypatch)
+    plain = generate(model, tokenizer, conversations(), decoding, batch_size=1)
+    without = passes[0]
+    passes[0] = 0
+    copied = generate(model, tokenizer, conversations(), decoding, batch_size=1,
+                      copies=[gen.CopyIndex([g.tokens]) for g in plain])
+    assert [g.tokens for g in copied] == [g.tokens for g in plain]
+    assert passes[0] < without

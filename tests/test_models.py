@@ -78,6 +78,32 @@ def test_merge_lora_equals_peft_merge(tiny_dir, tmp_path, rslora):
         assert not torch.allclose(ours(ids).logits, load_model(tiny_dir)[0](ids).logits, atol=1e-3)  # it did change
 
 
+def test_a_merged_adapter_is_cached_and_loaded_as_it_is(tiny_dir, tmp_path, monkeypatch):
+    """The first start merges and keeps the merge; the next loads it without merging, with the same weights;
+    another adapter (or dtype) has another cache folder."""
+    from peft import LoraConfig, get_peft_model
+
+    monkeypatch.setenv("ROBOCMD_CACHE", str(tmp_path / "cache"))
+    torch.manual_seed(1)
+    adapters = []
+    for name in ("a", "b"):
+        get_peft_model(load_model(tiny_dir)[0], LoraConfig(r=2, target_modules=["q_proj"], init_lora_weights=False)
+                       ).save_pretrained(tmp_path / name)
+        adapters.append(tmp_path / name)
+    first, _ = load_model(tiny_dir, adapter=adapters[0], merge=True)
+    folder = models.merged_cache_dir(tiny_dir, adapters[0], torch.float32)
+    assert (folder / "config.json").is_file() and folder.parent == tmp_path / "cache" / "merged"
+
+    def no_merge(*args):
+        raise AssertionError("merged again")
+
+    monkeypatch.setattr(models, "merge_lora", no_merge)
+    again, _ = load_model(tiny_dir, adapter=adapters[0], merge=True)
+    assert all(torch.equal(v, again.state_dict()[k]) for k, v in first.state_dict().items())
+    assert models.merged_cache_dir(tiny_dir, adapters[1], torch.float32) != folder
+    assert models.merged_cache_dir(tiny_dir, adapters[0], torch.bfloat16) != folder
+
+
 def test_merge_lora_leaves_other_adapters_to_peft(tiny_dir, tmp_path):
     """A DoRA adapter is not plain LoRA: merge_lora changes nothing and says so."""
     from peft import LoraConfig, get_peft_model
