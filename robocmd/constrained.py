@@ -132,14 +132,25 @@ _LL_TOKENIZERS: dict[int, tuple[object, object]] = {}
 
 
 def ll_tokenizer(tokenizer):
-    """The llguidance view of a fast HF tokenizer (~1 s to build; cached per tokenizer object)."""
+    """The llguidance view of a fast HF tokenizer (cached per tokenizer object).
+
+    Built from the tokenizer's own JSON, without llguidance.hf's defensive copy (which only clears
+    padding and truncation, unset here) and without its token "slices" (a mask speed-up for free
+    text; this grammar's masks take ~0.04 ms either way): 0.19 s of a start instead of 0.34 s.
+    """
+    import llguidance
     import llguidance.hf
 
     key = id(tokenizer)
     if key not in _LL_TOKENIZERS:
         if tokenizer.eos_token_id is None:
             raise ValueError("the tokenizer has no eos token; the constrained decoder needs one to end a command")
-        _LL_TOKENIZERS[key] = (tokenizer, llguidance.hf.from_tokenizer(tokenizer, eos_token=tokenizer.eos_token_id))
+        backend = getattr(tokenizer, "backend_tokenizer", None)
+        if backend is not None and backend.padding is None and backend.truncation is None:
+            lltok = llguidance.LLTokenizer(backend.to_str(), eos_token=tokenizer.eos_token_id, slices=[])
+        else:
+            lltok = llguidance.hf.from_tokenizer(tokenizer, eos_token=tokenizer.eos_token_id)
+        _LL_TOKENIZERS[key] = (tokenizer, lltok)
     return _LL_TOKENIZERS[key][1]
 
 

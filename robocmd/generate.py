@@ -152,19 +152,71 @@ def _progress(total: int, desc: str, enabled: bool | None):
 _PREFIXES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def _forward(model, ids, mask, positions, cache, keep: int = 1):
-    """Float logits of the last ``keep`` positions, [rows, keep, vocab]."""
-    name = getattr(model, "_robocmd_cache_kwarg", None)
-    if name is None:  # transformers 5 renamed past_key_values to cache
-        base = model.get_base_model() if hasattr(model, "get_base_model") else model
-        name = "cache" if "cache" in inspect.signature(base.forward).parameters else "past_key_values"
+def _cache_kwarg(module) -> str:
+    """The name of ``module.forward``'s key/value cache argument (transformers 5 renamed past_key_values to cache)."""
+    base = module.get_base_model() if hasattr(module, "get_base_model") else module
+    return "cache" if "cache" in inspect.signature(base.forward).parameters else "past_key_values"
+
+
+def _forward(model, ids, mask, positions, cache, keep: int = 1, head=None):
+    """The last ``keep`` positions, [rows, keep, ...]: float logits over the vocabulary, or with ``head``
+    (``_gather_head``), the decoder's hidden states, whose logits ``_scores`` computes where needed."""
+    module = head.decoder if head is not None else model
+    name = getattr(module, "_robocmd_cache_kwarg", None)
+    if name is None:
+        name = _cache_kwarg(module)
         try:
-            model._robocmd_cache_kwarg = name
+            module._robocmd_cache_kwarg = name
         except AttributeError:
             pass
-    out = model(input_ids=ids, attention_mask=mask, position_ids=positions, use_cache=True, logits_to_keep=keep,
-                **{name: cache})
-    return out.logits[:, -keep:, :].float()
+    kwargs = dict(input_ids=ids, attention_mask=mask, position_ids=positions, use_cache=True, **{name: cache})
+    if head is not None:
+        return module(**kwargs).last_hidden_state[:, -keep:, :]
+    return model(**kwargs, logits_to_keep=keep).logits[:, -keep:, :].float()
+
+
+# Model types whose logits are a bias-free linear map of the decoder's last hidden state (no scaling or soft-capping).
+PLAIN_HEAD_MODELS = {"llama", "mistral", "qwen2", "qwen3"}
+GATHER_MAX = 8192  # allowed tokens beyond which the whole vocabulary is scored (the gather then saves little)
+
+
+@dataclass(frozen=True)
+class _Head:
+    decoder: torch.nn.Module
+    weight: torch.Tensor  # [vocab, hidden]
+
+
+def _gather_head(model) -> _Head | None:
+    """The decoder and output weights of a model whose logits may be computed for some tokens only, else None.
+
+    Under a constraint only the allowed tokens' logits are needed: a few dozen rows of the 49152 x 576
+    output matrix instead of all of it, the largest single matrix of SmolLM2's pass. The gathered
+    rows' logits are bit for bit those of the whole matrix (scripts/check_fast_forward.py counts it).
+    """
+    base = model.get_base_model() if hasattr(model, "get_base_model") else model
+    config = getattr(base, "config", None)
+    out = base.get_output_embeddings() if hasattr(base, "get_output_embeddings") else None
+    if getattr(config, "model_type", None) not in PLAIN_HEAD_MODELS or not isinstance(out, torch.nn.Linear) \
+            or out.bias is not None or not hasattr(base, "get_decoder"):
+        return None
+    return _Head(base.get_decoder(), out.weight)
+
+
+def _scores(states: torch.Tensor, picks: list[tuple[int, int]], allowed: torch.Tensor | None,
+            head: _Head | None) -> torch.Tensor:
+    """Float scores [len(picks), vocab] at the (row, position) picks of a forward pass's output: its logits,
+    or its hidden states times the allowed tokens' output rows; -inf where ``allowed`` is False."""
+    vectors = torch.stack([states[p, j] for p, j in picks])
+    if head is None or allowed is None:
+        scores = vectors if head is None else torch.nn.functional.linear(vectors, head.weight).float()
+        return scores if allowed is None else scores.masked_fill(~allowed, float("-inf"))
+    cols = allowed.any(0).nonzero().squeeze(-1)
+    if len(cols) > GATHER_MAX:
+        scores = torch.nn.functional.linear(vectors, head.weight).float()
+    else:
+        scores = torch.full(allowed.shape, float("-inf"), device=vectors.device)
+        scores[:, cols] = torch.nn.functional.linear(vectors, head.weight[cols]).float()
+    return scores.masked_fill(~allowed, float("-inf"))
 
 
 def warm_prefix(model, tokenizer, conversations: Sequence[list[dict]]) -> int:
@@ -397,7 +449,9 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
     cache = DynamicCache(ddp_cache_data=[(k.expand(batch, -1, -1, -1).contiguous(), v.expand(batch, -1, -1, -1).contiguous())
                                          for k, v in prefix]) if prefix else DynamicCache()
     positions = (mask.cumsum(-1) - 1).clamp(min=0)[:, n_prefix:]
-    logits = _forward(model, ids.to(device), mask.to(device), positions.to(device), cache)
+    head = _gather_head(model) if constraint is not None else None
+    states = _forward(model, ids.to(device), mask.to(device), positions.to(device), cache, head=head)
+    vocab = head.weight.shape[0] if head is not None else states.shape[-1]
 
     out_tokens: list[list[int]] = [[] for _ in range(batch)]
     out_logp: list[list[float]] = [[] for _ in range(batch)]
@@ -437,29 +491,23 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
         finished[r] = eos in new
         return new
 
-    def choose_one(r: int, scores: torch.Tensor) -> tuple[int, float, bool]:
-        """Row r's greedy choice from its scores [vocab] under the constraint (the draft walk)."""
-        single = False
-        if constraint is not None:
-            allowed = _fit(constraint.allowed([r]).to(scores.device), scores.shape[-1])[0]
-            scores, single = scores.masked_fill(~allowed, float("-inf")), allowed.sum().item() == 1
-        tokens, logps = _choose(scores[None], decoding, generator)
-        return tokens.item(), logps.item(), single
+    def choose_one(r: int, p: int, j: int) -> tuple[int, float, bool]:
+        """Row r's greedy choice at position j of cache row p under the constraint (the draft walk)."""
+        allowed = _fit(constraint.allowed([r]).to(device), vocab) if constraint is not None else None
+        tokens, logps = _choose(_scores(states, [(p, j)], allowed, head), decoding, generator)
+        return tokens.item(), logps.item(), allowed is not None and allowed.sum().item() == 1
 
     while live:
         # rows that fed everything they took choose their next token from the logits after their last
         # pending token; a row that also fed draft tokens then walks on through them while they agree
         ready = [p for p, r in enumerate(live) if not pending[r]]
         rows = [live[p] for p in ready]
-        scores = torch.stack([logits[p, logits.shape[1] - 1 - len(proposed[live[p]])] for p in ready]) if rows else None
-        if decoding.repetition_penalty != 1.0 and rows:
-            scores = _penalize(scores.clone(), [prompts[r] + out_tokens[r] for r in rows], decoding.repetition_penalty)
-        allowed = None
-        if constraint is not None and rows:
-            allowed = _fit(constraint.allowed(rows).to(scores.device), scores.shape[-1])
-            scores = scores.masked_fill(~allowed, float("-inf"))
         firsts = []
         if rows:
+            allowed = _fit(constraint.allowed(rows).to(device), vocab) if constraint is not None else None
+            scores = _scores(states, [(p, states.shape[1] - 1 - len(proposed[live[p]])) for p in ready], allowed, head)
+            if decoding.repetition_penalty != 1.0:  # a masked -inf stays -inf
+                scores = _penalize(scores, [prompts[r] + out_tokens[r] for r in rows], decoding.repetition_penalty)
             tokens, logps = _choose(scores, decoding, generator)
             singles = (allowed.sum(-1) == 1).tolist() if allowed is not None else [False] * len(rows)
             firsts = list(zip(tokens.tolist(), logps.tolist(), singles))
@@ -469,7 +517,7 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
             # draft[:i] matched what was chosen: their cache entries are right, the logits after them are used
             while (draft and not finished[r] and len(out_tokens[r]) < budget and len(made) <= len(draft)
                    and made == draft[:len(made)]):
-                made += take(r, *choose_one(r, logits[p, logits.shape[1] - 1 - len(draft) + len(made)]))
+                made += take(r, *choose_one(r, p, states.shape[1] - 1 - len(draft) + len(made)))
             agree = _common_prefix([made, draft]) if draft else 0
             if len(draft) > agree:  # the draft tokens after the first disagreement were never said: hide them
                 mask[p, mask.shape[1] - (len(draft) - agree):] = 0
@@ -500,7 +548,7 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
         mask = torch.cat([mask, grow], dim=1)
         positions = (mask.cumsum(-1) - 1).clamp(min=0)[:, -step:]
         width = 1 + max(len(proposed[r]) for r in live)
-        logits = _forward(model, ids.to(device), mask.to(device), positions.to(device), cache, keep=width)
+        states = _forward(model, ids.to(device), mask.to(device), positions.to(device), cache, keep=width, head=head)
 
     results = []
     for r in range(batch):

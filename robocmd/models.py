@@ -245,17 +245,18 @@ def cache_root() -> Path:
 def merged_cache_dir(base: Path, adapter: Path, dtype: torch.dtype) -> Path:
     """The cache folder of ``base`` + ``adapter`` merged in ``dtype``, named by what they hold.
 
-    The adapter's files are hashed whole (a few MB); the base's weights by name, size and
-    modification time (hundreds of MB: rewriting them, as ``dvc repro base_model`` does, changes
-    the time), its config whole. Any change gives another folder, so a stale merge is never loaded.
+    The configs are hashed whole; the weights by path, size and modification time (hashing them
+    would cost a start more than the merge saves; writing them, as training or ``dvc checkout``
+    does, changes the time). Any change gives another folder, so a stale merge is never loaded.
     """
     def stat(p: Path) -> list:
         info = p.stat()
-        return [p.name, info.st_size, info.st_mtime_ns]
+        return [str(p.resolve()), info.st_size, info.st_mtime_ns]
 
+    adapter = Path(adapter)
     key = {"format": MERGED_FORMAT, "dtype": str(dtype),
            "base": [_sha256(base / "config.json"), *[stat(p) for p in sorted(base.glob("*.safetensors"))]],
-           "adapter": [_sha256(p) for p in sorted(Path(adapter).glob("adapter_*"))]}
+           "adapter": [_sha256(adapter / "adapter_config.json"), *[stat(p) for p in sorted(adapter.glob("*.safetensors"))]]}
     digest = hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:20]
     return cache_root() / "merged" / digest
 

@@ -1,18 +1,23 @@
 """Benchmark what a robot waits for: cold start, one-command latency, batched throughput; constrained and finetuned.
 
     PYTHONPATH=. python scripts/bench_latency.py --adapter models/adapters/smollm2-lora
-    PYTHONPATH=. python scripts/bench_latency.py --methods constrained,guided     # guided: + the lexicon
+    PYTHONPATH=. python scripts/bench_latency.py --methods constrained,constrained+lexicon,guided --input data/split/dev.jsonl
     PYTHONPATH=. python scripts/bench_latency.py --adapter A --methods constrained --n 50 --set merge_adapter=false
 
 For each method, with its params.yaml ``infer.<method>`` options (then ``--set KEY=VALUE``):
 - cold start: a fresh ``python`` subprocess, from its start to the first parsed command
-  (imports, model and adapter load, grammar tokenizer, shared-prefix cache, one command);
-  the median of ``--cold`` runs, with the parts the subprocess reports;
+  (imports, model and adapter load, grammar tokenizer, shared-prefix cache, one command; not
+  the interpreter's exit); the median of ``--cold`` runs, with the parts the subprocess reports.
+  The first run of an adapter merges it and caches the merge (robocmd.models.merged_cache_dir),
+  as any first start does; the runs after it load the merge;
 - latency: the model loaded once, a few warm-up commands, then ``--n`` TRAINING commands
   one at a time (``parse``), p50 and p95 of the seconds each took;
 - throughput: ``predict_many`` over the first ``--batch`` training commands at once, in the
   method's own batch_size, as commands per second.
-guided runs constrained with grammar_nlu's parse as the draft, and selects. Targets (2-core CPU): constrained p50 <= 0.40 s, p95 <= 0.60 s, cold start <= 3 s, batched
+``constrained+lexicon`` is constrained with ``draft_lexicon`` (grammar_nlu's parse as one more draft);
+guided runs constrained with that draft, and selects. Use dev or training commands, never test (the
+lexicon was counted on train, so it drafts training commands too well: dev is the fair input).
+Targets (2-core CPU): constrained p50 <= 0.40 s, p95 <= 0.60 s, cold start <= 3 s, batched
 constrained >= finetuned and >= 10 commands/s. Prints one JSON object per method.
 """
 
@@ -35,14 +40,20 @@ ROOT = Path(__file__).resolve().parent.parent
 COLD = """
 import json, sys, time
 t0 = time.perf_counter()
+spawned = float(sys.argv[4])
 from robocmd.parser import CommandParser
 t1 = time.perf_counter()
 parser = CommandParser(sys.argv[1], **json.loads(sys.argv[2]))
 t2 = time.perf_counter()
 command = parser.parse(sys.argv[3])
 t3 = time.perf_counter()
-print(json.dumps({"import_s": t1 - t0, "load_s": t2 - t1, "first_command_s": t3 - t2, "command": command}))
+print(json.dumps({"total_s": time.time() - spawned, "import_s": t1 - t0, "load_s": t2 - t1, "first_command_s": t3 - t2,
+                  "command": command}))
 """
+
+
+# Commands written for the warm-up, none of them timed.
+WARM_UP = ["please move forward", "take the red cup from the shelf", "go to the living room"]
 
 
 def options_for(method: str, params: dict, adapter: str | None, extra: dict, lexicon: str) -> dict:
@@ -54,14 +65,18 @@ def options_for(method: str, params: dict, adapter: str | None, extra: dict, lex
     return {**options, "progress": False, **extra}
 
 
+def parser_method(name: str) -> tuple[str, dict]:
+    """(the parser's method, extra options) of a benchmarked name: ``constrained+lexicon`` drafts with the lexicon."""
+    return ("constrained", {"draft_lexicon": True}) if name == "constrained+lexicon" else (name, {})
+
+
 def cold_start(method: str, options: dict, sentence: str, runs: int) -> dict:
     results = []
     for _ in range(runs):
-        start = time.perf_counter()
-        out = subprocess.run([sys.executable, "-c", COLD, method, json.dumps(options), sentence], cwd=ROOT,
-                             capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)}, check=True)
-        total = time.perf_counter() - start
-        results.append({"total_s": total, **json.loads(out.stdout.strip().splitlines()[-1])})
+        out = subprocess.run([sys.executable, "-c", COLD, method, json.dumps(options), sentence, repr(time.time())],
+                             cwd=ROOT, capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)},
+                             check=True)
+        results.append(json.loads(out.stdout.strip().splitlines()[-1]))
     best = sorted(results, key=lambda r: r["total_s"])[len(results) // 2]
     return {k: round(v, 2) if isinstance(v, float) else v for k, v in best.items() if k != "command"}
 
@@ -85,11 +100,14 @@ def main(argv: list[str] | None = None) -> None:
     params = yaml.safe_load(args.params.read_text(encoding="utf-8"))
     extra = {k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.set)}
     sentences = [r["sentence"] for r in read_jsonl(args.input, required=("sentence",))]
-    for method in args.methods.split(","):
+    for name in args.methods.split(","):
+        method, more = parser_method(name)
         options = options_for(method, params, args.adapter, extra, args.lexicon)
+        if more.get("draft_lexicon"):
+            options["draft_lexicon"] = args.lexicon
         cold = cold_start(method, options, sentences[0], args.cold) if args.cold else None
         parser = CommandParser(method, **options)
-        for s in sentences[-3:]:  # warm-up: first-call allocations
+        for s in WARM_UP:  # first-call allocations
             parser.parse(s)
         seconds = []
         for s in sentences[:args.n]:
@@ -98,11 +116,15 @@ def main(argv: list[str] | None = None) -> None:
             seconds.append(time.perf_counter() - start)
         seconds.sort()
         batch = sentences[:args.batch]
+        # a fresh parser: the last replies draft the command language's structure, and the timed ones would draft
+        # themselves
+        parser = CommandParser(method, **options)
+        parser.predict_many(WARM_UP)
         start = time.perf_counter()
         parser.predict_many(batch)
         batched = time.perf_counter() - start
         print(json.dumps({
-            "method": method, "options": {k: v for k, v in options.items() if k != "progress"},
+            "method": name, "options": {k: v for k, v in options.items() if k != "progress"},
             "cold_start": cold,
             "latency": {"commands": len(seconds), "p50_s": round(statistics.median(seconds), 3),
                         "p95_s": round(seconds[min(len(seconds) - 1, round(0.95 * (len(seconds) - 1)))], 3),
