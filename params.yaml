@@ -106,6 +106,9 @@ infer:
     repetition_penalty: 1.0
     threads: null
     dtype: bfloat16
+    speculative: true        # drafts the model checks in one pass (forced text, the command's words, the last replies):
+                             # the same greedy output in fewer passes. A robot may add draft_lexicon: data/lexicon.json
+                             # (grammar_nlu's parse as a draft too: the README's Speed); this stage loads one artefact
     confidence_power: 2.15
     min_confidence: 0.0
   guided:  # grammar_nlu + constrained (robocmd/guided.py): the grammar's parse is the decoder's draft, the surer answer wins
@@ -122,6 +125,7 @@ infer:
     repetition_penalty: 1.0
     threads: null
     dtype: bfloat16
+    speculative: true
     draft_hint: true       # the grammar's parse as the decoder's draft (speculative decoding: same output, fewer passes)
     confidence_power: 1.7  # the selected (per-side calibrated) confidence is still over-confident on dev: fitted there
     min_confidence: 0.0

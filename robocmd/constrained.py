@@ -23,7 +23,6 @@ Example:
 
 from __future__ import annotations
 
-import collections
 import json
 import re
 import time
@@ -334,7 +333,7 @@ class ConstrainedDecoder:
         self.model, self.tokenizer = model, tokenizer
         self.max_frames, self.mask_threads = max_frames, mask_threads
         self.drafter = drafter  # a method whose outputs are the drafts (options.draft_lexicon: grammar_nlu), or None
-        self.recent: collections.deque = collections.deque(maxlen=RECENT_REPLIES)  # token ids of the last replies
+        self.memory = None  # the last replies (robocmd.generate.ReplyMemory), made with the first speculative call
         self.lltok = ll_tokenizer(tokenizer)  # the ~0.6 s build happens once, at load
         if self.options.share_prefix:
             warm_prefix(model, tokenizer, [chat_messages("a"), chat_messages("b")])
@@ -365,16 +364,17 @@ class ConstrainedDecoder:
         if speculative and constrained:
             from robocmd.generate import CopyIndex
 
-            recent = CopyIndex(list(self.recent)[::-1])  # the newest first
-            copies = [CopyIndex(self._copies(s), fallback=recent) for s in sentences]
+            from robocmd.generate import ReplyMemory
+
+            self.memory = self.memory or ReplyMemory(RECENT_REPLIES)
+            copies = [CopyIndex(self._copies(s), fallback=self.memory) for s in sentences]
         generations = generate(self.model, self.tokenizer, [chat_messages(s) for s in sentences], o.decoding,
                                batch_size=o.batch_size, constraint_for_batch=constraint_for if constrained else None,
                                share_prefix=o.share_prefix,
                                fast_forward=o.fast_forward if fast_forward is None else fast_forward,
                                progress=o.progress, desc="constrained",
                                drafts=None if drafts is None else [self._draft(d) for d in drafts],
-                               copies=copies)
-        self.recent.extend(g.tokens for g in generations[-RECENT_REPLIES:])
+                               copies=copies, memory=self.memory if copies else None)
         for c in {id(c): c for c in made.values()}.values():
             self.stats["steps"] += c.steps
             self.stats["forced_tokens"] += c.forced

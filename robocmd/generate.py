@@ -316,7 +316,7 @@ def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: De
              batch_size: int = 32, constraint_for_batch: Callable[[list[int]], Constraint | None] | None = None,
              share_prefix: bool = True, fast_forward: bool = True, progress: bool | None = None,
              desc: str = "generate", drafts: Sequence[list[int]] | None = None,
-             copies: Sequence[CopyIndex] | None = None) -> list[Generation]:
+             copies: Sequence[CopyIndex] | None = None, memory: ReplyMemory | None = None) -> list[Generation]:
     """One reply per conversation, in input order.
 
     ``constraint_for_batch`` is called with the input indices of each batch (in row order) and
@@ -326,7 +326,8 @@ def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: De
     then feeds the rest of a draft with the next step and keeps the part the model would have chosen
     itself (speculative decoding; the output is the greedy output, with fewer forward passes).
     ``copies``: per conversation, the token sequences its reply may copy (a ``CopyIndex``), drafted where
-    ``drafts`` propose nothing, at most ``COPY_DRAFT`` tokens at a time.
+    ``drafts`` propose nothing, at most ``COPY_DRAFT`` tokens at a time; ``memory``, where one is given
+    (the copies' fallback), receives each reply as its batch ends.
     """
     if not conversations:
         return []
@@ -347,6 +348,8 @@ def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: De
                                                  None if drafts is None else [list(drafts[i]) for i in idx],
                                                  None if copies is None else [copies[i] for i in idx])):
                 results[i] = g
+                if memory is not None:
+                    memory.add(g.tokens)
             bar.update(len(idx))
     finally:
         bar.close()
@@ -407,6 +410,9 @@ class CopyIndex:
     def __init__(self, sequences: Sequence[Sequence[int]], fallback: CopyIndex | None = None):
         self.sequences = [list(s) for s in sequences]
         self.fallback = fallback  # asked when no suffix of the reply is in these sequences
+        self._build()
+
+    def _build(self) -> None:
         self.index: dict[tuple[int, ...], tuple[int, int]] = {}  # n-gram -> (sequence, end) of its first place
         for k, seq in enumerate(self.sequences):
             for end in range(1, len(seq)):  # an n-gram at the very end has nothing after it
@@ -420,6 +426,22 @@ class CopyIndex:
                 k, end = found
                 return self.sequences[k][end:end + max(limit, 0)]
         return self.fallback.continuation(reply, limit) if self.fallback is not None else []
+
+
+class ReplyMemory(CopyIndex):
+    """The last ``size`` replies as a ``CopyIndex``, the newest first: the structure of the command language
+    (``"}}]}`` after a last value, ``","`` then an element's name) recurs from one reply to the next.
+    ``generate`` adds each reply as it finishes, so one call of many commands drafts from the earlier ones.
+    """
+
+    def __init__(self, size: int):
+        super().__init__([])
+        self.size = size
+
+    def add(self, tokens: Sequence[int]) -> None:
+        if self.size > 0 and tokens:
+            self.sequences = ([list(tokens)] + self.sequences)[:self.size]
+            self._build()  # ~1 ms for 16 replies
 
 
 def _fit(allowed: torch.Tensor, vocab: int) -> torch.Tensor:

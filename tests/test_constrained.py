@@ -363,3 +363,14 @@ def test_draft_lexicon_makes_the_grammar_parse_the_draft(tokenizer, tiny_model):
     assert seen["drafts"] == ["draft of go to the kitchen"]
     with pytest.raises(ValueError, match="draft_lexicon"):
         LLMOptions.of("finetuned", {"draft_lexicon": "data/lexicon.json"})
+
+
+def test_ll_tokenizer_is_llguidances_view_of_the_tokenizer(tokenizer):
+    """Built from the tokenizer's JSON without llguidance.hf's copy: the same vocabulary and tokenization."""
+    import llguidance.hf
+
+    ours = ll_tokenizer(tokenizer)
+    theirs = llguidance.hf.from_tokenizer(tokenizer, eos_token=tokenizer.eos_token_id)
+    for text in CORPUS:
+        assert ours.tokenize_str(text) == theirs.tokenize_str(text) == tokenizer.encode(text, add_special_tokens=False)
+    assert (ours.vocab_size, ours.eos_token) == (theirs.vocab_size, theirs.eos_token)

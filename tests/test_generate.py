@@ -254,3 +254,12 @@ def test_copies_give_the_same_tokens_in_fewer_passes(tiny, monkeypatch):
                       copies=[gen.CopyIndex([g.tokens]) for g in plain])
     assert [g.tokens for g in copied] == [g.tokens for g in plain]
     assert passes[0] < without
+
+
+def test_reply_memory_drafts_from_the_newest_replies_it_was_given():
+    memory = gen.ReplyMemory(2)
+    for reply in ([1, 2, 3], [1, 2, 4], [1, 2, 5]):
+        memory.add(reply)
+    assert memory.continuation([9, 1, 2], 5) == [5]       # the newest reply holding 1 2 first
+    assert memory.continuation([9, 2, 3], 5) == []        # [1, 2, 3] was dropped: two are kept
+    assert gen.CopyIndex([[7, 8]], fallback=memory).continuation([1, 2], 5) == [5]   # asked when the copies fail
