@@ -119,7 +119,7 @@ def main(argv: list[str] | None = None) -> None:
         # a fresh parser: the last replies draft the command language's structure, and the timed ones would draft
         # themselves
         parser = CommandParser(method, **options)
-        parser.predict_many(WARM_UP)
+        parser.predict_many(WARM_UP * 11)  # a whole batch of 33: first-call allocations at the batch's shapes
         start = time.perf_counter()
         parser.predict_many(batch)
         batched = time.perf_counter() - start
