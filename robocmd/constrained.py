@@ -362,9 +362,7 @@ class ConstrainedDecoder:
         speculative = o.speculative if speculative is None else speculative
         copies = None
         if speculative and constrained:
-            from robocmd.generate import CopyIndex
-
-            from robocmd.generate import ReplyMemory
+            from robocmd.generate import CopyIndex, ReplyMemory
 
             self.memory = self.memory or ReplyMemory(RECENT_REPLIES)
             copies = [CopyIndex(self._copies(s), fallback=self.memory) for s in sentences]

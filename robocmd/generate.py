@@ -6,7 +6,7 @@ stopping, padding and caching rules, and one place where the constraint plugs in
 
 Prompts are rendered with the tokenizer's chat template (``add_generation_prompt``), sorted
 by length and generated in batches, then returned in input order. Speed on a small CPU
-comes from four things, measured in scripts/bench_latency.py and scripts/bench_infer.py:
+comes from these, measured in scripts/bench_latency.py and scripts/bench_infer.py:
 - batching: one forward pass serves ``batch_size`` commands;
 - the shared prefix: every prompt starts with the same system turn (~80 of ~100 prompt
   tokens). Its key/value cache is computed once per process and model (``warm_prefix``, or
@@ -15,7 +15,13 @@ comes from four things, measured in scripts/bench_latency.py and scripts/bench_i
 - fast-forward: where the constraint admits exactly one token, that token is appended
   without asking the model (a greedy or sampled choice among one token is that token), and
   all such tokens of a row go into the next forward pass together. The output is token for
-  token that of step-by-step decoding (scripts/check_fast_forward.py counts it on HuRIC).
+  token that of step-by-step decoding (scripts/check_fast_forward.py counts it on HuRIC);
+- drafts (greedy speculative decoding): tokens that a draft reply, the command's words
+  (``CopyIndex``), the last replies (``ReplyMemory``) or the constraint's forced text propose are
+  fed with the next step and kept as far as the model would have chosen them itself, so a right
+  guess costs no pass of its own; at most ``SPECULATION_POSITIONS`` a step, so one command drafts
+  freely and a full batch does not;
+- under a constraint, logits for the allowed tokens only (``_gather_head``).
 
 Padding: the rest of each prompt is padded *after* the shared prefix, and a step's new
 tokens are padded on the left of the step; the attention mask hides every pad and the

@@ -62,8 +62,8 @@ class LLMOptions:
     draft_hint: bool = True                # guided: grammar_nlu's parse is the constrained decoder's draft, kept where
                                            # the model agrees (speculative decoding: the same greedy output, fewer passes)
     speculative: bool = True               # constrained, guided: drafts checked by the model in one pass (the text the
-                                           # grammar forces, the command's next words inside a value, a draft parse):
-                                           # the same greedy output, fewer forward passes (robocmd.generate)
+                                           # grammar forces, the command's next words inside a value, the last replies,
+                                           # a draft parse): the same greedy output, fewer forward passes (robocmd.generate)
     draft_lexicon: str | None = None       # constrained: grammar_nlu's parse with this lexicon is the draft too (one
                                            # command at a time: a fraction of the passes); the output stays the LLM's
     progress: bool | None = None           # progress bar; None = only for runs of 32+ commands

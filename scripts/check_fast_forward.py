@@ -6,7 +6,7 @@
     PYTHONPATH=. python scripts/check_fast_forward.py --set speculative=false      # fast-forward alone
 
 The shortcuts: fast-forward (a token the grammar forces is appended without a forward pass) and
-speculative drafts (the text the grammar forces, the command's words inside a value, and with
+speculative drafts (the text the grammar forces, the command's words inside a value, the last replies, and with
 --drafts LEXICON grammar_nlu's parse, as constrained's draft_lexicon and guided do), each checked by
 the model in one pass. The reference asks the model for every token, one step at a time.
 --batch-size 1 decodes one command at a time, as a robot asks.
