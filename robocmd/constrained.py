@@ -30,6 +30,7 @@ import time
 import torch
 
 from robocmd.command import EMPTY_COMMAND, ActionList, CommandError, load_action_list, validate
+from robocmd.generate import CopyIndex
 
 MAX_FRAMES = 3        # HuRIC has at most 3 frames per command; 1 .. 5 (each adds a frame to the grammar)
 MAX_LIST = 3          # most values of one repeated element (HuRIC: 2); 1 disables lists
@@ -284,6 +285,46 @@ def make_constraint(tokenizer, sentences: list[str], max_frames: int = MAX_FRAME
                              mask_threads=mask_threads)
 
 
+# ---------------------------------------------------------------- drafts from the command
+
+_VALUE = re.compile(r'"([A-Za-z_]+)":"((?:[^"\\]|\\.)*)"')  # "Element":"value" in the reply so far (frame names too)
+
+
+class CommandCopies(CopyIndex):
+    """The command's words as drafts (``robocmd.generate.CopyIndex`` over ``ConstrainedDecoder._copies``),
+    and at a value's start, the words after the previous value: a command's values mostly come in
+    its word order ("take | the box | from the table | to the kitchen"), the first after the first word
+    (the verb, most often). On dev this took the mean forward passes of one command from 8.3 to 7.7."""
+
+    def __init__(self, sequences: list[list[int]], sentence_words: list[str], lltok, fallback=None):
+        super().__init__(sequences, fallback)
+        self.starts = sequences[:-1]  # one per word: that word, then the ones after it
+        self.words = [_json(w)[1:-1] for w in sentence_words]
+        self.lltok = lltok
+
+    def continuation(self, reply, limit: int) -> list[int]:
+        if self.starts and reply and self.lltok.decode_bytes(list(reply[-3:])).endswith(b'":"'):
+            after = self._after_last_value(self.lltok.decode_bytes(list(reply)).decode("utf-8", errors="replace"))
+            if after is not None:
+                return self.starts[after][:max(limit, 0)]
+        return super().continuation(reply, limit)
+
+    def _after_last_value(self, text: str) -> int | None:
+        """The index of the word after the reply's last complete value (each found in word order), or None."""
+        end = None
+        for key, value in _VALUE.findall(text):
+            if key == "frame":
+                continue
+            span = value.split(" ")
+            places = [i for i in range(len(self.words) - len(span) + 1) if self.words[i:i + len(span)] == span]
+            if places:
+                later = [i for i in places if end is None or i >= end]
+                end = (later or places)[0] + len(span)
+        if end is None:  # the first value: not the first word, most often the verb or an address
+            end = 1
+        return end if end < len(self.words) else None
+
+
 # ---------------------------------------------------------------- output -> command
 
 
@@ -362,10 +403,10 @@ class ConstrainedDecoder:
         speculative = o.speculative if speculative is None else speculative
         copies = None
         if speculative and constrained:
-            from robocmd.generate import CopyIndex, ReplyMemory
+            from robocmd.generate import ReplyMemory
 
             self.memory = self.memory or ReplyMemory(RECENT_REPLIES)
-            copies = [CopyIndex(self._copies(s), fallback=self.memory) for s in sentences]
+            copies = [CommandCopies(self._copies(s), words(s), self.lltok, fallback=self.memory) for s in sentences]
         generations = generate(self.model, self.tokenizer, [chat_messages(s) for s in sentences], o.decoding,
                                batch_size=o.batch_size, constraint_for_batch=constraint_for if constrained else None,
                                share_prefix=o.share_prefix,

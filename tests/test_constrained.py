@@ -374,3 +374,20 @@ def test_ll_tokenizer_is_llguidances_view_of_the_tokenizer(tokenizer):
     for text in CORPUS:
         assert ours.tokenize_str(text) == theirs.tokenize_str(text) == tokenizer.encode(text, add_special_tokens=False)
     assert (ours.vocab_size, ours.eos_token) == (theirs.vocab_size, theirs.eos_token)
+
+
+def test_a_value_start_drafts_the_words_after_the_previous_value(tokenizer, tiny_model):
+    from robocmd.constrained import CommandCopies, words
+
+    sentence = "take the box from the table to the kitchen"
+    decoder = ConstrainedDecoder(tiny_model, tokenizer, options())
+    copies = CommandCopies(decoder._copies(sentence), words(sentence), ll_tokenizer(tokenizer))
+
+    def after(text):
+        return tokenizer.decode(copies.continuation(tokenizer.encode(text, add_special_tokens=False), 40))
+
+    head = '{"frames":[{"frame":"Taking","elements":{"Theme":"'
+    assert after(head).startswith("the box from")                              # the first value: after the verb
+    assert after(head + 'the box","Source":"').startswith("from the table")    # after "the box"
+    assert after(head + 'the box","Source":"from the table","Goal":"').startswith("to the kitchen")
+    assert after(head + "the box").startswith(" from the table")                # inside a value: the next words
