@@ -30,7 +30,8 @@ import time
 import torch
 
 from robocmd.command import EMPTY_COMMAND, ActionList, CommandError, load_action_list, validate
-from robocmd.generate import CopyIndex
+from robocmd.generate import (COPY_DRAFT, DRAFT_MATCH, CopyIndex, ReplyMemory, confidence, generate,
+                              min_token_confidence, sequence_confidence, warm_prefix)
 
 MAX_FRAMES = 3        # HuRIC has at most 3 frames per command; 1 .. 5 (each adds a frame to the grammar)
 MAX_LIST = 3          # most values of one repeated element (HuRIC: 2); 1 disables lists
@@ -364,7 +365,6 @@ class ConstrainedDecoder:
 
     def __init__(self, model, tokenizer, options=None, max_frames: int = MAX_FRAMES, mask_threads: int = MASK_THREADS,
                  drafter=None):
-        from robocmd.generate import warm_prefix
         from robocmd.llm import LLMOptions
         from robocmd.prompts import chat_messages
 
@@ -374,7 +374,7 @@ class ConstrainedDecoder:
         self.model, self.tokenizer = model, tokenizer
         self.max_frames, self.mask_threads = max_frames, mask_threads
         self.drafter = drafter  # a method whose outputs are the drafts (options.draft_lexicon: grammar_nlu), or None
-        self.memory = None  # the last replies (robocmd.generate.ReplyMemory), made with the first speculative call
+        self.memory = ReplyMemory(RECENT_REPLIES)  # the last replies, drafts of the command language's structure
         self.lltok = ll_tokenizer(tokenizer)  # the ~0.6 s build happens once, at load
         if self.options.share_prefix:
             warm_prefix(model, tokenizer, [chat_messages("a"), chat_messages("b")])
@@ -387,7 +387,6 @@ class ConstrainedDecoder:
         the grammar's parse), checked by speculative decoding (robocmd.generate), as are, unless
         ``speculative`` (default: the options') is off, the command's words (``_copies``) and the text the
         grammar forces (``GrammarConstraint.forced_text``)."""
-        from robocmd.generate import generate
         from robocmd.prompts import chat_messages
 
         made: dict[int, GrammarConstraint] = {}  # sentence index -> its batch's constraint
@@ -403,9 +402,6 @@ class ConstrainedDecoder:
         speculative = o.speculative if speculative is None else speculative
         copies = None
         if speculative and constrained:
-            from robocmd.generate import ReplyMemory
-
-            self.memory = self.memory or ReplyMemory(RECENT_REPLIES)
             copies = [CommandCopies(self._copies(s), words(s), self.lltok, fallback=self.memory) for s in sentences]
         generations = generate(self.model, self.tokenizer, [chat_messages(s) for s in sentences], o.decoding,
                                batch_size=o.batch_size, constraint_for_batch=constraint_for if constrained else None,
@@ -430,8 +426,6 @@ class ConstrainedDecoder:
         Byte-level BPE tokenizes each word on its own, so the reply's tokens are these words' tokens:
         one sequence per starting word (cut where a draft would stop), then the whole command.
         """
-        from robocmd.generate import COPY_DRAFT, DRAFT_MATCH
-
         ws = [_json(w)[1:-1] for w in words(sentence)]
         if not ws:
             return []
@@ -450,8 +444,6 @@ class ConstrainedDecoder:
 
     def predict_many(self, sentences: list[str], drafts: list[str] | None = None) -> list[dict]:
         """Per sentence ``{"output", "command", "attempts", "confidence"}`` (``drafts``: see ``generate``)."""
-        from robocmd.generate import confidence
-
         self.stats["commands"] += len(sentences)
         if drafts is None and self.drafter is not None and self.options.speculative:
             drafts = [d["output"] for d in self.drafter.predict_many(sentences)]
@@ -469,8 +461,6 @@ class ConstrainedDecoder:
 
 
 def _confidences(g) -> dict:
-    from robocmd.generate import min_token_confidence, sequence_confidence
-
     return {"p_sequence": round(sequence_confidence(g), 6), "p_min_token": round(min_token_confidence(g), 6)}
 
 

@@ -153,13 +153,24 @@ def materialize_base_model(name: str, out_dir: Path, dtype: torch.dtype | None =
         tokenizer.pad_token = tokenizer.eos_token
     if not tokenizer.chat_template:
         raise ModelSourceError(f"{name}: the tokenizer has no chat template; use an instruct (chat) model")
+    source["parameters"] = sum(p.numel() for p in model.parameters())
+
+    def write(tmp: Path) -> None:
+        model.save_pretrained(tmp)
+        tokenizer.save_pretrained(tmp)
+        (tmp / SOURCE_FILE).write_text(json.dumps(source, indent=2) + "\n", encoding="utf-8")
+
+    _write_dir_atomically(out_dir, write)
+    return out_dir
+
+
+def _write_dir_atomically(out_dir: Path, write) -> None:
+    """``write(tmp)`` fills a temporary sibling of ``out_dir``, which then replaces ``out_dir``: an interrupted
+    run leaves no half-written model."""
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(dir=out_dir.parent, prefix=f".{out_dir.name}.", suffix=".tmp"))
     try:
-        model.save_pretrained(tmp)
-        tokenizer.save_pretrained(tmp)
-        source["parameters"] = sum(p.numel() for p in model.parameters())
-        (tmp / SOURCE_FILE).write_text(json.dumps(source, indent=2) + "\n", encoding="utf-8")
+        write(tmp)
         tmp.chmod(0o755)   # mkdtemp makes it private; a model directory is shared
         if out_dir.exists():
             shutil.rmtree(out_dir)
@@ -167,7 +178,6 @@ def materialize_base_model(name: str, out_dir: Path, dtype: torch.dtype | None =
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    return out_dir
 
 
 # ---------------------------------------------------------------- loading
@@ -225,7 +235,10 @@ def load_model(path: str | Path, adapter: Path | None = None, dtype: torch.dtype
                 if merge:
                     model = model.merge_and_unload()
             if cached is not None:
-                _save_atomically(model, cached)
+                try:
+                    _write_dir_atomically(cached, model.save_pretrained)  # weights and config, no tokenizer
+                except OSError:
+                    pass  # a read-only or full disk only costs the next start the merge again
     if device:
         model.to(device)
     model.eval()
@@ -259,21 +272,6 @@ def merged_cache_dir(base: Path, adapter: Path, dtype: torch.dtype) -> Path:
            "adapter": [_sha256(adapter / "adapter_config.json"), *[stat(p) for p in sorted(adapter.glob("*.safetensors"))]]}
     digest = hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:20]
     return cache_root() / "merged" / digest
-
-
-def _save_atomically(model, out_dir: Path) -> None:
-    """Write the model (weights and config, no tokenizer) to ``out_dir`` via a temporary sibling; a failure to
-    write (read-only or full disk) only costs the next start the merge again."""
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=out_dir.parent, prefix=f".{out_dir.name}.", suffix=".tmp"))
-    try:
-        model.save_pretrained(tmp)
-        os.replace(tmp, out_dir)
-    except OSError:
-        shutil.rmtree(tmp, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
 
 
 def merge_lora(model, adapter: Path) -> bool:

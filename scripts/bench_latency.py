@@ -65,11 +65,6 @@ def options_for(method: str, params: dict, adapter: str | None, extra: dict, lex
     return {**options, "progress": False, **extra}
 
 
-def parser_method(name: str) -> tuple[str, dict]:
-    """(the parser's method, extra options) of a benchmarked name: ``constrained+lexicon`` drafts with the lexicon."""
-    return ("constrained", {"draft_lexicon": True}) if name == "constrained+lexicon" else (name, {})
-
-
 def cold_start(method: str, options: dict, sentence: str, runs: int) -> dict:
     results = []
     for _ in range(runs):
@@ -101,9 +96,9 @@ def main(argv: list[str] | None = None) -> None:
     extra = {k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.set)}
     sentences = [r["sentence"] for r in read_jsonl(args.input, required=("sentence",))]
     for name in args.methods.split(","):
-        method, more = parser_method(name)
+        method = "constrained" if name == "constrained+lexicon" else name
         options = options_for(method, params, args.adapter, extra, args.lexicon)
-        if more.get("draft_lexicon"):
+        if name == "constrained+lexicon":  # grammar_nlu's parse as one more draft
             options["draft_lexicon"] = args.lexicon
         cold = cold_start(method, options, sentences[0], args.cold) if args.cold else None
         parser = CommandParser(method, **options)
