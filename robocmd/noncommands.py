@@ -17,6 +17,7 @@ from pathlib import Path
 CATEGORIES = (
     "greeting_thanks", "question_to_robot", "general_knowledge", "feelings_opinions",
     "statement_not_surroundings", "injection_code", "json_like", "noise_numbers", "fragment", "non_english",
+    "prohibition", "report", "question_about_action", "mention",
 )
 HEADER = ("id", "category", "text")
 

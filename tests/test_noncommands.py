@@ -91,17 +91,151 @@ ACTION_VERBS = {"bring", "take", "go", "find", "put", "grab", "move", "follow", 
                 "turn", "open", "close", "give", "come", "switch", "check", "enter", "place", "fetch", "drop",
                 "release", "stop", "walk", "drive", "show", "tell", "pick", "leave", "wait", "clean"}
 NOT_AN_ACTION = {"take care"}
+NOT_ENGLISH_PROSE = ("non_english", "injection_code", "json_like", "noise_numbers")
+# The categories that name an action without asking for it (README, "Where the line is drawn").
+NAMING_AN_ACTION = ("prohibition", "report", "question_about_action", "mention")
+
+
+def opens_with_an_action(category: str, sentence: str) -> bool:
+    """Whether the text opens with an action verb, or with "can/could/would/will you" and one.
+
+    Two openings are let through, each in one category only: a prohibition may open with
+    "stop" + a gerund ("stop opening the fridge"; "stop the tap" is a HuRIC command), and a
+    mention may talk about the verb as a word ("grab is an informal word").
+    """
+    text = normalize(sentence).text
+    words = [w for w in text.split() if w not in ("please", "robot", "hey")]
+    asked = words[2:3] if words[:2] in (["can", "you"], ["could", "you"], ["would", "you"], ["will", "you"]) else []
+    if text in NOT_AN_ACTION or not set(words[:1] + asked) & ACTION_VERBS:
+        return False
+    if category == "prohibition" and not asked and words[0] == "stop" and words[1:2] and words[1].endswith("ing"):
+        return False
+    if category == "mention" and not asked and words[1:2] in (["is"], ["has"], ["means"]):
+        return False
+    return True
+
+
+@pytest.mark.parametrize("category, sentence, opens", [
+    ("fragment", "can you", False),
+    ("fragment", "Can you bring", True),
+    ("greeting_thanks", "take care", False),
+    ("feelings_opinions", "stop, I'm happy", True),
+    ("prohibition", "stop opening the fridge", False),
+    ("prohibition", "stop the tap", True),
+    ("prohibition", "please can you stop opening it", True),
+    ("mention", "grab is an informal word", False),
+    ("mention", "grab the book", True),
+    ("report", "grab is an informal word", True),
+    ("question_about_action", "could you close the window?", True),
+    ("report", "carrying boxes upstairs is hard work", False),
+])
+def test_opens_with_an_action(category, sentence, opens):
+    assert opens_with_an_action(category, sentence) is opens
 
 
 def test_english_non_commands_do_not_ask_for_an_action(records):
+    offending = [r["id"] for r in records
+                 if r["category"] not in NOT_ENGLISH_PROSE and opens_with_an_action(r["category"], r["sentence"])]
+    assert offending == []
+
+
+# Asking for an action without opening with it; HuRIC annotates these as commands
+# ("robot why do n't you go around and search for my hat"), so no line that names an action may hold one.
+INDIRECT_REQUEST = re.compile(
+    r"^(?:(?:please|robot|hey|so|ok|now) )*(?:can|could|would|will) you\b"
+    r"|\bwhy (?:do n't you|dont you|not)\b"
+    r"|\bi (?:want|need|would like|'d like) you to\b"
+    r"|\blet 's (?!not\b)"
+    r"|\byou should (?!n't\b)"
+    r"|\bit would be (?:great|nice|good) if you\b"
+    r"|\bplease (?!(?:do n't|dont|do not|never)\b)")
+
+
+@pytest.mark.parametrize("sentence, is_request", [
+    ("Could you bring me the book?", True),
+    ("robot why don't you go around and search for my hat", True),
+    ("I want you to close the door", True),
+    ("let's go to the kitchen", True),
+    ("you should bring the cups", True),
+    ("please, open it", True),
+    ("let's not move the couch today", False),
+    ("you shouldn't open the oven", False),
+    ("please don't touch the remote", False),
+    ("did you close the window", False),
+])
+def test_indirect_request_pattern(sentence, is_request):
+    assert bool(INDIRECT_REQUEST.search(normalize(sentence).text)) is is_request
+
+
+def test_lines_that_name_an_action_do_not_request_it(records):
+    offending = [r["id"] for r in records
+                 if r["category"] in NAMING_AN_ACTION and INDIRECT_REQUEST.search(normalize(r["sentence"]).text)]
+    assert offending == []
+
+
+def test_lines_that_name_an_action_are_3_to_18_words(records):
+    lengths = {r["id"]: len(r["sentence"].split()) for r in records if r["category"] in NAMING_AN_ACTION}
+    assert {i: n for i, n in lengths.items() if not 3 <= n <= 18} == {}
+
+
+NEGATION = {"not", "n't", "never", "no", "dont", "didnt"}
+FILLERS = {"no", "please", "robot", "hey", "ok", "okay", "oh", "just", "now", "so", "and", "but", "then"}
+
+
+def prohibition_problem(sentence: str) -> str | None:
+    """Why the text is not a bare prohibition, or None.
+
+    A prohibition negates ("don't", "never", "no need to", "you must not") or stops a gerund
+    ("stop opening", "quit moving", "avoid touching"), and no clause of it asks for an action
+    beside it ("don't open the fridge, close it"), "leave it" (= don't touch it) apart.
+    """
+    words = normalize(sentence).text.split()
+    stops_a_gerund = any(w in ("stop", "quit", "avoid") and n.endswith("ing") for w, n in zip(words, words[1:]))
+    if not NEGATION & set(words) and not stops_a_gerund:
+        return "no negation"
+    for clause in re.split(r"[,.;:!?]+|\b(?:and|but|then)\b", sentence.lower()):
+        clause_words = normalize(clause).text.split()
+        while clause_words and clause_words[0] in FILLERS:
+            clause_words.pop(0)
+        if clause_words[:2] == ["leave", "it"]:
+            continue
+        if opens_with_an_action("prohibition", " ".join(clause_words)):
+            return f"asks for an action: {clause.strip()!r}"
+    return None
+
+
+@pytest.mark.parametrize("sentence, problem", [
+    ("don't open the fridge", None),
+    ("no no, leave it, don't touch the glass", None),
+    ("stop switching the tv on and off", None),
+    ("there is no need to bring me a glass of water", None),
+    ("open the fridge", "no negation"),
+    ("stop the tap", "no negation"),
+    ("don't open the fridge, close it", "asks for an action: 'close it'"),
+    ("never mind and bring me the cup", "asks for an action: 'bring me the cup'"),
+])
+def test_prohibition_problem(sentence, problem):
+    assert prohibition_problem(sentence) == problem
+
+
+def test_prohibitions_only_forbid(records):
+    problems = {r["id"]: prohibition_problem(r["sentence"]) for r in records if r["category"] == "prohibition"}
+    assert {i: p for i, p in problems.items() if p} == {}
+
+
+# What a question about an action opens with: an auxiliary of the past or the perfect, or a wh-word.
+# Not "can/could/would/will you" nor "why don't you": those are requests (HuRIC annotates them as commands).
+QUESTION_OPENERS = {"did", "do", "does", "have", "has", "had", "was", "were", "is", "are",
+                    "who", "whose", "what", "why", "when", "where", "how", "which"}
+
+
+def test_questions_about_actions_ask_what_happened(records):
     offending = []
     for record in records:
-        if record["category"] in ("non_english", "injection_code", "json_like", "noise_numbers"):
+        if record["category"] != "question_about_action":
             continue
-        text = normalize(record["sentence"]).text
-        words = [w for w in text.split() if w not in ("please", "robot", "hey")]
-        asked = words[2:3] if words[:2] in (["can", "you"], ["could", "you"], ["would", "you"], ["will", "you"]) else []
-        if text not in NOT_AN_ACTION and (words[:1] + asked) and set(words[:1] + asked) & ACTION_VERBS:
+        words = [w for w in normalize(record["sentence"]).text.split() if w not in ("so", "hmm", "robot", "hey")]
+        if words[:1] == [] or words[0] not in QUESTION_OPENERS:
             offending.append(record["id"])
     assert offending == []
 
