@@ -1,12 +1,13 @@
 # Profile: the study's model, Meta-Llama-3-8B-Instruct, QLoRA on one 10 GB GPU.
-# Use: copy these sections over params.yaml (or `dvc exp run -S base.model=... -S train.quantize_4bit=true ...`).
+# A profile is a file of overrides of params.yaml: every key must exist there (robocmd.config checks it).
+# Use, from the project root (DVC then tracks each changed param exactly, as with `dvc exp run -S key=value`):
+#   python -m robocmd.config exp-run params/llama3-8b.yaml          # dvc exp run -S base.model=... -S train.epochs=3 ...
+#   python -m robocmd.config exp-args params/llama3-8b.yaml         # only print those -S arguments
 # Expected peak: `python scripts/estimate_vram.py --params params/llama3-8b.yaml` (< 10 GB).
 base:
-  seed: 42
   model: meta-llama/Meta-Llama-3-8B-Instruct   # gated: accept the licence on the hub, set HF_TOKEN
 
 train:
-  name: llama3-8b-qlora
   epochs: 3
   learning_rate: 2.0e-4
   batch_size: 2

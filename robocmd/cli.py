@@ -2,9 +2,10 @@
 
     robocmd score data/predictions/grammar_nlu.jsonl        # metrics JSON against data/split/test.jsonl
     robocmd compare data/predictions/finetuned.jsonl data/predictions/hybrid.jsonl  # is B better than A?
-    robocmd parse "go to the kitchen"                        # command JSON
-    robocmd parse --input commands.txt --output parsed.jsonl # one command per line -> JSONL
-    robocmd parse --method guided --lexicon data/lexicon.json --adapter models/adapters/smollm2-lora "go to the kitchen"
+    robocmd parse "go to the kitchen"                        # command JSON, with ./params.yaml's settings
+    robocmd parse --input commands.txt --output parsed.jsonl # one command per line -> one JSON line per line
+    robocmd parse --method guided "go to the kitchen"        # the pipeline's lexicon, adapter and settings
+    robocmd parse --params other.yaml --set min_confidence=0.2 "go to the kitchen"
 """
 
 from __future__ import annotations
@@ -33,28 +34,46 @@ def _compare(args) -> int:
     return 0
 
 
-def _parse(args) -> int:
-    from robocmd.parser import CommandParser
+def _parser_options(args) -> dict:
+    """The chosen method's options: the params file's ``infer.<method>`` (./params.yaml when it exists, or
+    --params), then --set KEY=VALUE, then the explicit flags; says on stderr which file it read."""
+    from robocmd import config
 
+    path = args.params or (config.PARAMS_FILE if config.PARAMS_FILE.is_file() else None)
+    if path is None:
+        print("robocmd parse: no params file: library defaults", file=sys.stderr)
+        options = config.parser_options(args.method, {}, args.set)
+    else:
+        print(f"robocmd parse: settings from {path} (infer.{args.method})", file=sys.stderr)
+        options = config.parser_options(args.method, config.load(path), args.set, folder=path.parent, artefacts=True)
     lexicon = "draft_lexicon" if args.method == "constrained" else "lexicon"  # constrained: the lexicon only drafts
-    options = {k: v for k, v in {lexicon: args.lexicon, "base_model": args.base_model,
-                                 "adapter": args.adapter}.items() if v is not None}
-    parser = CommandParser(args.method, min_confidence=args.min_confidence, confidence_power=args.confidence_power,
-                           **options)
-    if args.input:
-        lines = [line.rstrip("\n") for line in Path(args.input).read_text(encoding="utf-8").splitlines()]
-        lines = [line for line in lines if line.strip()]
-        results = parser.predict_many(lines)
-        rows = [json.dumps({"sentence": line, **result}, ensure_ascii=False) + "\n" for line, result in zip(lines, results)]
-        if args.output:
-            args.output.write_text("".join(rows), encoding="utf-8")
-        else:
-            sys.stdout.writelines(rows)
-        return 0
-    if not args.text:
+    flags = {lexicon: args.lexicon, "base_model": args.base_model, "adapter": args.adapter,
+             "min_confidence": args.min_confidence, "confidence_power": args.confidence_power}
+    return {**options, **{k: v for k, v in flags.items() if v is not None}}
+
+
+def _parse(args) -> int:
+    from robocmd.inputs import read_input_lines
+    from robocmd.parser import CommandParser, refused
+
+    if not args.input and not args.text:
         print("robocmd parse: give a command, or --input FILE", file=sys.stderr)
         return 2
-    print(canonical_text(parser.parse(" ".join(args.text))))
+    parser = CommandParser(args.method, **_parser_options(args))
+    if not args.input:
+        print(canonical_text(parser.parse(" ".join(args.text))))
+        return 0
+    lines = read_input_lines(args.input)
+    readable = [line for line in lines if line.error is None]
+    results = dict(zip((line.number for line in readable), parser.predict_many([line.sentence for line in readable])))
+    rows = []
+    for line in lines:  # one output row per input line, in order
+        result = results[line.number] if line.error is None else refused(None, line.error)
+        rows.append(json.dumps({"sentence": line.sentence, **line.extra, **result}, ensure_ascii=False) + "\n")
+    if args.output:
+        args.output.write_text("".join(rows), encoding="utf-8")
+    else:
+        sys.stdout.writelines(rows)
     return 0
 
 
@@ -82,16 +101,23 @@ def main(argv: list[str] | None = None) -> int:
     parse = sub.add_parser("parse", help="parse commands into the command language")
     parse.add_argument("text", nargs="*", help="the command (words may be given unquoted)")
     parse.add_argument("--method", default="grammar_nlu")
-    parse.add_argument("--input", type=Path, help="a text file, one command per line; writes JSONL")
+    parse.add_argument("--input", type=Path, help="a file, one command per line (.jsonl: one {\"sentence\": ...} "
+                                               "object per line); writes one JSON line per input line")
     parse.add_argument("--output", type=Path, help="where --input results go (default: standard output)")
-    parse.add_argument("--lexicon", help="grammar_nlu and guided: the lexicon (default data/lexicon.json); constrained: "
-                                         "its parse is the decoder's draft (faster, the same output)")
-    parse.add_argument("--base-model", help="LLM methods: base model directory or hub id (default models/base)")
-    parse.add_argument("--adapter", help="LLM methods (guided too): LoRA adapter directory")
-    parse.add_argument("--min-confidence", type=float, default=0.0,
-                       help="below it a command becomes {\"frames\": []}, reason unsure (params.yaml infer.<method>.min_confidence)")
-    parse.add_argument("--confidence-power", type=float, default=1.0,
-                       help="calibration: confidence = raw ** power (params.yaml infer.<method>.confidence_power)")
+    parse.add_argument("--params", type=Path, help="the params file whose infer.<method> settings are used "
+                                                   "(default: ./params.yaml when it exists, else the library defaults)")
+    parse.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                       help="one option of infer.<method>, value as YAML (e.g. beam=16; guided: grammar.beam=16)")
+    parse.add_argument("--lexicon", help="grammar_nlu and guided: the lexicon (default: the params file's "
+                                         "lexicon.output, else data/lexicon.json); constrained: its parse is the "
+                                         "decoder's draft (faster, the same output)")
+    parse.add_argument("--base-model", help="LLM methods: base model directory (default models/base)")
+    parse.add_argument("--adapter", help="LLM methods (guided too): LoRA adapter directory (default with a params "
+                                         "file: the pipeline's, models/adapters/smollm2-lora)")
+    parse.add_argument("--min-confidence", type=float,
+                       help="below it a command becomes {\"frames\": []}, reason unsure (default: infer.<method>.min_confidence)")
+    parse.add_argument("--confidence-power", type=float,
+                       help="calibration: confidence = raw ** power (default: infer.<method>.confidence_power)")
     parse.set_defaults(run=_parse)
 
     args = ap.parse_args(argv)

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from robocmd.canonicalize import canonicalize
+from robocmd.config import BASE_MODEL_DIR
 from robocmd.command import EMPTY_COMMAND, CommandError, load_action_list, validate
 from robocmd.generate import Decoding, confidence, generate, min_token_confidence, sequence_confidence, warm_prefix
 from robocmd.prompts import chat_messages, feedback_messages
@@ -45,7 +46,7 @@ MAX_SENTENCE_CHARS = 2000  # the parser refuses beyond 1000; this guards direct 
 class LLMOptions:
     """Options of the LLM methods (params.yaml ``infer.<method>``); unknown keys fail loudly."""
 
-    base_model: str = "models/base"        # materialized base model directory (stage base_model)
+    base_model: str = BASE_MODEL_DIR       # materialized base model directory (stage base_model)
     adapter: str | None = None             # LoRA adapter directory; finetuned/hybrid need one
     batch_size: int = 33                   # commands per forward pass; 16..66 on a 2-core CPU (66 = 2 x 33)
     max_new_tokens: int = 80               # reply budget; the longest gold command is 68 tokens (SmolLM2)

@@ -36,6 +36,7 @@ from pathlib import Path
 from lark import Token, UnexpectedInput
 
 from robocmd.command import EMPTY_COMMAND, ActionList, CommandError, canonical_text, load_action_list, validate
+from robocmd.config import LEXICON_FILE
 from robocmd.lexicon import load_lexicon
 from robocmd.nlu_earley import build_parser, first_terminals
 from robocmd.nlu_forest import FrameScorer, Readings
@@ -223,7 +224,7 @@ def _cover(reading: tuple) -> tuple[int, int]:
 # The lexicon is a pipeline output (stage `lexicon`), never package data: the default is the
 # stage's output path relative to the current directory, so it works in the checkout, and an
 # installed robocmd elsewhere says which path it tried and how to fix it (load_lexicon).
-DEFAULT_LEXICON = Path("data/lexicon.json")
+DEFAULT_LEXICON = Path(LEXICON_FILE)
 
 
 def load_grammar_nlu(lexicon: str | Path = DEFAULT_LEXICON, **params) -> GrammarNLU:

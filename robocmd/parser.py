@@ -22,6 +22,8 @@ What the parser adds to every method:
 from __future__ import annotations
 
 import importlib
+from collections.abc import Iterable
+from pathlib import Path
 
 from robocmd.command import EMPTY_COMMAND, canonical_text, is_valid
 from robocmd.normalize import normalize
@@ -85,6 +87,21 @@ class CommandParser:
         self.min_confidence = min_confidence
         self.strict = strict
         self.method = load_method(method, **options)
+
+    @classmethod
+    def from_params(cls, method: str = "grammar_nlu", params: str | Path = "params.yaml", overrides: Iterable[str] = (),
+                    **options) -> CommandParser:
+        """The parser with the settings a params file's ``infer.<method>`` holds (what the pipeline measured,
+        calibration included) and the pipeline's artefacts (``lexicon.output``, models/adapters/smollm2-lora),
+        relative to the file's folder; then ``overrides`` (``KEY=VALUE`` in that section), then ``options``.
+
+        Example: CommandParser.from_params("guided", "params.yaml", ["min_confidence=0.2"], strict=True)
+        """
+        from robocmd import config
+
+        path = Path(params)
+        found = config.parser_options(method, config.load(path), overrides, folder=path.parent, artefacts=True)
+        return cls(method, **{**found, **options})
 
     def parse(self, text: str) -> dict:
         return self.parse_many([text])[0]

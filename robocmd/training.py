@@ -40,6 +40,7 @@ from pathlib import Path
 
 import torch
 
+from robocmd.config import BASE_MODEL_DIR
 from robocmd.huric import gold_command
 from robocmd.models import configure_threads
 from robocmd.normalize import normalize
@@ -54,7 +55,7 @@ OOM_ADVICE = ("out of GPU memory. Lower, in params.yaml (train section): batch_s
 class TrainConfig:
     """Every setting of one LoRA training run (params.yaml ``train:``; ``lora:`` keys nest as ``lora_*``)."""
 
-    base_model: str = "models/base"       # materialized base model directory (stage base_model)
+    base_model: str = BASE_MODEL_DIR      # materialized base model directory (stage base_model)
     # LoRA
     lora_r: int = 16                      # adapter rank; 4..64
     lora_alpha: int = 32                  # scale = alpha / r; usually 2 r

@@ -1,4 +1,4 @@
-"""What every stage starts with: the checkout on sys.path, and params.yaml read one way.
+"""What every stage starts with: the checkout on sys.path, and params.yaml read one way (robocmd.config).
 
 `from _params import ROOT, load_params` is each stage's first project import. It puts this
 checkout first on ``sys.path``, so a stage runs the ``robocmd`` that DVC hashed (also under
@@ -12,27 +12,27 @@ import sys
 from pathlib import Path
 from typing import TypeVar
 
-import yaml
-
 T = TypeVar("T")
 ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+from robocmd import config  # noqa: E402  (after the checkout is first on sys.path)
 
-def read_params(path: Path = ROOT / "params.yaml") -> dict:
-    return yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+PARAMS = ROOT / config.PARAMS_FILE
+BASE_MODEL = ROOT / config.BASE_MODEL_DIR  # stage base_model's output, the training's base
 
 
-def section(name: str, path: Path = ROOT / "params.yaml") -> dict:
+def read_params(path: Path = PARAMS) -> dict:
+    return config.load(path)
+
+
+def section(name: str, path: Path = PARAMS) -> dict:
     """One section of params.yaml as a dict (dotted names reach nested ones: ``infer.hybrid``)."""
-    value = read_params(path)
-    for part in name.split("."):
-        value = (value or {}).get(part)
-    return dict(value or {})
+    return config.section(read_params(path), name)
 
 
-def load_params(name: str, cls: type[T], path: Path = ROOT / "params.yaml") -> T:
+def load_params(name: str, cls: type[T], path: Path = PARAMS) -> T:
     """A section of params.yaml as the dataclass ``cls``; an unknown key fails loudly, naming the known ones."""
     values = section(name, path)
     fields = {f.name for f in dataclasses.fields(cls)}

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import sys
 
-from _params import ROOT, section
+from _params import BASE_MODEL, section
 
 from robocmd.models import ModelSourceError, materialize_base_model
 
-OUT = ROOT / "models/base"
+OUT = BASE_MODEL
 
 
 def main() -> None:

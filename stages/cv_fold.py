@@ -12,7 +12,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 
-from _params import ROOT, load_params, section
+from _params import BASE_MODEL, ROOT, load_params, section
 
 from robocmd.jsonl import read_jsonl, write_json, write_jsonl
 from robocmd.lexicon import build_lexicon, save_lexicon
@@ -52,7 +52,7 @@ def main(fold: int) -> None:
     models = {"grammar_nlu": {"lexicon": str(out / "lexicon.json")}, "zero_shot": {}}
     if NEEDS_ADAPTER & set(params.methods):
         noncommands = read_jsonl(ROOT / "data/split/noncommands_train.jsonl", required=("sentence", "frames"))
-        config = TrainConfig.from_params({**section("train"), "base_model": str(ROOT / "models/base")})
+        config = TrainConfig.from_params({**section("train"), "base_model": str(BASE_MODEL)})
         start = time.perf_counter()
         result = train(config, train_records + noncommands, out / "adapter")
         write_json(out / "train.json", {**result["metrics"], "wall_s": round(time.perf_counter() - start, 1)})

@@ -4,18 +4,20 @@
     python stages/infer.py finetuned adapter=models/adapters/smollm2-lora
 
 Options come from params.yaml `infer.<method>`, then KEY=VALUE arguments (dvc.yaml passes the artefact each
-method loads this way, so its path is written once). The same CommandParser serves robots and the CLI; here it
-runs strict, so an exception inside a method fails the stage instead of being cached as failed outputs.
+method loads this way, so its path is written once), through robocmd.config, as the CLI's. The same CommandParser
+serves robots and the CLI; here it runs strict, so an exception inside a method fails the stage instead of being
+cached as failed outputs.
 """
 
 from __future__ import annotations
 
 import sys
 import time
+from pathlib import Path
 
-import yaml
-from _params import ROOT, section
+from _params import PARAMS, ROOT
 
+from robocmd import config
 from robocmd.jsonl import read_jsonl, write_jsonl
 from robocmd.evaluation import prediction_row
 from robocmd.parser import CommandParser
@@ -30,15 +32,18 @@ SETS = {
 }
 
 
+def build_parser(method: str, overrides: list[str], params: Path = PARAMS) -> CommandParser:
+    """The stage's parser: ``infer.<method>`` of ``params``, then the KEY=VALUE ``overrides`` dvc.yaml passes."""
+    options = config.parser_options(method, config.load(params), overrides, folder=Path(params).parent)
+    return CommandParser(method, strict=True, **options)
+
+
 def main(method: str, overrides: list[str]) -> None:
-    options = section(f"infer.{method}")
-    for item in overrides:
-        key, sep, value = item.partition("=")
-        if not sep:
-            sys.exit(f"infer: expected KEY=VALUE, got {item!r}")
-        options[key] = yaml.safe_load(value)
+    try:
+        parser = build_parser(method, overrides)
+    except config.ConfigError as err:
+        sys.exit(f"infer: {err}")
     records = {name: read_jsonl(ROOT / path, required=("id", "sentence")) for name, path in SETS.items()}
-    parser = CommandParser(method, strict=True, **options)
     flat = [r for rows in records.values() for r in rows]
     start = time.perf_counter()
     results = iter(parser.predict_many([r["sentence"] for r in flat]))  # one call: the model batches across sets

@@ -11,7 +11,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from _params import ROOT, section
+from _params import BASE_MODEL, ROOT, section
 
 from robocmd.jsonl import read_jsonl, write_json
 from robocmd.training import TrainConfig, train
@@ -32,7 +32,7 @@ def dvclive_callbacks() -> list:
 
 
 def main(out: str) -> None:
-    config = TrainConfig.from_params({**section("train"), "base_model": str(ROOT / "models/base")})
+    config = TrainConfig.from_params({**section("train"), "base_model": str(BASE_MODEL)})
     records = [r for name in TRAIN_FILES for r in read_jsonl(ROOT / name, required=("sentence", "frames"))]
     print(f"train: {len(records)} examples ({', '.join(TRAIN_FILES)}), {config}", flush=True)
     result = train(config, records, ROOT / out, callbacks=dvclive_callbacks())
