@@ -17,6 +17,7 @@ import statistics
 import time
 from pathlib import Path
 
+from robocmd.config import BASE_MODEL_DIR
 from robocmd.constrained import build_grammar, load_constrained, new_matcher
 from robocmd.jsonl import read_jsonl
 
@@ -25,7 +26,7 @@ MODES = ("fast_forward", "step_by_step", "unconstrained")
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--base-model", default="models/base")
+    ap.add_argument("--base-model", default=BASE_MODEL_DIR)
     ap.add_argument("--adapter", default=None)
     ap.add_argument("--split", type=Path, default=Path("data/split/train.jsonl"))
     ap.add_argument("--n", type=int, default=16, help="commands decoded (the grammar build uses the whole split)")

@@ -19,8 +19,7 @@ import time
 from collections import Counter
 from pathlib import Path
 
-import yaml
-
+from robocmd import config
 from robocmd.jsonl import read_jsonl
 from robocmd.parser import CommandParser
 
@@ -28,7 +27,7 @@ from robocmd.parser import CommandParser
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--method", default="finetuned", choices=["zero_shot", "finetuned", "hybrid", "constrained"])
-    ap.add_argument("--base-model", default="models/base")
+    ap.add_argument("--base-model", default=config.BASE_MODEL_DIR)
     ap.add_argument("--adapter")
     ap.add_argument("--input", type=Path, default=Path("data/split/test.jsonl"))
     ap.add_argument("--commands", type=int, default=66, help="commands per timed run (the test split is repeated)")
@@ -41,8 +40,8 @@ def main(argv: list[str] | None = None) -> None:
 
     sentences = [r["sentence"] for r in read_jsonl(args.input, required=("sentence",))]
     sentences = (sentences * (args.commands // len(sentences) + 1))[:args.commands]
-    extra = {k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.set)}
-    options = {"base_model": args.base_model, "threads": args.threads, "progress": False, **extra}
+    options = config.apply_overrides({"base_model": args.base_model, "threads": args.threads, "progress": False},
+                                     args.set, strict=False, source="--set")
     if args.adapter:
         options["adapter"] = args.adapter
     for batch_size in (int(b) for b in args.batch_sizes.split(",")):
@@ -58,7 +57,7 @@ def main(argv: list[str] | None = None) -> None:
         median = statistics.median(seconds)
         print(json.dumps({
             "method": args.method, "batch_size": batch_size, "commands": len(sentences), "threads": args.threads,
-            "options": extra, "seconds_median": round(median, 2), "seconds_min": round(min(seconds), 2),
+            "options": {k: v for k, v in options.items() if k != "progress"}, "seconds_median": round(median, 2), "seconds_min": round(min(seconds), 2),
             "seconds_max": round(max(seconds), 2), "commands_per_s": round(len(sentences) / median, 2),
             "commands_per_s_best": round(len(sentences) / min(seconds), 2),
             "new_tokens_per_command": round(sum(tokens) / len(tokens), 1),

@@ -32,8 +32,6 @@ import sys
 import time
 from pathlib import Path
 
-import yaml
-
 ROOT = Path(__file__).resolve().parent.parent
 
 # Run in the fresh subprocess: the time from the interpreter's start to the first parsed command.
@@ -56,13 +54,15 @@ print(json.dumps({"total_s": time.time() - spawned, "import_s": t1 - t0, "load_s
 WARM_UP = ["please move forward", "take the red cup from the shelf", "go to the living room"]
 
 
-def options_for(method: str, params: dict, adapter: str | None, extra: dict, lexicon: str) -> dict:
-    options = dict(params["infer"][method])
+def options_for(method: str, params: dict, adapter: str | None, overrides: list[str], lexicon: str) -> dict:
+    from robocmd import config
+
+    options = config.parser_options(method, params)
     if adapter and method != "zero_shot":
         options["adapter"] = adapter
     if method == "guided":
         options["lexicon"] = lexicon
-    return {**options, "progress": False, **extra}
+    return config.apply_overrides({**options, "progress": False}, overrides, strict=False, source="--set")
 
 
 def cold_start(method: str, options: dict, sentence: str, runs: int) -> dict:
@@ -92,12 +92,13 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="an LLMOptions field, value as YAML")
     args = ap.parse_args(argv)
 
-    params = yaml.safe_load(args.params.read_text(encoding="utf-8"))
-    extra = {k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.set)}
+    from robocmd import config
+
+    params = config.load(args.params)
     sentences = [r["sentence"] for r in read_jsonl(args.input, required=("sentence",))]
     for name in args.methods.split(","):
         method = "constrained" if name == "constrained+lexicon" else name
-        options = options_for(method, params, args.adapter, extra, args.lexicon)
+        options = options_for(method, params, args.adapter, args.set, args.lexicon)
         if name == "constrained+lexicon":  # grammar_nlu's parse as one more draft
             options["draft_lexicon"] = args.lexicon
         cold = cold_start(method, options, sentences[0], args.cold) if args.cold else None

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import torch
 
+from robocmd.config import BASE_MODEL_DIR
 from robocmd.jsonl import read_jsonl
 from robocmd.models import configure_threads
 from robocmd.training import TrainConfig, build_trainer
@@ -66,7 +67,7 @@ def run(trainer, data, precision, mode):
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--base", default="models/base")
+    parser.add_argument("--base", default=BASE_MODEL_DIR)
     parser.add_argument("--train", default="data/split/train.jsonl")
     parser.add_argument("--steps", type=int, default=4, help="batches timed per setting (+1 warm-up)")
     parser.add_argument("--batch-size", type=int, default=8)

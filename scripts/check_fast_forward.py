@@ -25,9 +25,8 @@ import json
 import time
 from pathlib import Path
 
-import yaml
-
 import robocmd.generate as generate_module
+from robocmd import config
 from robocmd.constrained import load_constrained
 from robocmd.jsonl import read_jsonl
 from robocmd.normalize import normalize
@@ -41,15 +40,14 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--params", type=Path, default=Path("params.yaml"))
     ap.add_argument("--drafts", type=Path, help="a lexicon: grammar_nlu's parse is a draft too (constrained's draft_lexicon)")
     ap.add_argument("--batch-size", type=int, help="commands per batch (default: infer.constrained.batch_size)")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="an LLMOptions field, value as YAML")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="an LLMOptions field, value as YAML (robocmd.config)")
     args = ap.parse_args(argv)
 
-    options = dict(yaml.safe_load(args.params.read_text(encoding="utf-8"))["infer"]["constrained"])
-    for parser_option in ("min_confidence", "confidence_power"):  # the parser's options, not the decoder's
+    options = config.parser_options("constrained", config.load(args.params), args.set)
+    for parser_option in config.PARSER_OPTIONS:  # the parser's options, not the decoder's
         options.pop(parser_option, None)
     if args.batch_size:
         options["batch_size"] = args.batch_size
-    options.update({k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.set)})
     if args.adapter:
         options["adapter"] = args.adapter
     options["progress"] = False

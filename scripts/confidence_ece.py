@@ -17,8 +17,7 @@ import argparse
 import json
 from pathlib import Path
 
-import yaml
-
+from robocmd import config
 from robocmd.jsonl import read_jsonl
 from robocmd.parser import CommandParser
 
@@ -58,10 +57,10 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--params", type=Path, default=Path("params.yaml"))
     args = ap.parse_args(argv)
 
-    params = yaml.safe_load(args.params.read_text(encoding="utf-8"))
+    params = config.load(args.params)
     records = list(read_jsonl(args.input, required=("sentence", "command")))[:args.n]
     for method in args.methods.split(","):
-        parser = CommandParser(method, **{**params["infer"][method], "adapter": args.adapter, "progress": False})
+        parser = CommandParser(method, **{**config.parser_options(method, params), "adapter": args.adapter, "progress": False})
         results = parser.predict_many([r["sentence"] for r in records])
         out = {"method": method, "commands": len(records)}
         for key in ("p_sequence", "p_min_token"):

@@ -8,9 +8,9 @@ failed), so a setting is judged on commands its lexicon never saw. Never reads t
 from __future__ import annotations
 
 import argparse
-import json
 import random
 
+from robocmd.config import apply_overrides
 from robocmd.jsonl import read_jsonl
 from robocmd.lexicon import build_lexicon
 from robocmd.metrics import aggregate, score_predictions
@@ -22,11 +22,11 @@ def main() -> None:
     ap.add_argument("--train", default="data/split/train.jsonl")
     ap.add_argument("--folds", type=int, default=5)
     ap.add_argument("--seed", type=int, default=42)
-    ap.add_argument("--param", action="append", default=[], help="NAME=VALUE (an NLU param, JSON value)")
+    ap.add_argument("--param", action="append", default=[], help="NAME=VALUE (an NLU param, YAML value: robocmd.config)")
     args = ap.parse_args()
     if "test" in args.train:
         raise SystemExit("cross-validate on the training split only")
-    params = NLUParams(**{k: json.loads(v) for k, v in (p.split("=", 1) for p in args.param)})
+    params = NLUParams(**apply_overrides({}, args.param, strict=False, source="--param"))
     records = read_jsonl(args.train, required=("id", "sentence", "tokens", "frames", "command"))
     order = list(range(len(records)))
     random.Random(args.seed).shuffle(order)

@@ -19,7 +19,7 @@ import argparse
 import json
 from pathlib import Path
 
-import yaml
+from robocmd.config import PARAMS_FILE, load, section
 
 GIB = 2**30
 CUDA_CONTEXT = 0.5 * GIB   # CUDA/cuBLAS context and allocator slack
@@ -80,12 +80,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", type=Path, default=Path("tests/fixtures/llama3_8b_config.json"),
                         help="a model config.json (Hugging Face format)")
-    parser.add_argument("--params", type=Path, default=Path("params/llama3-8b.yaml"), help="params with a train section")
+    parser.add_argument("--params", type=Path, default=Path("params/llama3-8b.yaml"),
+                        help="a profile (params/*.yaml), applied to --base; or a whole params file")
+    parser.add_argument("--base", type=Path, default=PARAMS_FILE, help="the params file a profile applies to")
     parser.add_argument("--batch-size", type=int)
     parser.add_argument("--max-length", type=int)
     args = parser.parse_args()
     cfg = json.loads(args.config.read_text(encoding="utf-8"))
-    train = dict(yaml.safe_load(args.params.read_text(encoding="utf-8"))["train"])
+    train = section(load(args.base, profile=args.params), "train")  # the profile over params.yaml: every value set
     if args.batch_size:
         train["batch_size"] = args.batch_size
     if args.max_length:

@@ -11,6 +11,7 @@ import argparse
 import json
 import time
 
+from robocmd.config import apply_overrides
 from robocmd.jsonl import read_jsonl
 from robocmd.metrics import aggregate, score_predictions
 from robocmd.nlu import load_grammar_nlu
@@ -21,9 +22,9 @@ def main() -> None:
     ap.add_argument("--lexicon", default="data/lexicon.json")
     ap.add_argument("--input", default="data/split/dev.jsonl", help="dev for tuning; the test split only reports")
     ap.add_argument("--out", default=None, help="write per-command predictions and scores (JSONL)")
-    ap.add_argument("--param", action="append", default=[], help="NAME=VALUE (an NLU param, JSON value)")
+    ap.add_argument("--param", action="append", default=[], help="NAME=VALUE (an NLU param, YAML value: robocmd.config)")
     args = ap.parse_args()
-    params = {k: json.loads(v) for k, v in (p.split("=", 1) for p in args.param)}
+    params = apply_overrides({}, args.param, strict=False, source="--param")
     nlu = load_grammar_nlu(args.lexicon, **params)
     records = read_jsonl(args.input, required=("id", "sentence", "command"))
     t0 = time.perf_counter()

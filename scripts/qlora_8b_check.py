@@ -22,16 +22,18 @@ import tempfile
 from pathlib import Path
 
 import torch
-import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 
 def main() -> None:
+    from robocmd import config
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", type=Path, default=Path("tests/fixtures/llama3_8b_config.json"))
     parser.add_argument("--params", type=Path, default=Path("params/llama3-8b.yaml"))
-    parser.add_argument("--tokenizer", default="models/base", help="any chat tokenizer (ids are clipped to the vocab)")
+    parser.add_argument("--base", type=Path, default=config.PARAMS_FILE, help="the params file the profile applies to")
+    parser.add_argument("--tokenizer", default=config.BASE_MODEL_DIR, help="any chat tokenizer (ids are clipped to the vocab)")
     parser.add_argument("--train", type=Path, default=Path("data/split/train.jsonl"))
     parser.add_argument("--steps", type=int, default=4)
     args = parser.parse_args()
@@ -51,8 +53,7 @@ def main() -> None:
     from robocmd.training import TrainConfig, build_trainer
 
     cfg = {k: v for k, v in json.loads(args.config.read_text()).items() if not k.startswith("_")}
-    section = dict(yaml.safe_load(args.params.read_text())["train"])
-    section.pop("name", None)
+    section = config.section(config.load(args.base, profile=args.params), "train")
     workdir = Path(tempfile.mkdtemp(prefix="qlora8b-"))
     try:
         tokenizer = AutoTokenizer.from_pretrained(args.tokenizer)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import sys
 from pathlib import Path
 
@@ -69,3 +70,60 @@ def write_corpus(folder: Path, files: dict[str, str] = FIXTURE_FILES) -> Path:
 @pytest.fixture
 def corpus_dir(tmp_path: Path) -> Path:
     return write_corpus(tmp_path / "huric")
+
+
+# ---------------------------------------------------------------- a tiny LLM made for tests
+
+TINY_TEXTS = ["bring the book to the kitchen", "go to the kitchen",
+              '{"frames":[{"frame":"Bringing","elements":{"Theme":"the book","Goal":"to the kitchen"}}]}']
+
+
+def _tiny_tokenizer(out: Path):
+    """The embedded base model's tokenizer when models/base is built (stages/base_model.py), else a small
+    byte-level BPE trained here on a few commands (enough for shapes and control flow, not for HuRIC's words)."""
+    from transformers import AutoTokenizer, PreTrainedTokenizerFast
+
+    base = ROOT / "models/base"
+    if (base / "tokenizer.json").is_file():
+        for name in ("tokenizer.json", "tokenizer_config.json", "chat_template.jinja", "special_tokens_map.json"):
+            if (base / name).is_file():
+                shutil.copy(base / name, out / name)
+        return AutoTokenizer.from_pretrained(out)
+    from tokenizers import Tokenizer, decoders, models, pre_tokenizers, trainers
+
+    tok = Tokenizer(models.BPE())
+    tok.pre_tokenizer = pre_tokenizers.ByteLevel(add_prefix_space=False)
+    tok.decoder = decoders.ByteLevel()
+    specials = ["<|endoftext|>", "<|im_start|>", "<|im_end|>"]
+    tok.train_from_iterator(TINY_TEXTS, trainers.BpeTrainer(vocab_size=400, special_tokens=specials,
+                                                            initial_alphabet=pre_tokenizers.ByteLevel.alphabet()))
+    fast = PreTrainedTokenizerFast(tokenizer_object=tok, bos_token="<|im_start|>", eos_token="<|im_end|>",
+                                   pad_token="<|im_end|>", unk_token="<|endoftext|>")
+    fast.chat_template = ("{% for m in messages %}{{'<|im_start|>' + m['role'] + '\n' + m['content'] + '<|im_end|>\n'}}"
+                          "{% endfor %}{% if add_generation_prompt %}{{'<|im_start|>assistant\n'}}{% endif %}")
+    fast.save_pretrained(out)
+    return fast
+
+
+@pytest.fixture(scope="session")
+def tiny_llm(tmp_path_factory):
+    """A 2-layer random Llama (hidden 64) and an untrained LoRA adapter (random B, so it changes the
+    replies), saved like models/base and models/adapters/<name>: (base directory, adapter directory)."""
+    import torch
+    from peft import LoraConfig, get_peft_model
+    from transformers import LlamaConfig, LlamaForCausalLM
+
+    root = tmp_path_factory.mktemp("tiny_llm")
+    base, adapter = root / "base", root / "adapter"
+    base.mkdir()
+    tokenizer = _tiny_tokenizer(base)
+    torch.manual_seed(0)
+    config = LlamaConfig(vocab_size=len(tokenizer), hidden_size=64, intermediate_size=128, num_hidden_layers=2,
+                         num_attention_heads=4, num_key_value_heads=2, max_position_embeddings=512,
+                         eos_token_id=tokenizer.eos_token_id, pad_token_id=tokenizer.pad_token_id,
+                         bos_token_id=tokenizer.bos_token_id, tie_word_embeddings=True)
+    model = LlamaForCausalLM(config)
+    model.save_pretrained(base)
+    lora = get_peft_model(model, LoraConfig(r=2, lora_alpha=4, target_modules=["q_proj", "v_proj"], init_lora_weights=False))
+    lora.save_pretrained(adapter)
+    return base, adapter

@@ -4,7 +4,6 @@ method (and the CLI) on a tiny random-weight Llama built here."""
 from __future__ import annotations
 
 import json
-import shutil
 import sys
 import types
 from pathlib import Path
@@ -194,53 +193,10 @@ def test_unknown_options_fail_loudly():
 # ---------------------------------------------------------------- a tiny real model
 
 
-def _tokenizer(out: Path):
-    """The base model's tokenizer when it is materialized, else a small byte-level BPE built here."""
-    from transformers import AutoTokenizer, PreTrainedTokenizerFast
-
-    base = ROOT / "models/base"
-    if (base / "tokenizer.json").is_file():
-        for name in ("tokenizer.json", "tokenizer_config.json", "chat_template.jinja", "special_tokens_map.json"):
-            if (base / name).is_file():
-                shutil.copy(base / name, out / name)
-        return AutoTokenizer.from_pretrained(out)
-    from tokenizers import Tokenizer, decoders, models, pre_tokenizers, trainers
-
-    tok = Tokenizer(models.BPE())
-    tok.pre_tokenizer = pre_tokenizers.ByteLevel(add_prefix_space=False)
-    tok.decoder = decoders.ByteLevel()
-    specials = ["<|endoftext|>", "<|im_start|>", "<|im_end|>"]
-    tok.train_from_iterator([SENTENCE, canonical_text(BOOK), "go to the kitchen"],
-                            trainers.BpeTrainer(vocab_size=400, special_tokens=specials,
-                                                initial_alphabet=pre_tokenizers.ByteLevel.alphabet()))
-    fast = PreTrainedTokenizerFast(tokenizer_object=tok, bos_token="<|im_start|>", eos_token="<|im_end|>",
-                                   pad_token="<|im_end|>", unk_token="<|endoftext|>")
-    fast.chat_template = ("{% for m in messages %}{{'<|im_start|>' + m['role'] + '\n' + m['content'] + '<|im_end|>\n'}}"
-                          "{% endfor %}{% if add_generation_prompt %}{{'<|im_start|>assistant\n'}}{% endif %}")
-    fast.save_pretrained(out)
-    return fast
-
-
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    """A 2-layer random Llama (+ a LoRA adapter) saved like models/base and models/adapters/<name>."""
-    from peft import LoraConfig, get_peft_model
-    from transformers import LlamaConfig, LlamaForCausalLM
-
-    root = tmp_path_factory.mktemp("tiny")
-    base, adapter = root / "base", root / "adapter"
-    base.mkdir()
-    tokenizer = _tokenizer(base)
-    torch.manual_seed(0)
-    config = LlamaConfig(vocab_size=len(tokenizer), hidden_size=32, intermediate_size=64, num_hidden_layers=2,
-                         num_attention_heads=4, num_key_value_heads=2, max_position_embeddings=512,
-                         eos_token_id=tokenizer.eos_token_id, pad_token_id=tokenizer.pad_token_id,
-                         bos_token_id=tokenizer.bos_token_id, tie_word_embeddings=True)
-    model = LlamaForCausalLM(config)
-    model.save_pretrained(base)
-    lora = get_peft_model(model, LoraConfig(r=2, lora_alpha=4, target_modules=["q_proj", "v_proj"], init_lora_weights=False))
-    lora.save_pretrained(adapter)
-    return base, adapter
+def tiny(tiny_llm):
+    """conftest's tiny random Llama and its LoRA adapter: (base directory, adapter directory)."""
+    return tiny_llm
 
 
 BAD_INPUT = ["", "   ", "x" * 10_000, "porta il libro in cucina", "how are you today?",

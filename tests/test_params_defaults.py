@@ -1,7 +1,10 @@
-"""One default per knob: every value params.yaml sets equals the code default of the same setting.
+"""One default per knob: the dataclasses hold every default, and params.yaml, read through the one loader
+(robocmd.config, robocmd.options), builds objects equal to them, field for field.
 
 A value written in params.yaml and again, differently, in a dataclass drifts: a user of the library
-then gets other behaviour than the pipeline measured.
+then gets other behaviour than the pipeline measured. The parser's own options (confidence_power,
+min_confidence) and guided's powers are the measured exceptions: fitted on dev, they have no code default
+to equal; CommandParser.from_params and `robocmd parse` read them from params.yaml.
 """
 
 from __future__ import annotations
@@ -9,55 +12,52 @@ from __future__ import annotations
 import dataclasses
 
 import pytest
-import yaml
 from conftest import ROOT
 
-PARAMS = yaml.safe_load((ROOT / "params.yaml").read_text())
-PARSER_OPTIONS = {"min_confidence", "confidence_power"}  # CommandParser's, not the method's
+from robocmd import config
+from robocmd.options import llm_options, nlu_params, train_config
+
+PARAMS = config.load(ROOT / "params.yaml")
 
 
-def defaults(cls) -> dict:
-    return {f.name: f.default for f in dataclasses.fields(cls) if f.default is not dataclasses.MISSING}
-
-
-def test_train_section_equals_trainconfig_defaults():
+def test_train_section_builds_the_trainconfig_defaults():
     from robocmd.training import TrainConfig
 
-    from_params = dataclasses.asdict(TrainConfig.from_params(PARAMS["train"]))
-    assert from_params == dataclasses.asdict(TrainConfig())
+    assert dataclasses.asdict(train_config(PARAMS)) == dataclasses.asdict(TrainConfig())
 
 
-GUIDED_OPTIONS = {"grammar", "grammar_power", "llm_power"}  # guided's own, beside the decoder's LLMOptions
-
-
-@pytest.mark.parametrize("method", ["zero_shot", "finetuned", "hybrid", "constrained", "guided"])
-def test_llm_sections_equal_llmoptions_defaults(method):
+@pytest.mark.parametrize("method", config.LLM_METHODS)
+def test_llm_sections_build_the_llmoptions_defaults(method):
     from robocmd.llm import LLMOptions
 
-    section = {k: v for k, v in PARAMS["infer"][method].items() if k not in PARSER_OPTIONS | GUIDED_OPTIONS}
-    expected = defaults(LLMOptions)
-    assert {k: expected[k] for k in section} == section
+    assert llm_options(PARAMS, method) == LLMOptions()
 
 
-def test_grammar_nlu_section_equals_nluparams_defaults():
+@pytest.mark.parametrize("method", ["grammar_nlu", "guided"])
+def test_grammar_settings_build_the_nluparams_defaults(method):
     from robocmd.nlu import NLUParams
 
-    section = {k: v for k, v in PARAMS["infer"]["grammar_nlu"].items() if k not in PARSER_OPTIONS}
-    expected = defaults(NLUParams)
-    assert {k: expected[k] for k in section} == section
+    assert nlu_params(PARAMS, method) == NLUParams()
+
+
+def test_a_changed_value_is_seen():
+    """The equality above can fail: one changed value gives another object."""
+    from robocmd.llm import LLMOptions
+
+    changed = config.load(ROOT / "params.yaml", overrides=["infer.constrained.max_new_tokens=81"])
+    assert llm_options(changed, "constrained") != LLMOptions()
 
 
 def test_guided_runs_grammar_nlu_and_constrained_as_they_are_set():
     """guided's grammar settings and confidence powers are those of infer.grammar_nlu and infer.constrained."""
     guided, infer = PARAMS["infer"]["guided"], PARAMS["infer"]
-    assert guided["grammar"] == {k: v for k, v in infer["grammar_nlu"].items() if k not in PARSER_OPTIONS}
+    assert nlu_params(PARAMS, "guided") == nlu_params(PARAMS, "grammar_nlu")
     assert guided["grammar_power"] == infer["grammar_nlu"]["confidence_power"]
     assert guided["llm_power"] == infer["constrained"]["confidence_power"]
-    llm = {k: v for k, v in guided.items() if k not in PARSER_OPTIONS | GUIDED_OPTIONS}
-    assert {k: infer["constrained"][k] for k in infer["constrained"] if k not in PARSER_OPTIONS} == \
-        {k: v for k, v in llm.items() if k != "draft_hint"}
+    assert llm_options(PARAMS, "guided") == llm_options(PARAMS, "constrained")
 
 
-def test_every_method_section_sets_min_confidence_in_range():
+def test_every_method_section_sets_the_parser_options_in_range():
     for method, section in PARAMS["infer"].items():
         assert 0.0 <= section["min_confidence"] <= 1.0, method
+        assert section["confidence_power"] > 0, method
