@@ -276,5 +276,5 @@ def test_cli_parses_a_file(tiny, tmp_path):
     assert main(["parse", "--method", "finetuned", "--base-model", str(base), "--adapter", str(adapter),
                  "--input", str(commands), "--output", str(out)]) == 0
     rows = [json.loads(line) for line in out.read_text(encoding="utf-8").splitlines()]
-    assert [r["sentence"] for r in rows] == ["bring the book to the kitchen", "go to the kitchen"]
-    assert all(is_valid(r["command"]) for r in rows)
+    assert [r["sentence"] for r in rows] == ["bring the book to the kitchen", "", "go to the kitchen"]  # one per line
+    assert all(is_valid(r["command"]) for r in rows) and rows[1]["attempts"][-1]["kind"] == "input"
