@@ -383,10 +383,11 @@ class ConstrainedDecoder:
     def generate(self, sentences: list[str], constrained: bool = True, fast_forward: bool | None = None,
                  drafts: list[str] | None = None, speculative: bool | None = None):
         """Generations for the sentences (input order), under their grammars unless ``constrained=False``,
-        and the constraint of each batch. ``drafts``: the reply text expected per sentence (robocmd.guided:
-        the grammar's parse), checked by speculative decoding (robocmd.generate), as are, unless
-        ``speculative`` (default: the options') is off, the command's words (``_copies``) and the text the
-        grammar forces (``GrammarConstraint.forced_text``)."""
+        and the constraint of each batch. With ``speculative`` (default: the options'), every drafter is
+        checked by speculative decoding (robocmd.generate): ``drafts``, the reply text expected per sentence
+        (robocmd.guided: the grammar's parse), the command's words (``_copies``), the last replies and the text
+        the grammar forces (``GrammarConstraint.forced_text``). Without it, none is consulted: one token a
+        forward pass, plus fast-forward's forced tokens."""
         from robocmd.prompts import chat_messages
 
         made: dict[int, GrammarConstraint] = {}  # sentence index -> its batch's constraint
@@ -401,7 +402,9 @@ class ConstrainedDecoder:
         o = self.options
         speculative = o.speculative if speculative is None else speculative
         copies = None
-        if speculative and constrained:
+        if not speculative:  # the flag gates every drafter, the caller's drafts too (generate speculates on any)
+            drafts = None
+        elif constrained:
             copies = [CommandCopies(self._copies(s), words(s), self.lltok, fallback=self.memory) for s in sentences]
         generations = generate(self.model, self.tokenizer, [chat_messages(s) for s in sentences], o.decoding,
                                batch_size=o.batch_size, constraint_for_batch=constraint_for if constrained else None,

@@ -126,6 +126,11 @@ class Constraint(Protocol):
         """Record that ``row`` took ``token``; with ``fast_forward``, the tokens it is then forced to take
         (ending with eos when only eos is left), taken too; else []."""
 
+    def forced_text(self, row: int) -> list[int]:
+        """Optional, a drafter: the tokens of the text the constraint forces next, as the model would likely split
+        it (it may split it otherwise; speculative decoding checks them). Consulted only while ``generate``
+        speculates, that is, when it is given ``drafts`` or ``copies``; a constraint without it drafts nothing."""
+
 
 def render(tokenizer, conversations: Sequence[list[dict]]) -> list[list[int]]:
     """Token ids of each conversation's prompt, ending with the assistant header."""
