@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from robocmd import config  # noqa: E402  (after the checkout is first on sys.path)
+from robocmd import config  # after the checkout is first on sys.path
 
 PARAMS = ROOT / config.PARAMS_FILE
 BASE_MODEL = ROOT / config.BASE_MODEL_DIR  # stage base_model's output, the training's base

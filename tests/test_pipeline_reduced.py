@@ -58,14 +58,21 @@ def project(tmp_path_factory):
     return project
 
 
+@pytest.fixture(scope="module")
+def reproduced(project):
+    """The reduced project after one `dvc repro`, and what it printed: every test of this module starts from
+    the pipeline's outputs, whichever runs first or alone (none skips for want of another's work)."""
+    return project, _run([sys.executable, "-m", "dvc", "repro"], project).stdout
+
+
 def _commit(project, message):
     _run(["git", "add", "-A"], project)
     _run(["git", "-c", "user.name=ci", "-c", "user.email=ci@localhost", "commit", "-qm", message], project)
 
 
-def test_reduced_pipeline_runs_every_stage(project):
+def test_reduced_pipeline_runs_every_stage(reproduced):
+    project, out = reproduced
     dvc = [sys.executable, "-m", "dvc"]
-    out = _run([*dvc, "repro"], project).stdout
     for stage in ("convert", "split", "lexicon", "base_model", "train", "infer_guided", "report",
                   *(f"infer@{m}" for m in METHODS if m != "guided"), *(f"evaluate@{m}" for m in METHODS)):
         assert f"Running stage '{stage}'" in out, stage
@@ -103,9 +110,9 @@ def test_reduced_pipeline_runs_every_stage(project):
     assert "train.lora.r" in table.splitlines()[0] and ",8," in table
 
 
-def test_training_lexicon_and_tuning_never_open_the_test_split(project):
-    if not (project / "data/split/test.jsonl").is_file():
-        pytest.skip("needs the reduced pipeline's outputs")
+def test_training_lexicon_and_tuning_never_open_the_test_split(reproduced):
+    project, _ = reproduced
+    assert (project / "data/split/test.jsonl").is_file()  # the test split exists: not opening it means something
     opened = []
     for script, *args in (["stages/lexicon.py"], ["stages/train.py", "models/adapters/audit"],
                           ["scripts/tune_confidence.py"], ["scripts/check_gate.py"]):
@@ -116,7 +123,8 @@ def test_training_lexicon_and_tuning_never_open_the_test_split(project):
     assert not [p for p in opened if "data/split" in p and "test" in os.path.basename(p)]
 
 
-def test_cross_validation_reduced(project):
+def test_cross_validation_reduced(reproduced):
+    project, _ = reproduced
     out = _run([sys.executable, "-m", "dvc", "repro", "cv/dvc.yaml"], project).stdout
     assert "Running stage 'cv/dvc.yaml:cv_fold@0'" in out or "cv_fold@0" in out
     cv = json.loads((project / "metrics/cv.json").read_text())

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 from conftest import ROOT
 
-import robocmd.constrained as constrained
 import robocmd.generate as gen
+from robocmd import constrained
 from robocmd.parser import CommandParser
 
 pytest.importorskip("llguidance")
