@@ -5,7 +5,17 @@ One record per command:
      "tokens": [{"id": 1, "surface": "bring", "lemma": "bring", "pos": "VB"}, ...],
      "frames": [{"frame": "Bringing",
                  "lexical_unit": {"tokens": [1], "text": "bring"},
-                 "elements": [{"type": "Theme", "tokens": [2, 3], "text": "the book", "head": "book"}, ...]}]}
+                 "elements": [{"type": "Theme", "tokens": [2, 3], "text": "the book", "head": "book",
+                               "atom": "book_1484050845354"}, ...]}],
+     "map": {"entities": [{"atom": "book_1484050845354", "type": "Book", "lexical_references": ["book", "novel"],
+                           "coordinates": {"x": 2.0, "y": 13.0, "z": 0.0},
+                           "contain_ability": false, "support_ability": false}, ...]},
+     "groundings": [{"token": 3, "atom": "book_1484050845354"}, ...]}
+
+``map`` is the file's <semanticMap> (robocmd.grounding.semantic_map reads it back); ``groundings`` are the
+gold token -> atom links of <lexicalGroundings>. An element's ``atom`` is the atom its semanticHead token
+is linked to, or null when the head is not grounded (or the file gives no semanticHead). Gold atoms need
+not be in the map: HuRIC grounds pronouns to atoms of their own (``it_1484050913165``).
 
 Frames are in sentence order (by the first token of their lexical unit) and elements by their
 first token, so that the gold command reads in the order the words were said.
@@ -80,10 +90,67 @@ def read_file(path: Path, subset: str) -> Iterator[dict]:
         raise HuricError(path, file_id, "no <commands>/<command> element", "add the command or remove the file")
     for n, command in enumerate(commands, start=1):
         record_id = file_id if len(commands) == 1 else f"{file_id}.{n}"
-        yield _read_command(path, record_id, subset, command)
+        yield _read_command(path, record_id, subset, command, root)
 
 
-def _read_command(path: Path, record_id: str, subset: str, command: ET.Element) -> dict:
+def _read_map(path: Path, record_id: str, root: ET.Element) -> dict:
+    """The file's <semanticMap> as ``{"entities": [...]}``; no map element gives no entities."""
+    def fail(problem: str, fix: str):
+        raise HuricError(path, record_id, f"semantic map: {problem}", fix)
+
+    entities = []
+    seen: set[str] = set()
+    for n, entity in enumerate(root.findall("semanticMap/entities/entity"), start=1):
+        atom = (entity.get("atom") or "").strip()
+        where = f"entity {n}" + (f" ({atom})" if atom else "")
+        if not atom:
+            fail(f"{where} has no atom", "give every <entity> an atom attribute, unique in the file")
+        if atom in seen:
+            fail(f"atom {atom} appears twice", "give every <entity> its own atom, or remove the duplicate")
+        seen.add(atom)
+        kind = (entity.get("type") or "").strip()
+        if not kind:
+            fail(f"{where} has no type", "add the entity's type attribute (e.g. Book)")
+        attributes = {a.get("name"): [(v.text or "").strip() for v in a.findall("value")]
+                      for a in entity.findall("attributes/attribute")}
+        coordinate = entity.find("coordinate")
+        if coordinate is None:
+            fail(f"{where} has no <coordinate>", 'add <coordinate x="..." y="..." z="..."/>')
+        coordinates = {}
+        for axis in ("x", "y", "z"):
+            try:
+                coordinates[axis] = float(coordinate.get(axis, ""))
+            except ValueError:
+                fail(f"{where} has coordinate {axis}={coordinate.get(axis)!r}, not a number",
+                     f"write {axis} as a decimal number")
+        abilities = {}
+        for ability in ("contain_ability", "support_ability"):
+            values = attributes.get(ability, ["false"])  # an absent ability is one the entity lacks
+            if values not in (["true"], ["false"]):
+                fail(f"{where} has {ability} {values}", f"write one <value> true or false for {ability}")
+            abilities[ability] = values == ["true"]
+        entities.append({"atom": atom, "type": kind,
+                         "lexical_references": [r for r in attributes.get("lexical_references", []) if r],
+                         "coordinates": coordinates, **abilities})
+    return {"entities": entities}
+
+
+def _read_groundings(path: Path, record_id: str, root: ET.Element, token_ids: set[int]) -> list[dict]:
+    """The <lexicalGroundings> as ``[{"token": id, "atom": atom}]`` in token order."""
+    links = []
+    for link in root.findall("lexicalGroundings/lexicalGrounding"):
+        raw, atom = link.get("tokenId", ""), (link.get("atom") or "").strip()
+        if not raw.isdigit() or int(raw) not in token_ids:
+            raise HuricError(path, record_id, f"lexical grounding of {atom or 'no atom'} refers to token {raw!r}, "
+                             "which the sentence does not have", f"use one of the token ids 1..{max(token_ids)}")
+        if not atom:
+            raise HuricError(path, record_id, f"the lexical grounding of token {raw} has no atom",
+                             "add the atom the token refers to, or remove the link")
+        links.append({"token": int(raw), "atom": atom})
+    return sorted(links, key=lambda g: g["token"])
+
+
+def _read_command(path: Path, record_id: str, subset: str, command: ET.Element, root: ET.Element) -> dict:
     def fail(problem: str, fix: str):
         raise HuricError(path, record_id, problem, fix)
 
@@ -101,6 +168,11 @@ def _read_command(path: Path, record_id: str, subset: str, command: ET.Element) 
     if not tokens:
         fail("the command has no tokens", "add the <tokens> of the sentence")
     surface = {t["id"]: t["surface"] for t in tokens}
+    # HuRIC keeps the map and the links beside <commands>, one per file: every command of a file shares
+    # them (the corpus has one command per file, so their token ids are that command's).
+    semantic_map = _read_map(path, record_id, root)
+    groundings = _read_groundings(path, record_id, root, set(surface))
+    linked = {g["token"]: g["atom"] for g in groundings}
 
     def span(element: ET.Element, what: str) -> list[int]:
         ids = []
@@ -129,6 +201,7 @@ def _read_command(path: Path, record_id: str, subset: str, command: ET.Element) 
                 fail(f"an element of frame {name} has no type or no tokens", "give each frameElement a type and tokens")
             head = element.get("semanticHead", "")
             head_id = int(head) if head.isdigit() else None
+            atom = linked.get(head_id)  # the annotated head only, never the fallback below
             if head_id not in surface:
                 # HuRIC itself has such heads (Rockin1/3143.hrc points past the sentence); the span is
                 # intact, so keep the record and take the span's last word, the usual English head.
@@ -136,12 +209,13 @@ def _read_command(path: Path, record_id: str, subset: str, command: ET.Element) 
                               f"{head or 'none'}, not a token of the sentence; using the span's last token")
                 head_id = ids[-1]
             elements.append({"type": kind, "tokens": ids, "text": " ".join(surface[i] for i in ids),
-                             "head": surface[head_id]})
+                             "head": surface[head_id], "atom": atom})
         elements.sort(key=lambda e: e["tokens"][0])
         frames.append({"frame": name, "lexical_unit": {"tokens": lu, "text": " ".join(surface[i] for i in lu)},
                        "elements": elements})
     frames.sort(key=lambda f: f["lexical_unit"]["tokens"][0])
-    return {"id": record_id, "subset": subset, "sentence": sentence, "tokens": tokens, "frames": frames}
+    return {"id": record_id, "subset": subset, "sentence": sentence, "tokens": tokens, "frames": frames,
+            "map": semantic_map, "groundings": groundings}
 
 
 def gold_command(record: dict, actions: ActionList | None = None) -> dict:

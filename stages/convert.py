@@ -41,8 +41,12 @@ def main() -> None:
     write_jsonl(ROOT / "data/huric.jsonl", records)
     counts = corpus_counts(records)
     write_json(ROOT / "metrics/details/corpus.json", counts)
+    entities = sum(len(r["map"]["entities"]) for r in records)
+    links = sum(len(r["groundings"]) for r in records)
+    elements = [e for r in records for f in r["frames"] for e in f["elements"]]
     print(f"convert: {counts['commands']} commands, {counts['frame_types']} frames, "
-          f"{counts['element_types']} element types from {folder}")
+          f"{counts['element_types']} element types, {entities} map entities, {links} groundings "
+          f"({sum(1 for e in elements if e['atom'])} of {len(elements)} elements grounded) from {folder}")
 
 
 if __name__ == "__main__":

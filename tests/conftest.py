@@ -26,8 +26,10 @@ def venv_env(**extra: str) -> dict:
     return {**os.environ, "PATH": path, **extra}
 
 
-def hrc(example_id: str, sentence: str, frames: list[tuple[str, list[int], list[tuple[str, list[int], int]]]]) -> str:
-    """A .hrc document: frames as (name, lexical-unit token ids, [(element type, token ids, head id)])."""
+def hrc(example_id: str, sentence: str, frames: list[tuple[str, list[int], list[tuple[str, list[int], int]]]],
+        extra: str = "") -> str:
+    """A .hrc document: frames as (name, lexical-unit token ids, [(element type, token ids, head id)]);
+    ``extra``: XML after <commands>, such as ``semantic_map_xml(...)``."""
     tokens = "\n".join(f'        <token id="{i}" lemma="{w}" pos="NN" surface="{w}"/>'
                        for i, w in enumerate(sentence.split(), start=1))
     frame_xml = []
@@ -40,7 +42,27 @@ def hrc(example_id: str, sentence: str, frames: list[tuple[str, list[int], list[
     return (f'<?xml version="1.0" encoding="UTF-8"?>\n<huricExample id="{example_id}">\n  <commands>\n    <command>\n'
             f"      <sentence>{sentence}</sentence>\n      <tokens>\n{tokens}\n      </tokens>\n"
             f"      <semantics><frames>{''.join(frame_xml)}</frames></semantics>\n"
-            "    </command>\n  </commands>\n</huricExample>\n")
+            f"    </command>\n  </commands>\n{extra}</huricExample>\n")
+
+
+def entity_xml(atom: str | None, kind: str, refs: list[str], xyz=(0.0, 0.0, 0.0),
+               contain: str = "false", support: str = "false") -> str:
+    """One <entity> of a <semanticMap>, HuRIC's layout; atom None leaves the attribute out."""
+    atom_attr = "" if atom is None else f' atom="{atom}"'
+    values = "".join(f"<value>{r}</value>" for r in refs)
+    x, y, z = xyz
+    return (f'<entity{atom_attr} type="{kind}"><attributes>'
+            f'<attribute name="contain_ability"><value>{contain}</value></attribute>'
+            f'<attribute name="support_ability"><value>{support}</value></attribute>'
+            f'<attribute name="lexical_references">{values}</attribute></attributes>'
+            f'<coordinate angle="0.0" x="{x}" y="{y}" z="{z}"/></entity>')
+
+
+def semantic_map_xml(entities: list[str], groundings: list[tuple[int, str]]) -> str:
+    """A <semanticMap> of ``entity_xml`` strings and <lexicalGroundings> as (token id, atom)."""
+    links = "".join(f'<lexicalGrounding atom="{a}" tokenId="{t}"/>' for t, a in groundings)
+    return (f"  <semanticMap><entities>{''.join(entities)}</entities></semanticMap>\n"
+            f"  <lexicalGroundings>{links}</lexicalGroundings>\n")
 
 
 # A small corpus in two subsets: single frames, a two-frame command listed out of sentence order,
