@@ -5,6 +5,10 @@ Frames keep sentence order; a VALUE is a string (the words of the command that f
 element), or a list of strings when a frame carries the same element twice (HuRIC: "go to
 the kitchen and then in the bathroom" has two Goals).
 
+Given the robot's semantic map, a command may also carry ``"groundings"`` after the frames: a list
+parallel to ``frames``, one object per frame mapping an element to the atom of its head in the map
+(grammars/groundings.md). The frames are the same either way, so every metric ignores groundings.
+
 Everything else in the project stands on this module: the converter writes gold commands in
 this form, the metrics compare them, the LLM is trained to emit ``canonical_text`` and every
 method's output passes through ``validate``.
@@ -26,6 +30,8 @@ from pathlib import Path
 
 import yaml
 from lark import Lark, Transformer, UnexpectedEOF, UnexpectedInput
+
+from robocmd.grounding.semantic_map import SemanticMap
 
 # The action list and the grammars are package data, read with importlib.resources, so that an
 # installed robocmd (`pip install .`, not editable) finds them wherever it lives. The repo keeps
@@ -132,7 +138,14 @@ def canonical(command: dict, actions: ActionList | None = None) -> dict:
                 values = [normalize_value(v) for v in values]
                 ordered[element] = values[0] if len(values) == 1 else values
         frames.append({"frame": name, "elements": ordered})
-    return {"frames": frames}
+    if "groundings" not in command:
+        return {"frames": frames}
+    groundings = []
+    for frame, links in zip(frames, command["groundings"]):
+        # the frame's element order; one atom as a plain string, as for values
+        atoms = {element: _as_list(links[element]) for element in frame["elements"] if element in links}
+        groundings.append({e: a[0] if len(a) == 1 else a for e, a in atoms.items()})
+    return {"frames": frames, "groundings": groundings}
 
 
 def canonical_text(command: dict) -> str:
@@ -198,12 +211,37 @@ class _ToCommand(Transformer):
     def start(self, items):
         return items[0]
 
+    def grounded_command(self, items):
+        # frames transform to dicts, groundings to lists of links; None is an empty optional part
+        return {"frames": [i for i in items if isinstance(i, dict)],
+                "groundings": [i for i in items if isinstance(i, list)]}
+
+    def grounding(self, links):
+        return [link for link in links if link is not None]
+
+    def link(self, items):
+        name, atoms = items
+        return (json.loads(name), atoms, name.start_pos)
+
+    def one_atom(self, items):
+        return json.loads(items[0])
+
+    def several_atoms(self, items):
+        return [json.loads(s) for s in items]
+
 
 @functools.cache
 def command_parser() -> Lark:
     # LALR: the command language is deterministic, and validation sits on every hot path.
     text = (GRAMMARS_DIR / "command.lark").read_text(encoding="utf-8")
     return Lark(text, parser="lalr", propagate_positions=True)
+
+
+@functools.cache
+def grounded_command_parser() -> Lark:
+    """command.lark plus grammars/groundings.lark, for texts that carry groundings (see that file)."""
+    text = "\n".join((GRAMMARS_DIR / name).read_text(encoding="utf-8") for name in ("command.lark", "groundings.lark"))
+    return Lark(text, parser="lalr", propagate_positions=True, start="grounded_command")
 
 
 _TOKEN_NAMES = {
@@ -221,15 +259,20 @@ def _syntax_error(err: UnexpectedInput, text: str) -> CommandError:
     return CommandError(f"not the command language: unexpected {text[err.pos_in_stream:][:20]!r}", err.pos_in_stream, expected)
 
 
-def validate(text: str, actions: ActionList | None = None) -> dict:
+def validate(text: str, actions: ActionList | None = None,
+             semantic_map: SemanticMap | dict | str | None = None) -> dict:
     """Parse ``text`` strictly as the command language and check it against the action list.
 
     Returns the canonical command; raises ``CommandError`` naming the first problem.
     Strict: names must be exact HuRIC names (synonyms are the canonicalizer's job).
+    Groundings, when the text has them, must name elements of their frame; with ``semantic_map``
+    (a SemanticMap or its JSON; a malformed one raises MapError) their atoms must be in it.
     """
     actions = actions or load_action_list()
+    # A key, not a value: a value cannot hold the 12 characters "groundings" with both quotes bare.
+    parser = grounded_command_parser() if '"groundings"' in text else command_parser()
     try:
-        raw = _ToCommand().transform(command_parser().parse(text))
+        raw = _ToCommand().transform(parser.parse(text))
     except UnexpectedInput as err:
         raise _syntax_error(err, text) from None
     frames = []
@@ -248,7 +291,40 @@ def validate(text: str, actions: ActionList | None = None) -> dict:
                 raise CommandError(f"element {element} of frame {name} has an empty value", pos)
             elements[element] = value
         frames.append({"frame": name, "elements": elements})
-    return canonical({"frames": frames}, actions)
+    if "groundings" not in raw:
+        return canonical({"frames": frames}, actions)
+    atoms = None if semantic_map is None else SemanticMap.from_json(semantic_map).atoms
+    groundings = _checked_groundings(frames, raw["groundings"], atoms)
+    return canonical({"frames": frames, "groundings": groundings}, actions)
+
+
+def _checked_groundings(frames: list[dict], raw: list[list], atoms: frozenset[str] | None) -> list[dict]:
+    if len(raw) != len(frames):
+        raise CommandError(f"groundings has {len(raw)} object(s) for {len(frames)} frame(s); "
+                           "write one object per frame, {} for a frame with nothing grounded")
+    groundings = []
+    for i, (frame, links) in enumerate(zip(frames, raw)):
+        name, elements = frame["frame"], frame["elements"]
+        grounded: dict[str, str | list[str]] = {}
+        for element, atom, pos in links:
+            where = f"groundings[{i}] (frame {i}, {name}): element {element}"
+            if element not in elements:
+                raise CommandError(f"groundings[{i}] (frame {i}, {name}) grounds element {element!r}, "
+                                   "which the frame does not have", pos, tuple(elements))
+            if element in grounded:
+                raise CommandError(f"{where} is grounded twice", pos)
+            values, linked = _as_list(elements[element]), _as_list(atom)
+            if len(linked) != len(values):
+                raise CommandError(f"{where} has {len(values)} value(s) but {len(linked)} atom(s); "
+                                   "write one atom per value", pos)
+            for a in linked:
+                if not a.strip():
+                    raise CommandError(f"{where} has an empty atom", pos)
+                if atoms is not None and a not in atoms:
+                    raise CommandError(f"{where} names atom {a!r}, which the semantic map does not have", pos)
+            grounded[element] = atom
+        groundings.append(grounded)
+    return groundings
 
 
 def is_valid(command: dict | None, actions: ActionList | None = None) -> bool:

@@ -104,7 +104,7 @@ def test_bad_action_list(tmp_path):
         load_action_list(bad)
 
 
-@pytest.mark.parametrize("name", ["actions.yaml", "command.lark", "nlu.lark"])
+@pytest.mark.parametrize("name", ["actions.yaml", "command.lark", "nlu.lark", "groundings.lark", "semantic_map.schema.json"])
 def test_package_data_is_the_one_copy_in_grammars(name):
     """robocmd/grammars is a link to the top-level grammars/, so the package reads the files the DVC stages track."""
     assert (ROOT / "robocmd" / "grammars").is_symlink()
@@ -114,3 +114,69 @@ def test_package_data_is_the_one_copy_in_grammars(name):
 def test_unreadable_action_list_names_the_file(tmp_path):
     with pytest.raises(ValueError, match=f"{tmp_path / 'nope.yaml'}: cannot read the action list"):
         load_action_list(tmp_path / "nope.yaml")
+
+
+# ---------------------------------------------------------------- groundings
+
+BRING = '{"frame":"Bringing","elements":{"Theme":"the book","Goal":"to the kitchen"}}'
+MOTION2 = '{"frame":"Motion","elements":{"Goal":["to the kitchen","in the bathroom"]}}'
+MAP = {"entities": [{"atom": a, "type": t, "lexical_references": [t.lower()], "coordinates": {"x": 0, "y": 0, "z": 0},
+                     "contain_ability": False, "support_ability": False}
+                    for a, t in [("book_1", "Book"), ("kitchen_1", "Kitchen"), ("bathroom_1", "Bathroom")]]}
+
+
+@pytest.mark.parametrize("text, expected", [
+    # element order follows the frame's canonical order, whatever the text's
+    ('{"frames":[' + BRING + '],"groundings":[{"Goal":"kitchen_1","Theme":"book_1"}]}',
+     {"frames": [{"frame": "Bringing", "elements": {"Theme": "the book", "Goal": "to the kitchen"}}],
+      "groundings": [{"Theme": "book_1", "Goal": "kitchen_1"}]}),
+    # only the grounded elements; an empty object for a frame with none
+    ('{"frames":[' + BRING + ',' + BRING + '],"groundings":[{"Theme":"book_1"},{}]}',
+     {"frames": [json.loads(BRING)] * 2, "groundings": [{"Theme": "book_1"}, {}]}),
+    ('{"frames":[' + MOTION2 + '],"groundings":[{"Goal":["kitchen_1","bathroom_1"]}]}',
+     {"frames": [json.loads(MOTION2)], "groundings": [{"Goal": ["kitchen_1", "bathroom_1"]}]}),
+    ('{"frames":[],"groundings":[]}', {"frames": [], "groundings": []}),
+])
+def test_valid_groundings(text, expected):
+    assert validate(text) == expected
+    assert validate(text, semantic_map=MAP) == expected
+
+
+def test_grounded_canonical_text_round_trips_and_keeps_key_order():
+    cmd = {"frames": [json.loads(BRING)], "groundings": [{"Goal": "kitchen_1", "Theme": ["book_1"]}]}
+    once = canonical(cmd)
+    text = canonical_text(once)
+    assert text == '{"frames":[' + BRING + '],"groundings":[{"Theme":"book_1","Goal":"kitchen_1"}]}'
+    assert validate(text) == once and canonical(once) == once
+    assert is_valid(once)
+
+
+@pytest.mark.parametrize("groundings, message", [
+    ('[{"Source":"kitchen_1"}]', r"groundings\[0\] \(frame 0, Bringing\) grounds element 'Source', which the frame does not"),
+    ('[{"Theme":"book_1"},{}]', r"groundings has 2 object\(s\) for 1 frame\(s\)"),
+    ('[{"Theme":"book_1","Theme":"book_1"}]', "element Theme is grounded twice"),
+    ('[{"Theme":["book_1","kitchen_1"]}]', "element Theme has 1 value\\(s\\) but 2 atom\\(s\\)"),
+    ('[{"Theme":" "}]', "element Theme has an empty atom"),
+    ('[{"Theme":7}]', "unexpected '7"),
+    ('{"Theme":"book_1"}', "unexpected"),
+])
+def test_invalid_groundings(groundings, message):
+    with pytest.raises(CommandError, match=message):
+        validate('{"frames":[' + BRING + '],"groundings":' + groundings + "}")
+
+
+def test_groundings_are_checked_against_the_map_only_when_one_is_given():
+    text = '{"frames":[' + BRING + '],"groundings":[{"Theme":"book_1","Goal":"garage_9"}]}'
+    assert validate(text)["groundings"] == [{"Theme": "book_1", "Goal": "garage_9"}]
+    with pytest.raises(CommandError, match=r"groundings\[0\] \(frame 0, Bringing\): element Goal names atom 'garage_9', "
+                                           "which the semantic map does not have"):
+        validate(text, semantic_map=MAP)
+    with pytest.raises(ValueError, match=r"entities\[0\]: no 'atom'"):  # a malformed map is a MapError
+        validate(text, semantic_map={"entities": [{}]})
+
+
+def test_frames_only_errors_are_unchanged_by_the_groundings_grammar():
+    # texts without a "groundings" key meet command.lark alone: same message, same expected tokens
+    with pytest.raises(CommandError) as err:
+        validate('{"frames":[],"robot":"r_1"}')
+    assert err.value.expected == ("'}'",)

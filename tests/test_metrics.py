@@ -189,3 +189,24 @@ def test_gold_scores_one_and_empty_scores_zero():
 def test_prediction_ids_must_match(ids, message):
     with pytest.raises(ValueError, match=message):
         score_predictions([_pred(i, None) for i in ids], _refs(), source="p.jsonl")
+
+
+@pytest.mark.parametrize("predicted, expected_sim", [
+    (GOLD, 1.0),                                                       # exact
+    (cmd(("Bringing", {"Theme": "the book"})), 2 / 3),                 # A&B = {frame, Theme} = 2, A|B = 3
+    (cmd(("Taking", {"Theme": "the book"})), 0.0),                     # no shared pair
+])
+def test_groundings_change_no_metric(predicted, expected_sim):
+    """Groundings sit beside the frames: EM, similarity and every aggregate are the same with and without them,
+    on either side, even when the groundings are wrong."""
+    def grounded(command, atom):
+        return {**command, "groundings": [{"Theme": atom} for _ in command["frames"]]}
+
+    plain = score_one(predicted, GOLD)
+    for pred, gold in [(grounded(predicted, "book_1"), GOLD), (predicted, grounded(GOLD, "book_1")),
+                       (grounded(predicted, "book_2"), grounded(GOLD, "book_1"))]:
+        assert score_one(pred, gold) == plain
+        assert exact_match(pred, gold) == exact_match(predicted, GOLD)
+        assert similarity(pred, gold) == similarity(predicted, GOLD)
+        assert aggregate([score_one(pred, gold)], resamples=50) == aggregate([plain], resamples=50)
+    assert plain["success"] and plain["similarity"] == pytest.approx(expected_sim)
