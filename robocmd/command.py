@@ -239,8 +239,8 @@ def command_parser() -> Lark:
 
 @functools.cache
 def grounded_command_parser() -> Lark:
-    """command.lark plus grammars/groundings.lark, for texts that carry groundings (see that file)."""
-    text = "\n".join((GRAMMARS_DIR / name).read_text(encoding="utf-8") for name in ("command.lark", "groundings.lark"))
+    """The same grammar from its second start symbol, for texts that carry groundings (command.lark says why)."""
+    text = (GRAMMARS_DIR / "command.lark").read_text(encoding="utf-8")
     return Lark(text, parser="lalr", propagate_positions=True, start="grounded_command")
 
 

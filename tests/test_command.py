@@ -104,7 +104,7 @@ def test_bad_action_list(tmp_path):
         load_action_list(bad)
 
 
-@pytest.mark.parametrize("name", ["actions.yaml", "command.lark", "nlu.lark", "groundings.lark", "semantic_map.schema.json"])
+@pytest.mark.parametrize("name", ["actions.yaml", "command.lark", "nlu.lark", "semantic_map.schema.json"])
 def test_package_data_is_the_one_copy_in_grammars(name):
     """robocmd/grammars is a link to the top-level grammars/, so the package reads the files the DVC stages track."""
     assert (ROOT / "robocmd" / "grammars").is_symlink()
@@ -176,7 +176,7 @@ def test_groundings_are_checked_against_the_map_only_when_one_is_given():
 
 
 def test_frames_only_errors_are_unchanged_by_the_groundings_grammar():
-    # texts without a "groundings" key meet command.lark alone: same message, same expected tokens
+    # texts without a "groundings" key meet command.lark's first start symbol: same message, same expected tokens
     with pytest.raises(CommandError) as err:
         validate('{"frames":[],"robot":"r_1"}')
     assert err.value.expected == ("'}'",)
