@@ -218,8 +218,10 @@ def _read_command(path: Path, record_id: str, subset: str, command: ET.Element, 
             "map": semantic_map, "groundings": groundings}
 
 
-def gold_command(record: dict, actions: ActionList | None = None) -> dict:
-    """The record's frames in the command language (canonical form).
+def gold_command(record: dict, actions: ActionList | None = None, grounded: bool = False) -> dict:
+    """The record's frames in the command language (canonical form); ``grounded``: with the gold
+    ``groundings`` too (the atom of each element's head; an element with several values only when every
+    value has one). Gold atoms need not be in the map (HuRIC's pronoun atoms), so they are not checked.
 
     Example:
         >>> gold_command({"frames": [{"frame": "Motion", "elements": [
@@ -232,7 +234,15 @@ def gold_command(record: dict, actions: ActionList | None = None) -> dict:
         for element in frame["elements"]:
             elements.setdefault(element["type"], []).append(element["text"])
         frames.append({"frame": frame["frame"], "elements": elements})
-    return validate(canonical_text({"frames": frames}), actions)
+    if not grounded:
+        return validate(canonical_text({"frames": frames}), actions)
+    groundings = []
+    for frame in record["frames"]:
+        atoms: dict[str, list] = {}
+        for element in frame["elements"]:
+            atoms.setdefault(element["type"], []).append(element.get("atom"))
+        groundings.append({e: a[0] if len(a) == 1 else a for e, a in atoms.items() if all(a)})
+    return validate(canonical_text({"frames": frames, "groundings": groundings}), actions)
 
 
 def corpus_counts(records: list[dict]) -> dict:

@@ -16,6 +16,11 @@ Two scales of JSON similarity, both reported:
   (its hybrid reports 0.881 with 24 % failed, which the all-outputs scale caps at 0.758). It rewards
   failing on hard commands, so compare methods on ``json_similarity``; use this one only against the study.
 
+Grounding (shared/design.md; the command language's optional ``groundings``, which every metric
+above ignores): ``grounding_accuracy``, over the gold elements whose head is grounded, the share whose
+predicted element (same frame position, same element name) names the gold atom; ``grounded_em``, the
+share of commands with exact frames and every gold grounding right.
+
 The test split has 66 commands, so every rate also carries a seeded 95 % percentile-bootstrap
 interval (``*_low``, ``*_high``; robocmd.stats): a method is better than another only when
 `robocmd compare` says so, not when its point figure is higher.
@@ -69,6 +74,45 @@ def _normalized_frames(command: dict) -> list:
 
 def exact_match(predicted: dict, reference: dict) -> bool:
     return _normalized_frames(predicted) == _normalized_frames(reference)
+
+
+def _grounded_values(reference: dict) -> list[tuple[int, str, int, str]]:
+    """(frame position, element, value position, atom) of every grounded value of a command."""
+    return [(i, element, k, atom) for i, links in enumerate(reference.get("groundings") or [])
+            for element, atoms in links.items() for k, atom in enumerate(element_values(atoms))]
+
+
+def grounding_hits(predicted: dict | None, reference: dict) -> tuple[int, int]:
+    """(right, total) over the reference's grounded values: right when the predicted command's frame at
+    the same position grounds the same element (same value position, for a list) with the same atom.
+    A failed output (None or invalid) gets none right."""
+    gold = _grounded_values(reference)
+    if not is_valid(predicted):
+        return 0, len(gold)
+    said = {(i, e, k): a for i, e, k, a in _grounded_values(predicted)}
+    return sum(1 for i, e, k, atom in gold if said.get((i, e, k)) == atom), len(gold)
+
+
+def grounding_accuracy(predicted: list[dict | None], references: list[dict]) -> float:
+    """The share of the references' grounded values (over all commands) whose atom the prediction names.
+    0.0 when the references ground nothing."""
+    hits = [grounding_hits(p, r) for p, r in zip(predicted, references, strict=True)]
+    total = sum(t for _, t in hits)
+    return sum(h for h, _ in hits) / total if total else 0.0
+
+
+def grounded_exact_match(predicted: dict | None, reference: dict) -> bool:
+    """Frames exact and every gold grounding right (extra predicted groundings do not count against it)."""
+    if not is_valid(predicted) or not exact_match(predicted, reference):
+        return False
+    right, total = grounding_hits(predicted, reference)
+    return right == total
+
+
+def grounded_em(predicted: list[dict | None], references: list[dict]) -> float:
+    """The share of commands that are a ``grounded_exact_match``."""
+    pairs_ = list(zip(predicted, references, strict=True))
+    return sum(grounded_exact_match(p, r) for p, r in pairs_) / len(pairs_) if pairs_ else 0.0
 
 
 def score_one(predicted: dict | None, reference: dict) -> dict:

@@ -5,6 +5,10 @@ import pytest
 from robocmd.metrics import (
     aggregate,
     exact_match,
+    grounded_em,
+    grounded_exact_match,
+    grounding_accuracy,
+    grounding_hits,
     headline,
     normalize,
     pairs,
@@ -210,3 +214,55 @@ def test_groundings_change_no_metric(predicted, expected_sim):
         assert similarity(pred, gold) == similarity(predicted, GOLD)
         assert aggregate([score_one(pred, gold)], resamples=50) == aggregate([plain], resamples=50)
     assert plain["success"] and plain["similarity"] == pytest.approx(expected_sim)
+
+
+# ---------------------------------------------------------------- grounding
+
+BRING = {"frame": "Bringing", "elements": {"Theme": "the book", "Goal": "to the kitchen"}}
+MOTION2 = {"frame": "Motion", "elements": {"Goal": ["to the kitchen", "in the bathroom"]}}
+# gold 1: two grounded values (Theme, Goal); gold 2: frame 0 grounds nothing, frame 1 a list of two
+GOLD_1 = {"frames": [BRING], "groundings": [{"Theme": "book_1", "Goal": "kitchen_1"}]}
+GOLD_2 = {"frames": [BRING, MOTION2], "groundings": [{}, {"Goal": ["kitchen_1", "bathroom_1"]}]}
+
+
+@pytest.mark.parametrize("predicted, reference, hits", [
+    (GOLD_1, GOLD_1, (2, 2)),
+    # Goal wrong atom: 1 of 2
+    ({"frames": [BRING], "groundings": [{"Theme": "book_1", "Goal": "garage_1"}]}, GOLD_1, (1, 2)),
+    # no groundings at all (no map given): 0 of 2; frames alone do not count
+    ({"frames": [BRING]}, GOLD_1, (0, 2)),
+    # an extra predicted grounding (Goal, which the gold leaves ungrounded) is no loss: 1 of 1
+    (GOLD_1, {"frames": [BRING], "groundings": [{"Theme": "book_1"}]}, (1, 1)),
+    # the list is compared value by value: kitchen right, bathroom given as the first -> 1 of 2
+    ({"frames": [BRING, MOTION2], "groundings": [{}, {"Goal": ["kitchen_1", "kitchen_1"]}]}, GOLD_2, (1, 2)),
+    # same element at another frame position does not count: the gold list sits at frame 1
+    ({"frames": [MOTION2, BRING], "groundings": [{"Goal": ["kitchen_1", "bathroom_1"]}, {}]}, GOLD_2, (0, 2)),
+    # a failed output: 0 of 2
+    (None, GOLD_1, (0, 2)),
+])
+def test_grounding_hits(predicted, reference, hits):
+    assert grounding_hits(predicted, reference) == hits
+
+
+def test_grounding_accuracy_is_over_all_gold_values():
+    # command 1: 1 of 2 right (Goal wrong); command 2: 2 of 2; a third whose gold grounds nothing adds 0 of 0
+    # -> (1 + 2) / (2 + 2 + 0) = 0.75, not the mean of per-command shares (0.5 + 1) / 2
+    wrong_goal = {"frames": [BRING], "groundings": [{"Theme": "book_1", "Goal": "garage_1"}]}
+    nothing = {"frames": [BRING], "groundings": [{}]}
+    assert grounding_accuracy([wrong_goal, GOLD_2, nothing], [GOLD_1, GOLD_2, nothing]) == 0.75
+    assert grounding_accuracy([nothing], [nothing]) == 0.0
+    with pytest.raises(ValueError):  # one prediction per reference
+        grounding_accuracy([GOLD_1], [GOLD_1, GOLD_2])
+
+
+def test_grounded_em():
+    # 1: frames exact, groundings right -> yes; 2: frames exact, Goal atom wrong -> no;
+    # 3: groundings right but a frame value differs -> no; 4: failed -> no. 1 of 4 = 0.25
+    wrong_goal = {"frames": [BRING], "groundings": [{"Theme": "book_1", "Goal": "garage_1"}]}
+    other_frames = {"frames": [{"frame": "Bringing", "elements": {"Theme": "the book", "Goal": "to the hall"}}],
+                    "groundings": [{"Theme": "book_1", "Goal": "kitchen_1"}]}
+    predicted = [GOLD_1, wrong_goal, other_frames, None]
+    assert [grounded_exact_match(p, GOLD_1) for p in predicted] == [True, False, False, False]
+    assert grounded_em(predicted, [GOLD_1] * 4) == 0.25
+    # with no gold groundings, grounded EM is plain EM
+    assert grounded_exact_match({"frames": [BRING]}, {"frames": [BRING]})
