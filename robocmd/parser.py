@@ -16,7 +16,11 @@ What the parser adds to every method:
 - a calibrated confidence: the method's confidence c becomes c ** ``confidence_power`` (fitted on
   dev by robocmd.thresholds.fit_power; 1 = as the method says), the method's own kept as ``raw_confidence``;
 - abstention when unsure: a command with frames whose confidence is below ``min_confidence``
-  becomes ``{"frames": []}``, and the trace holds an attempt of kind "unsure" with what it replaced.
+  becomes ``{"frames": []}``, and the trace holds an attempt of kind "unsure" with what it replaced;
+- groundings, when the robot gives its semantic map (robocmd.grounding; grammars/groundings.md): the
+  checked command gains ``"groundings"``, the atom of each element the map names. A malformed map
+  answers ``{"frames": []}`` with an attempt of kind "input" saying what is wrong. Without a map the
+  result is what it always was.
 """
 
 from __future__ import annotations
@@ -24,6 +28,8 @@ from __future__ import annotations
 import importlib
 
 from robocmd.command import EMPTY_COMMAND, canonical_text, is_valid
+from robocmd.grounding.ground import ground
+from robocmd.grounding.semantic_map import MapError, SemanticMap
 from robocmd.normalize import normalize
 
 # method id -> "module:loader"; a loader takes the method's options and returns a method.
@@ -86,18 +92,30 @@ class CommandParser:
         self.strict = strict
         self.method = load_method(method, **options)
 
-    def parse(self, text: str) -> dict:
-        return self.parse_many([text])[0]
+    def parse(self, text: str, semantic_map: SemanticMap | dict | str | None = None) -> dict:
+        return self.parse_many([text], None if semantic_map is None else [semantic_map])[0]
 
-    def parse_many(self, texts: list[str]) -> list[dict]:
-        return [r["command"] for r in self.predict_many(texts)]
+    def parse_many(self, texts: list[str], maps: list | None = None) -> list[dict]:
+        return [r["command"] for r in self.predict_many(texts, maps)]
 
-    def predict_many(self, texts: list[str]) -> list[dict]:
-        """Full results (output, command, confidence, attempts, normalized) in input order; always a valid command."""
+    def predict_many(self, texts: list[str], maps: list | None = None) -> list[dict]:
+        """Full results (output, command, confidence, attempts, normalized) in input order; always a valid command.
+
+        ``maps``: one semantic map per text (a SemanticMap, its JSON object or text, or None for none).
+        """
+        if maps is not None and len(maps) != len(texts):
+            raise ValueError(f"predict_many: {len(maps)} maps for {len(texts)} texts; give one map (or None) per text")
         results: list[dict | None] = [None] * len(texts)
+        parsed_maps: list[SemanticMap | None] = [None] * len(texts)
         todo = []
         for i, text in enumerate(texts):
             text = str(text)
+            if maps is not None and maps[i] is not None:
+                try:
+                    parsed_maps[i] = SemanticMap.from_json(maps[i])
+                except MapError as err:  # the robot's input is wrong: say so, never raise
+                    results[i] = refused(text, f"semantic map: {err}")
+                    continue
             if len(text) > 10 * self.max_chars:  # not worth normalizing: refuse on the raw length
                 results[i] = refused(text, f"command longer than {self.max_chars} characters")
                 continue
@@ -117,6 +135,11 @@ class CommandParser:
                 outputs = [refused(t, f"{self.method_name} failed: {type(err).__name__}: {err}", "fallback") for _, t in todo]
             for (i, normalized), out in zip(todo, outputs):
                 results[i] = {**self._checked(out), "normalized": normalized}
+        for i, semantic_map in enumerate(parsed_maps):
+            if semantic_map is not None:  # after the check: the grounder reads a valid command's values
+                command = results[i]["command"]
+                sentence = results[i].get("normalized", "")
+                results[i] = {**results[i], "command": {**command, "groundings": ground(command, sentence, semantic_map)}}
         return results  # type: ignore[return-value]
 
     def _checked(self, out: dict) -> dict:

@@ -75,6 +75,15 @@ def test_map_groundings_and_element_atoms(tmp_path):
     assert [(e["type"], e["atom"]) for e in record["frames"][0]["elements"]] == [("Theme", "it_9"), ("Goal", "table_1")]
 
 
+def test_gold_command_with_groundings(tmp_path):
+    write_corpus(tmp_path, {"m/8.hrc": MAP_FILE})
+    (record,) = read_corpus(tmp_path)
+    frames = [{"frame": "Bringing", "elements": {"Theme": "it", "Goal": "on the red table"}}]
+    assert gold_command(record) == {"frames": frames}
+    # the pronoun's own atom is kept: gold atoms are not checked against the map
+    assert gold_command(record, grounded=True) == {"frames": frames, "groundings": [{"Theme": "it_9", "Goal": "table_1"}]}
+
+
 def test_element_whose_head_is_not_linked_has_no_atom(tmp_path):
     text = hrc("8", "go to the kitchen", [("Motion", [1], [("Goal", [2, 3, 4], 4)])],
                semantic_map_xml([entity_xml("kitchen_1", "Kitchen", ["kitchen"])], [(3, "kitchen_1")]))

@@ -78,3 +78,73 @@ def test_an_invalid_command_is_guarded(monkeypatch):
     bad = {"frames": [{"frame": "Flying", "elements": {}}]}
     result = make(monkeypatch, Echo(command=bad)).predict_many(["fly"])[0]
     assert result["command"] == {"frames": []} and is_failure(result) and result["confidence"] == 0.0
+
+
+# ---------------------------------------------------------------- a semantic map: groundings beside the frames
+
+def _entity(atom, kind, refs, xyz=(0, 0, 0)):
+    return {"atom": atom, "type": kind, "lexical_references": refs, "coordinates": dict(zip("xyz", xyz)),
+            "contain_ability": False, "support_ability": False}
+
+
+HOUSE = {"entities": [_entity("mug_1", "Mug", ["mug", "cup"]), _entity("hall_1", "Hall", ["hall", "corridor"], (4, 0, 0)),
+                      _entity("lamp_1", "Light", ["lamp", "light"], (9, 9, 0))]}
+
+
+@pytest.fixture(scope="module")
+def nlu_parser(tmp_path_factory):
+    """grammar_nlu on a lexicon of tests/test_nlu.py's hand-written training commands."""
+    from test_nlu import TRAIN
+
+    from robocmd.lexicon import build_lexicon, save_lexicon
+    path = tmp_path_factory.mktemp("lexicon") / "lexicon.json"
+    save_lexicon(build_lexicon(TRAIN), path)
+    return CommandParser("grammar_nlu", lexicon=str(path))
+
+
+def test_a_map_adds_groundings_and_leaves_the_frames(nlu_parser):
+    import json
+
+    from robocmd.grounding.semantic_map import SemanticMap
+    plain = nlu_parser.parse("grab the mug and walk to the hall")
+    assert plain == {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug"}},
+                                {"frame": "Motion", "elements": {"Goal": "to the hall"}}]}
+    for semantic_map in (HOUSE, json.dumps(HOUSE), SemanticMap.from_json(HOUSE)):  # object, text, SemanticMap
+        grounded = nlu_parser.parse("grab the mug and walk to the hall", semantic_map=semantic_map)
+        assert grounded == {**plain, "groundings": [{"Theme": "mug_1"}, {"Goal": "hall_1"}]}
+        assert list(grounded) == ["frames", "groundings"]
+    # an element the map does not name is left out: no porch in the house
+    assert nlu_parser.parse("walk to the porch", HOUSE)["groundings"] == [{}]
+
+
+def test_without_a_map_the_result_is_byte_identical(nlu_parser):
+    texts = ["grab the mug and walk to the hall", "carry me the lamp", "", "hello there"]
+    before = [canonical_text(r) for r in nlu_parser.predict_many(texts)]
+    assert [canonical_text(r) for r in nlu_parser.predict_many(texts, maps=None)] == before
+    assert [canonical_text(r) for r in nlu_parser.predict_many(texts, maps=[None] * 4)] == before
+    assert nlu_parser.parse_many(texts) == [r["command"] for r in nlu_parser.predict_many(texts)]
+    assert "groundings" not in nlu_parser.parse("carry me the lamp")
+
+
+def test_maps_go_with_their_texts(nlu_parser):
+    other = {"entities": [_entity("hall_9", "Hall", ["hall"])]}
+    commands = nlu_parser.parse_many(["walk to the hall", "walk to the hall", "walk to the hall"], [HOUSE, other, None])
+    assert [c.get("groundings") for c in commands] == [[{"Goal": "hall_1"}], [{"Goal": "hall_9"}], None]
+    with pytest.raises(ValueError, match="2 maps for 1 texts"):
+        nlu_parser.predict_many(["walk to the hall"], maps=[HOUSE, HOUSE])
+
+
+@pytest.mark.parametrize("semantic_map, problem", [
+    ({"entities": [{"type": "Mug"}]}, "entities[0]: no 'atom'"),
+    ('{"entities": [', "not JSON"),
+    ([HOUSE], "not list"),
+])
+def test_a_malformed_map_is_refused_input_never_an_exception(nlu_parser, semantic_map, problem):
+    result = nlu_parser.predict_many(["walk to the hall"], maps=[semantic_map])[0]
+    assert result["command"] == {"frames": []} and not is_failure(result)
+    (attempt,) = result["attempts"]
+    assert attempt["kind"] == "input" and attempt["error"].startswith("semantic map: ") and problem in attempt["error"]
+
+
+def test_refused_and_empty_commands_with_a_map_get_empty_groundings(nlu_parser):
+    assert nlu_parser.parse("", HOUSE) == {"frames": [], "groundings": []}
