@@ -35,19 +35,29 @@ from robocmd.grounding.relations import NEAR_DISTANCE, distance
 from robocmd.grounding.semantic_map import Entity, SemanticMap
 
 # Words that end a head phrase; a run of them may also open a value ("in front of the tv").
-PREPOSITIONS = frozenset(
-    "on in at near to from of with into onto towards toward under underneath behind beside besides by inside "
-    "outside for through between among next close front top over above below across along around against "
-    "beneath upon off out via within without up down".split())
-DETERMINERS = frozenset(
-    "the a an this that these those my your his her our their its some any all both each every another other "
-    "one two three four five six seven eight nine ten few several many much more most please".split())
+PREPOSITIONS = frozenset([
+    "on", "in", "at", "near", "to", "from", "of", "with", "into", "onto", "towards", "toward", "under",
+    "underneath", "behind", "beside", "besides", "by", "inside", "outside", "for", "through", "between",
+    "among", "next", "close", "front", "top", "over", "above", "below", "across", "along", "around", "against",
+    "beneath", "upon", "off", "out", "via", "within", "without", "up", "down",
+])
+DETERMINERS = frozenset([
+    "the", "a", "an", "this", "that", "these", "those", "my", "your", "his", "her", "our", "their", "its",
+    "some", "any", "all", "both", "each", "every", "another", "other", "one", "two", "three", "four", "five",
+    "six", "seven", "eight", "nine", "ten", "few", "several", "many", "much", "more", "most", "please",
+])
 # Words after which a head phrase has ended: a clause ("the coke that is in the kitchen") or a second
 # conjunct ("the laptop and the book": the first is the head, as HuRIC annotates it).
-CLAUSE_WORDS = frozenset("that which who whom whose where when is are was were and or but".split())
+CLAUSE_WORDS = frozenset([
+    "that", "which", "who", "whom", "whose", "where", "when", "is", "are", "was", "were", "and", "or", "but",
+])
 # Adverbs that may open a value before its preposition ("away from the oven", "straight to the hall").
-LEADING_ADVERBS = frozenset("away straight directly back just".split())
-PRONOUNS = frozenset("it them they that this these those one".split())
+LEADING_ADVERBS = frozenset([
+    "away", "straight", "directly", "back", "just",
+])
+PRONOUNS = frozenset([
+    "it", "them", "they", "that", "this", "these", "those", "one",
+])
 # An antecedent is an object: of the elements said before a pronoun, those in these roles name places
 # and landmarks ("take the plates from the table and put them ...": them = the plates).
 LOCATIVE_ROLES = frozenset({"Goal", "Source", "Ground", "Location", "Place", "Area", "Path", "Containing_object",
