@@ -34,6 +34,8 @@ train:  # LoRA SFT with TRL (robocmd/training.py: TrainConfig documents every fi
                                  # faster than 1; on a CPU shared with other jobs, 1 (3-4x faster than 2 there)
   group_by_length: false         # random batches: grouped by length, the short non-commands filled whole batches
                                  # and the model learned a bias for {"frames": []} instead of telling them apart
+  padding_free: true             # a batch is one row of its examples, each attending to itself only: no pad tokens
+  noncommands_per_epoch: 300     # non-commands drawn afresh each epoch from the 783 of the train part (null: all)
   gradient_checkpointing: false  # GPU memory saver; slower, so off on CPU
   quantize_4bit: false           # QLoRA (NF4, bitsandbytes, CUDA only): see params/llama3-8b.yaml
   optim: adamw_torch

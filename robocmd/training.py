@@ -31,7 +31,9 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import os
+import random
 import resource
 import shutil
 import time
@@ -42,7 +44,7 @@ import torch
 
 from robocmd.config import BASE_MODEL_DIR
 from robocmd.huric import gold_command
-from robocmd.models import configure_threads
+from robocmd.models import configure_threads, cpu_has_bf16
 from robocmd.normalize import normalize
 from robocmd.prompts import chat_messages, target_text
 
@@ -79,6 +81,9 @@ class TrainConfig:
                                           # with other jobs, 1 thread ran 3-4x faster than 2
     group_by_length: bool = False         # True batches similar lengths (less padding), but then batches of short
                                           # non-commands only teach a bias for no frames, not how to tell them apart
+    padding_free: bool = True             # a batch is one row of its examples end to end, each attending only to
+                                          # itself (position ids restart per example): no pad tokens are computed
+    noncommands_per_epoch: int | None = None  # non-commands drawn afresh each epoch (seeded); null: all of them
     gradient_checkpointing: bool = False  # recompute activations in backward: less memory, ~30 % slower
     quantize_4bit: bool = False           # QLoRA: NF4 base weights via bitsandbytes (CUDA only)
     optim: str = "adamw_torch"            # or "paged_adamw_8bit" (CUDA, bitsandbytes) for big models
@@ -131,6 +136,47 @@ def sft_examples(records: list[dict]) -> list[dict]:
              "completion": [{"role": "assistant", "content": target_text(gold_command(r))}]} for r in records]
 
 
+def resolved_precision(precision: str) -> str:
+    """``precision`` as it runs here: bf16 becomes fp32 on a CPU without native bf16 (AVX512-BF16 or AMX).
+
+    The same rule as inference (``robocmd.models.resolve_dtype``): emulated bf16 ran 10-25x slower than fp32
+    on an AVX2-only CPU (a 69 s step against 5 s), while on an AMX CPU it is 1.4x faster.
+    """
+    if precision == "bf16" and not torch.cuda.is_available() and not cpu_has_bf16():
+        return "fp32"
+    return precision
+
+
+def epoch_plan(records: list[dict], epochs: float, noncommands_per_epoch: int | None, seed: int) -> list[dict]:
+    """Every training example of the run, in the order it is trained on: one shuffled block per epoch.
+
+    Each block holds every command and, with ``noncommands_per_epoch``, a fresh seeded sample of that many
+    non-commands (records without frames): the non-command set is large and its examples are easy, so
+    drawing a share of them each epoch costs less than repeating all, and every one is still seen. A block
+    is shuffled as a whole, so commands and non-commands stay mixed in every batch (never grouped). A
+    fractional last epoch (3.5) is the first half of its shuffled block.
+
+    Example:
+        >>> recs = [{"frames": [1]}, {"frames": [2]}, {"frames": []}, {"frames": []}]
+        >>> plan = epoch_plan(recs, 2, 1, seed=0)
+        >>> (len(plan), sum(1 for r in plan if r["frames"]))
+        (6, 4)
+    """
+    if epochs <= 0:
+        raise ValueError(f"train.epochs must be > 0, got {epochs}")
+    commands = [r for r in records if r.get("frames")]
+    noncommands = [r for r in records if not r.get("frames")]
+    per_epoch = len(noncommands) if noncommands_per_epoch is None else min(noncommands_per_epoch, len(noncommands))
+    plan: list[dict] = []
+    for epoch in range(math.ceil(epochs)):
+        rng = random.Random(f"{seed}/epoch/{epoch}")
+        block = commands + rng.sample(noncommands, per_epoch)
+        rng.shuffle(block)
+        share = min(1.0, epochs - epoch)
+        plan.extend(block[:round(len(block) * share)])
+    return plan
+
+
 def _checkpoint_dir(out_dir: Path) -> Path:
     # Beside the adapter, not in it: DVC tracks out_dir only, and `dvc repro` deletes it before a run.
     return out_dir.with_name(f".{out_dir.name}.checkpoints")
@@ -155,11 +201,48 @@ class _History:
         return History()
 
 
+def completion_loss(model, inputs: dict, num_items_in_batch=None) -> torch.Tensor:
+    """Mean cross-entropy of the reply tokens, with the LM head applied to those positions only.
+
+    The 49,152-word LM head is a fifth of the model's multiply-adds per token, and the prompt (system turn,
+    user turn) is 60 % of a training example's tokens, none of them trained on: the logits of just the
+    positions whose next token has a label cut the head's cost by that share. TRL's own fused head does the
+    same on a GPU, but its torch fallback on a CPU makes ~20 passes over every (token, vocabulary) tile
+    (entropy, top-1 and the like, for its logs): half of a training step here.
+    """
+    inputs = dict(inputs)
+    labels = inputs.pop("labels")
+    targets = labels[:, 1:]
+    positions = (targets != -100).any(0).nonzero().flatten()   # positions whose next token is trained on, any row
+    logits = model(**inputs, use_cache=False, logits_to_keep=positions).logits
+    picked = targets[:, positions]
+    total = torch.nn.functional.cross_entropy(logits.float().flatten(0, 1), picked.flatten(), ignore_index=-100,
+                                              reduction="sum")
+    count = (picked != -100).sum() if num_items_in_batch is None else num_items_in_batch
+    return total / torch.as_tensor(count, device=total.device).clamp(min=1)
+
+
+def _completion_loss_trainer():
+    """SFTTrainer with ``completion_loss`` (built lazily: TRL imports late)."""
+    from trl import SFTTrainer
+
+    class CompletionLossTrainer(SFTTrainer):
+        def compute_loss(self, model, inputs, return_outputs=False, num_items_in_batch=None):
+            if return_outputs or not model.training:   # evaluation and logits for metrics: TRL's own path
+                return super().compute_loss(model, inputs, return_outputs, num_items_in_batch)
+            mask = inputs.get("attention_mask")
+            self._total_train_tokens += int(mask.sum() if mask is not None else inputs["input_ids"].numel())
+            self._metrics["train"]["num_tokens"] = [self._total_train_tokens]
+            return completion_loss(model, inputs, num_items_in_batch)
+
+    return CompletionLossTrainer
+
+
 def build_trainer(config: TrainConfig, train_records: list[dict], checkpoint_dir: Path, callbacks=()):
     """The ``SFTTrainer`` of a run (model loaded, LoRA attached, dataset tokenized)."""
     from datasets import Dataset
     from transformers import AutoModelForCausalLM, AutoTokenizer
-    from trl import SFTConfig, SFTTrainer
+    from trl import SFTConfig
 
     cuda = torch.cuda.is_available()
     if not cuda:
@@ -167,7 +250,7 @@ def build_trainer(config: TrainConfig, train_records: list[dict], checkpoint_dir
     if (config.quantize_4bit or "paged" in config.optim or "8bit" in config.optim) and not cuda:
         raise RuntimeError("train.quantize_4bit and 8-bit/paged optimizers need a CUDA GPU with bitsandbytes; "
                            "set quantize_4bit: false and optim: adamw_torch for CPU training")
-    bf16 = config.precision == "bf16"
+    bf16 = resolved_precision(config.precision) == "bf16"
     if bf16 and cuda and not torch.cuda.is_bf16_supported():
         raise RuntimeError("this GPU has no bf16; set train.precision: fp32")
 
@@ -185,23 +268,24 @@ def build_trainer(config: TrainConfig, train_records: list[dict], checkpoint_dir
         load_kwargs["device_map"] = {"": int(os.environ.get("LOCAL_RANK", 0))}
     model = AutoModelForCausalLM.from_pretrained(config.base_model, **load_kwargs)
 
+    plan = epoch_plan(train_records, config.epochs, config.noncommands_per_epoch, config.seed)
     args = SFTConfig(
         output_dir=str(checkpoint_dir),
-        num_train_epochs=config.epochs, max_steps=config.max_steps,
+        num_train_epochs=1, max_steps=config.max_steps,   # the plan holds every epoch, in its order
         per_device_train_batch_size=config.batch_size, gradient_accumulation_steps=config.grad_accum,
         learning_rate=config.learning_rate, lr_scheduler_type=config.lr_scheduler, warmup_steps=config.warmup,
         weight_decay=config.weight_decay, optim=config.optim, seed=config.seed, data_seed=config.seed,
-        max_length=config.max_length, completion_only_loss=True, packing=False,
+        max_length=config.max_length, completion_only_loss=True, packing=False, padding_free=config.padding_free,
         bf16=bf16, use_cpu=not cuda,
         gradient_checkpointing=config.gradient_checkpointing,
         gradient_checkpointing_kwargs={"use_reentrant": False} if config.gradient_checkpointing else None,
-        train_sampling_strategy="group_by_length" if config.group_by_length else "random",
+        train_sampling_strategy="group_by_length" if config.group_by_length else "sequential",
         logging_steps=config.logging_steps, logging_first_step=True, report_to="none",
         save_strategy="steps", save_steps=config.save_steps, save_total_limit=1,
         eval_strategy="no", dataloader_num_workers=0, dataloader_pin_memory=cuda,
         disable_tqdm=False,
     )
-    return SFTTrainer(model=model, args=args, train_dataset=Dataset.from_list(sft_examples(train_records)),
+    return _completion_loss_trainer()(model=model, args=args, train_dataset=Dataset.from_list(sft_examples(plan)),
                       processing_class=tokenizer, peft_config=lora_config(config), callbacks=list(callbacks))
 
 
@@ -252,6 +336,7 @@ def train(config: TrainConfig, train_records: list[dict], out_dir: Path, callbac
         "final_loss": losses[-1] if losses else None,
         "last10_loss": round(sum(losses[-10:]) / len(losses[-10:]), 5) if losses else None,
         "steps": int(result.global_step), "epochs": config.epochs, "examples": len(train_records),
+        "examples_trained": len(trainer.train_dataset), "precision": resolved_precision(config.precision),
         "train_time_s": round(seconds, 1), "tokens": tokens,
         "tokens_per_s": round(tokens / seconds, 1) if seconds > 0 and not resume else None,
         "peak_memory_mb": round(peak_mb, 1), "peak_memory_kind": "cuda_allocated" if torch.cuda.is_available() else "cpu_max_rss",

@@ -1,15 +1,15 @@
-"""CPU training speed: the same batches in fp32 and in bf16 autocast, TRL step vs a plain loop, LoRA dropout.
+"""CPU training speed: where a step's time goes, and each setting timed on the same batches.
 
-Builds the real SFTTrainer (robocmd.training.build_trainer) on the first commands of the
-training split, takes its first ``--steps`` batches once, and times forward + backward +
-optimizer step on exactly those batches for each setting. Those first batches are the
-longest (batches are grouped by length), so tokens/s here is above a whole run's average.
-The loss of each step is printed too, so a precision that harms the loss shows. Timings on a shared machine are noisy:
-compare the ratios, and rerun.
+First a token account of the run's epoch plan (params.yaml's train section, no model): tokens per epoch
+padded and padding-free, prompt vs reply, the non-commands' share. Then the timed settings, on the same
+first ``--steps`` batches of the plan: padded vs padding-free batches (``--layout``), TRL's own loss vs
+robocmd's completion loss (``--loss``: the LM head on reply positions only), fp32 vs bf16 autocast
+(``--precision``; bf16 is emulated, and slow, on a CPU without AVX512-BF16/AMX), threads. Each setting's
+forward + backward + optimizer step is timed, the loss of each step printed (the loss paths must agree).
+Timings on a shared machine are noisy: compare the ratios, and rerun.
 
-    PYTHONPATH=. python scripts/bench_train_cpu.py --steps 4 --threads 2 --precision fp32 bf16
-    PYTHONPATH=. python scripts/bench_train_cpu.py --mode trl loop --threads 1 2
-    PYTHONPATH=. python scripts/bench_train_cpu.py --precision bf16 --threads 2 --lora-dropout 0 0.05
+    PYTHONPATH=. python scripts/bench_train_cpu.py --steps 4 --layout padded free --loss trl ours
+    PYTHONPATH=. python scripts/bench_train_cpu.py --steps 4 --threads 1 2 --precision fp32 bf16
 """
 
 from __future__ import annotations
@@ -23,18 +23,40 @@ from dataclasses import replace
 from pathlib import Path
 
 import torch
+from trl import SFTTrainer
 
+from robocmd import config as params_config
 from robocmd.config import BASE_MODEL_DIR
 from robocmd.jsonl import read_jsonl
 from robocmd.models import configure_threads
-from robocmd.training import TrainConfig, build_trainer
+from robocmd.options import train_config
+from robocmd.training import build_trainer, completion_loss, epoch_plan
+
+TRAIN_FILES = ("data/split/train.jsonl", "data/split/noncommands_train.jsonl")
 
 
-def batches(trainer, n):
-    return list(itertools.islice(iter(trainer.get_train_dataloader()), n))
+def token_account(trainer, config) -> None:
+    """Tokens the run computes, from the tokenized plan: what padding, prompts and non-commands cost."""
+    rows = trainer.train_dataset
+    lengths = [len(ids) for ids in rows["input_ids"]]
+    replies = [sum(1 for label in labels if label != -100) for labels in rows["labels"]]
+    # the plan's order is the training order (sequential sampler): batches are consecutive examples
+    padded = sum(max(lengths[i:i + config.batch_size]) * len(lengths[i:i + config.batch_size])
+                 for i in range(0, len(lengths), config.batch_size))
+    plan = epoch_plan(records(), config.epochs, config.noncommands_per_epoch, config.seed)
+    non = sum(n for n, r in zip(lengths, plan) if not r.get("frames"))
+    total = sum(lengths)
+    print(f"plan: {len(lengths)} examples over {config.epochs} epochs, {total} tokens "
+          f"({total / config.epochs:.0f} an epoch); padded batches of {config.batch_size} would compute "
+          f"{padded} ({padded / total:.2f}x); prompt {total - sum(replies)} ({1 - sum(replies) / total:.0%}), "
+          f"reply {sum(replies)}; non-commands {non} tokens ({non / total:.0%})")
 
 
-def run(trainer, data, precision, mode):
+def records() -> list[dict]:
+    return [r for name in TRAIN_FILES for r in read_jsonl(name)]
+
+
+def run(trainer, data, precision, loss_path):
     model = trainer.model
     model.train()
     params = [p for p in model.parameters() if p.requires_grad]
@@ -42,22 +64,20 @@ def run(trainer, data, precision, mode):
     opt = torch.optim.AdamW(params, lr=trainer.args.learning_rate)
     times, losses, tokens = [], [], 0
     for i, batch in enumerate(data):
-        batch = {k: v for k, v in batch.items()}
         autocast = torch.autocast("cpu", dtype=torch.bfloat16) if precision == "bf16" else contextlib.nullcontext()
         start = time.perf_counter()
         with autocast:
-            if mode == "trl":
-                loss = trainer.compute_loss(model, dict(batch))
+            if loss_path == "trl":
+                loss = SFTTrainer.compute_loss(trainer, model, dict(batch))
             else:
-                loss = model(input_ids=batch["input_ids"], attention_mask=batch["attention_mask"],
-                             labels=batch["labels"]).loss
+                loss = completion_loss(model, dict(batch))
         loss.backward()
         opt.step()
         opt.zero_grad(set_to_none=True)
         elapsed = time.perf_counter() - start
         if i > 0:   # the first step warms up kernels and allocator
             times.append(elapsed)
-            tokens += int(batch["attention_mask"].sum())
+            tokens += int(batch["input_ids"].numel() if "attention_mask" not in batch else batch["attention_mask"].sum())
         losses.append(round(float(loss.detach()), 4))
     with torch.no_grad():   # the next setting starts from the same weights
         for p, s in zip(params, saved):
@@ -68,50 +88,39 @@ def run(trainer, data, precision, mode):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--base", default=BASE_MODEL_DIR)
-    parser.add_argument("--train", default="data/split/train.jsonl")
     parser.add_argument("--steps", type=int, default=4, help="batches timed per setting (+1 warm-up)")
-    parser.add_argument("--batch-size", type=int, default=8)
-    parser.add_argument("--lora-dropout", nargs="+", type=float, default=[0.0])
-    parser.add_argument("--target-modules", default="all-linear", help="all-linear or comma-separated names")
-    parser.add_argument("--precision", nargs="+", default=["fp32", "bf16"], choices=["fp32", "bf16"])
+    parser.add_argument("--layout", nargs="+", default=["padded", "free"], choices=["padded", "free"])
+    parser.add_argument("--loss", nargs="+", default=["trl", "ours"], choices=["trl", "ours"])
+    parser.add_argument("--precision", nargs="+", default=["fp32"], choices=["fp32", "bf16"])
     parser.add_argument("--threads", nargs="+", type=int, default=[torch.get_num_threads()])
     parser.add_argument("--rounds", type=int, default=2,
                         help="settings are interleaved this many times; the median is reported (a shared CPU is noisy)")
-    parser.add_argument("--mode", nargs="+", default=["trl"], choices=["trl", "loop"],
-                        help="trl: SFTTrainer.compute_loss (fused LM head); loop: the model's own loss")
     args = parser.parse_args()
 
-    targets = args.target_modules if args.target_modules == "all-linear" else args.target_modules.split(",")
-    config = TrainConfig(base_model=args.base, batch_size=args.batch_size, target_modules=targets,
-                         precision="fp32", group_by_length=True)
-    records = read_jsonl(args.train)
-    trainers = {d: build_trainer(replace(config, lora_dropout=d), records, Path("/tmp/robocmd-bench-ckpt"))
-                for d in args.lora_dropout}
-    data = batches(trainers[args.lora_dropout[0]], args.steps + 1)
-    print(f"{len(data)} batches of {args.batch_size}; padded shapes {[tuple(b['input_ids'].shape) for b in data]}")
-    settings = list(itertools.product(args.lora_dropout, args.threads, args.mode, args.precision))
+    config = replace(train_config(params_config.load(), base_model=args.base), precision="fp32")
+    trainers = {layout: build_trainer(replace(config, padding_free=layout == "free"), records(),
+                                      Path("/tmp/robocmd-bench-ckpt")) for layout in args.layout}
+    token_account(trainers[args.layout[0]], config)
+    data = {layout: batches(trainer, args.steps + 1) for layout, trainer in trainers.items()}
+    settings = list(itertools.product(args.layout, args.loss, args.threads, args.precision))
     runs: dict[tuple, list[float]] = {s: [] for s in settings}
     for round_ in range(args.rounds):
-        for dropout, threads, mode, precision in settings:
+        for layout, loss_path, threads, precision in settings:
             configure_threads(threads)
-            tps, step_s, losses = run(trainers[dropout], data, precision, mode)
-            runs[(dropout, threads, mode, precision)].append(tps)
-            print(f"round {round_ + 1} dropout={dropout} threads={threads} mode={mode:4} precision={precision}: "
-                  f"{tps:7.1f} tokens/s  {step_s:6.2f} s/step  loss per step {losses}", flush=True)
+            _, step_s, losses = run(trainers[layout], data[layout], precision, loss_path)
+            runs[(layout, loss_path, threads, precision)].append(step_s)
+            print(f"round {round_ + 1} layout={layout:6} loss={loss_path:4} threads={threads} precision={precision}: "
+                  f"{step_s:6.2f} s/step  loss per step {losses}", flush=True)
     results = {s: statistics.median(v) for s, v in runs.items()}
-    print("median tokens/s:")
-    for (dropout, threads, mode, precision), tps in results.items():
-        print(f"  dropout={dropout} threads={threads} mode={mode:4} precision={precision}: {tps:7.1f}")
-    for dropout, threads, mode in itertools.product(args.lora_dropout, args.threads, args.mode):
-        if (dropout, threads, mode, "fp32") in results and (dropout, threads, mode, "bf16") in results:
-            print(f"dropout={dropout} threads={threads} mode={mode}: bf16/fp32 = "
-                  f"{results[(dropout, threads, mode, 'bf16')] / results[(dropout, threads, mode, 'fp32')]:.2f}x")
-    if len(args.lora_dropout) > 1:
-        first = args.lora_dropout[0]
-        for dropout, threads, mode, precision in settings:
-            if dropout != first:
-                print(f"threads={threads} mode={mode} precision={precision}: dropout {first} / dropout {dropout} = "
-                      f"{results[(first, threads, mode, precision)] / results[(dropout, threads, mode, precision)]:.2f}x")
+    slowest = max(results.values())
+    print("median s/step (and speed-up over the slowest):")
+    for (layout, loss_path, threads, precision), step_s in results.items():
+        print(f"  layout={layout:6} loss={loss_path:4} threads={threads} precision={precision}: {step_s:6.2f} "
+              f"({slowest / step_s:.2f}x)")
+
+
+def batches(trainer, n):
+    return list(itertools.islice(iter(trainer.get_train_dataloader()), n))
 
 
 if __name__ == "__main__":

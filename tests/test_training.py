@@ -7,12 +7,13 @@ from pathlib import Path
 
 import pytest
 import torch
+from trl import SFTTrainer
 
 from fixtures.tiny_llama import build_tiny_model_dir
 from robocmd.models import load_model
 from robocmd.prompts import chat_messages, target_text
 from robocmd.huric import gold_command
-from robocmd.training import TrainConfig, build_trainer, train
+from robocmd.training import TrainConfig, build_trainer, completion_loss, epoch_plan, train
 
 
 def record(sentence, frame, element, text):
@@ -50,13 +51,14 @@ def test_labels_cover_only_the_assistant_reply(tiny_dir, tmp_path):
     example = trainer.train_dataset[0]
     ids, labels = example["input_ids"], example["labels"]
     start = next(i for i, label in enumerate(labels) if label != -100)
-    prompt = tokenizer.apply_chat_template(chat_messages(RECORDS[0]["sentence"]), add_generation_prompt=True,
+    first = next(r for r in RECORDS if r["sentence"] in tokenizer.decode(ids[:start]))  # the plan's first example
+    prompt = tokenizer.apply_chat_template(chat_messages(first["sentence"]), add_generation_prompt=True,
                                            tokenize=False)
     # the tokens before the first label are exactly the inference prompt, and none of them is trained on
     assert tokenizer.decode(ids[:start]) == prompt
     assert all(label == -100 for label in labels[:start]) and all(label != -100 for label in labels[start:])
     reply = tokenizer.decode(ids[start:])
-    assert reply.startswith(target_text(gold_command(RECORDS[0])) + "<|im_end|>")
+    assert reply.startswith(target_text(gold_command(first)) + "<|im_end|>")
     batch = trainer.data_collator([example])
     assert (batch["labels"][0][:start] == -100).all() and (batch["labels"][0][start:len(ids)] != -100).all()
 
@@ -117,3 +119,39 @@ def test_4bit_without_cuda_fails_clearly(tiny_dir, tmp_path):
         pytest.skip("CUDA present")
     with pytest.raises(RuntimeError, match="need a CUDA GPU"):
         build_trainer(config(tiny_dir, quantize_4bit=True), RECORDS, tmp_path / "ckpt")
+
+
+NONCOMMANDS = [{"sentence": f"hello number {i}", "frames": []} for i in range(6)]
+
+
+def test_epoch_plan_repeats_every_command_and_draws_fresh_noncommands():
+    records = RECORDS + NONCOMMANDS
+    plan = epoch_plan(records, 3, 2, seed=7)
+    assert len(plan) == 3 * (4 + 2)
+    blocks = [plan[i:i + 6] for i in range(0, 18, 6)]
+    for block in blocks:   # each epoch: every command once, and 2 of the 6 non-commands
+        assert sorted(r["sentence"] for r in block if r["frames"]) == sorted(r["sentence"] for r in RECORDS)
+        assert sum(1 for r in block if not r["frames"]) == 2
+    drawn = [frozenset(r["sentence"] for r in block if not r["frames"]) for block in blocks]
+    assert len(set(drawn)) > 1                                           # a fresh sample each epoch
+    assert plan == epoch_plan(records, 3, 2, seed=7) != epoch_plan(records, 3, 2, seed=8)
+    assert len(epoch_plan(records, 1.5, None, seed=7)) == 10 + 5        # half of the second shuffled block
+    with pytest.raises(ValueError, match="epochs"):
+        epoch_plan(records, 0, None, seed=7)
+
+
+def test_padding_free_batches_give_the_padded_loss(tiny_dir, tmp_path):
+    # One row of examples end to end, each attending only to itself, must score exactly as padded rows do:
+    # a leak across examples would change the loss of every example after the first.
+    # Our completion loss (LM head on the reply positions only) must equal TRL's own, in both layouts.
+    records = RECORDS + NONCOMMANDS[:2]
+    losses = {}
+    for padding_free in (False, True):
+        trainer = build_trainer(config(tiny_dir, padding_free=padding_free, epochs=1), records, tmp_path / "ckpt")
+        batch = trainer.data_collator([trainer.train_dataset[i] for i in range(len(records))])
+        assert ("attention_mask" in batch) != padding_free
+        trainer.model.eval()
+        with torch.no_grad():
+            losses["trl", padding_free] = float(SFTTrainer.compute_loss(trainer, trainer.model, dict(batch)))
+            losses["ours", padding_free] = float(completion_loss(trainer.model, dict(batch)))
+    assert max(losses.values()) - min(losses.values()) <= 1e-5 * max(losses.values()), losses
