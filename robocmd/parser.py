@@ -16,7 +16,11 @@ What the parser adds to every method:
 - a calibrated confidence: the method's confidence c becomes c ** ``confidence_power`` (fitted on
   dev by robocmd.thresholds.fit_power; 1 = as the method says), the method's own kept as ``raw_confidence``;
 - abstention when unsure: a command with frames whose confidence is below ``min_confidence``
-  becomes ``{"frames": []}``, and the trace holds an attempt of kind "unsure" with what it replaced.
+  becomes ``{"frames": []}``, and the trace holds an attempt of kind "unsure" with what it replaced;
+- never acting on "don't" (robocmd.speech_act): before the method runs, a prohibition ("don't open
+  the fridge") is answered ``{"frames": []}`` with an attempt of kind "prohibition", and a report, a
+  question about an action or a mention ("i already closed the window") with one of kind "abstain";
+  confidence 1, the method is not asked. ``speech_act=False`` turns the check off (measurements).
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ import importlib
 
 from robocmd.command import EMPTY_COMMAND, canonical_text, is_valid
 from robocmd.normalize import normalize
+from robocmd.speech_act import classify, explanation
 
 # method id -> "module:loader"; a loader takes the method's options and returns a method.
 METHODS = {
@@ -55,6 +60,13 @@ def refused(sentence: str, reason: str, kind: str = "input") -> dict:
             "attempts": [{"kind": kind, "output": None, "error": reason}]}
 
 
+def not_asked(act) -> dict:
+    """The answer to a sentence that names an action without asking for it (robocmd.speech_act)."""
+    kind = "prohibition" if act.kind == "prohibition" else "abstain"
+    return {"output": canonical_text(EMPTY_COMMAND), "command": EMPTY_COMMAND, "confidence": 1.0,
+            "attempts": [{"kind": kind, "output": None, "error": explanation(act)}], "speech_act": act.kind}
+
+
 def is_failure(result: dict) -> bool:
     """Whether the method failed to produce a valid command (its ``{"frames": []}`` is a fallback).
 
@@ -70,11 +82,13 @@ class CommandParser:
     ``confidence_power``: the calibration exponent (confidence = raw ** power, chosen on dev);
     ``min_confidence``: below it (calibrated) a command with frames is replaced by ``{"frames": []}``
     ("unsure"); 0 never abstains. ``strict``: let a method's exception propagate (DVC stages) instead of
-    answering ``{"frames": []}`` (robots at run time).
+    answering ``{"frames": []}`` (robots at run time). ``speech_act``: answer prohibitions, reports,
+    questions about actions and mentions before the method (module docstring); False leaves every
+    input to the method.
     """
 
     def __init__(self, method: str = "grammar_nlu", max_chars: int = MAX_CHARS, min_confidence: float = 0.0,
-                 strict: bool = False, confidence_power: float = 1.0, **options):
+                 strict: bool = False, confidence_power: float = 1.0, speech_act: bool = True, **options):
         if not 0.0 <= min_confidence <= 1.0:
             raise ValueError(f"min_confidence must be between 0 and 1, got {min_confidence}")
         if not confidence_power > 0:
@@ -84,6 +98,7 @@ class CommandParser:
         self.max_chars = max_chars
         self.min_confidence = min_confidence
         self.strict = strict
+        self.speech_act = bool(speech_act)
         self.method = load_method(method, **options)
 
     def parse(self, text: str) -> dict:
@@ -106,6 +121,8 @@ class CommandParser:
                 results[i] = refused(text, "empty command")
             elif len(normalized) > self.max_chars:
                 results[i] = refused(text, f"command longer than {self.max_chars} characters")
+            elif self.speech_act and (act := classify(normalized.split())).kind != "request":
+                results[i] = {**not_asked(act), "normalized": normalized}
             else:
                 todo.append((i, normalized))
         if todo:

@@ -254,7 +254,7 @@ def prohibition(w: list[str]) -> str | None:
                 # ("leave it , do n't touch the glass": "it" ends the clause before)
                 # "i do n't know" is not a prohibition; "you do n't need to check" and "we do n't need you to" are
                 if nxt2 in ("need", "have") and before in ("you", "we"):
-                    return _words(w, k - 1, 4)
+                    return _words(w, k - 1, 5 if _at(w, k + 3) in ("to", "you") else 4)
                 continue
             return _words(w, k, 2)
         if word == "never" and _clause_start(w, k, first) and nxt != "mind":

@@ -78,3 +78,31 @@ def test_an_invalid_command_is_guarded(monkeypatch):
     bad = {"frames": [{"frame": "Flying", "elements": {}}]}
     result = make(monkeypatch, Echo(command=bad)).predict_many(["fly"])[0]
     assert result["command"] == {"frames": []} and is_failure(result) and result["confidence"] == 0.0
+
+
+@pytest.mark.parametrize("text,kind,attempt,cue", [
+    ("Don't open the fridge!", "prohibition", "prohibition", "do n't"),
+    ("robot, stop following me", "prohibition", "prohibition", "stop following"),
+    ("I already closed the window.", "report", "abstain", "i already closed"),
+    ("Who moved my keys?", "question", "abstain", "who moved"),
+    ("carrying boxes upstairs is hard work", "mention", "abstain", "carrying"),
+])
+def test_a_sentence_that_does_not_ask_never_reaches_the_method(monkeypatch, text, kind, attempt, cue):
+    method = Echo()
+    result = make(monkeypatch, method).predict_many([text])[0]
+    assert method.seen == [] and result["command"] == {"frames": []} and result["confidence"] == 1.0
+    assert result["speech_act"] == kind and not is_failure(result)
+    assert result["attempts"] == [{"kind": attempt, "output": None, "error": result["attempts"][0]["error"]}]
+    assert result["attempts"][0]["error"].startswith(f"{kind}: '{cue}'")
+
+
+def test_commands_beside_the_speech_acts_still_reach_the_method(monkeypatch):
+    method = Echo()
+    texts = ["stop the tap", "robot why don't you go around and search for my hat", "I'm hungry, go to the kitchen"]
+    results = make(monkeypatch, method).predict_many(texts)
+    assert method.seen == ["stop the tap", "robot why do n't you go around and search for my hat",
+                           "i 'm hungry go to the kitchen"]
+    assert all(r["command"] == GO for r in results)
+    off = Echo()
+    make(monkeypatch, off, speech_act=False).predict_many(["don't open the fridge"])
+    assert off.seen == ["do n't open the fridge"]
