@@ -42,7 +42,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from robocmd.lexicon import PARTICLES, PREPOSITIONS
 from robocmd.verb_forms import ACTION_VERBS, AMBIGUOUS_PAST, ING, PARTICIPLE, PAST_ONLY, THIRD_PERSON
 
 KINDS = ("request", "prohibition", "report", "question", "mention")
@@ -56,6 +55,12 @@ class SpeechAct:
 
 # --- word classes ------------------------------------------------------------------------------
 
+# English closed classes (like robocmd.lexicon's, kept here so that the check does not change with the grammar).
+PREPOSITIONS = frozenset(
+    "to into onto in inside on at near from for with towards toward next by through along across around over "
+    "under below above behind beside besides between via past out off up down within outside of".split())
+PARTICLES = frozenset("on off up down out in away back around here there left right forward forwards backward "
+                      "backwards straight slowly quickly fast carefully closely fully everywhere close".split())
 # Typed forms that normalize leaves whole ("dont", "ive", "u"): split as the clitic would be.
 _JOINED = {
     "dont": "do n't", "didnt": "did n't", "doesnt": "does n't", "cant": "ca n't", "wont": "wo n't",
