@@ -20,7 +20,14 @@ What the parser adds to every method:
 - never acting on "don't" (robocmd.speech_act): before the method runs, a prohibition ("don't open
   the fridge") is answered ``{"frames": []}`` with an attempt of kind "prohibition", and a report, a
   question about an action or a mention ("i already closed the window") with one of kind "abstain";
-  confidence 1, the method is not asked. ``speech_act=False`` turns the check off (measurements).
+  confidence 1, the method is not asked. ``speech_act=False`` turns the check off (measurements);
+- stability under added words (robocmd.wrappers): the politeness, address and filler words that
+  HuRIC never annotates ("hey robot, ... please", "michael, ...") are stripped before the method,
+  so "please bring me the book, thanks" reaches it as "bring me the book". Training
+  (robocmd.training.sft_examples) and the lexicon count (stages/lexicon.py, stages/cv_fold.py) strip
+  them too, so that the methods learn the surface they are given. The trace keeps the normalized
+  text as ``normalized``, and what the method saw as ``stripped`` when it differs. ``wrappers=False``
+  leaves them (measurements: scripts/measure_wrappers.py).
 """
 
 from __future__ import annotations
@@ -30,6 +37,7 @@ import importlib
 from robocmd.command import EMPTY_COMMAND, canonical_text, is_valid
 from robocmd.normalize import normalize
 from robocmd.speech_act import classify, explanation
+from robocmd.wrappers import strip_wrappers
 
 # method id -> "module:loader"; a loader takes the method's options and returns a method.
 METHODS = {
@@ -84,11 +92,12 @@ class CommandParser:
     ("unsure"); 0 never abstains. ``strict``: let a method's exception propagate (DVC stages) instead of
     answering ``{"frames": []}`` (robots at run time). ``speech_act``: answer prohibitions, reports,
     questions about actions and mentions before the method (module docstring); False leaves every
-    input to the method.
+    input to the method. ``wrappers``: strip the wrapper words before the method (module docstring).
     """
 
     def __init__(self, method: str = "grammar_nlu", max_chars: int = MAX_CHARS, min_confidence: float = 0.0,
-                 strict: bool = False, confidence_power: float = 1.0, speech_act: bool = True, **options):
+                 strict: bool = False, confidence_power: float = 1.0, speech_act: bool = True, wrappers: bool = True,
+                 **options):
         if not 0.0 <= min_confidence <= 1.0:
             raise ValueError(f"min_confidence must be between 0 and 1, got {min_confidence}")
         if not confidence_power > 0:
@@ -99,6 +108,7 @@ class CommandParser:
         self.min_confidence = min_confidence
         self.strict = strict
         self.speech_act = bool(speech_act)
+        self.wrappers = bool(wrappers)
         self.method = load_method(method, **options)
 
     def parse(self, text: str) -> dict:
@@ -125,15 +135,17 @@ class CommandParser:
                 results[i] = {**not_asked(act), "normalized": normalized}
             else:
                 todo.append((i, normalized))
+        seen = [" ".join(strip_wrappers(t.split())) if self.wrappers else t for _, t in todo]
         if todo:
             try:
-                outputs = self.method.predict_many([t for _, t in todo])
+                outputs = self.method.predict_many(seen)
             except Exception as err:  # a method bug must not reach the robot as an exception
                 if self.strict:
                     raise
                 outputs = [refused(t, f"{self.method_name} failed: {type(err).__name__}: {err}", "fallback") for _, t in todo]
-            for (i, normalized), out in zip(todo, outputs):
-                results[i] = {**self._checked(out), "normalized": normalized}
+            for (i, normalized), stripped, out in zip(todo, seen, outputs):
+                results[i] = {**self._checked(out), "normalized": normalized,
+                              **({"stripped": stripped} if stripped != normalized else {})}
         return results  # type: ignore[return-value]
 
     def _checked(self, out: dict) -> dict:

@@ -44,6 +44,7 @@ from robocmd.huric import gold_command
 from robocmd.models import configure_threads
 from robocmd.normalize import normalize
 from robocmd.prompts import chat_messages, target_text
+from robocmd.wrappers import strip_wrappers
 
 OOM_ADVICE = ("out of GPU memory. Lower, in params.yaml (train section): batch_size (raise grad_accum to keep the "
               "effective batch), max_length, lora.r; or set quantize_4bit: true, gradient_checkpointing: true, "
@@ -117,16 +118,19 @@ def lora_config(config: TrainConfig):
 def sft_examples(records: list[dict]) -> list[dict]:
     """Records -> TRL conversational prompt-completion examples.
 
-    The sentence goes through ``robocmd.normalize``, as every method's input does at inference;
-    a record with no frames (a non-command) gets the target ``{"frames":[]}``.
+    The sentence goes through ``robocmd.normalize`` and ``robocmd.wrappers.strip_wrappers``, as every
+    method's input does at inference (robocmd.parser); a record with no frames (a non-command) gets the
+    target ``{"frames":[]}``. Stripping drops only words HuRIC never annotates, so the target is unchanged.
 
     Example:
         >>> ex = sft_examples([{"sentence": "go to the kitchen", "frames": [{"frame": "Motion",
         ...     "elements": [{"type": "Goal", "text": "to the kitchen"}]}]}])[0]
         >>> ex["completion"][0]["content"]
         '{"frames":[{"frame":"Motion","elements":{"Goal":"to the kitchen"}}]}'
+        >>> sft_examples([{"sentence": "Robot, go to the kitchen, please!", "frames": []}])[0]["prompt"][-1]["content"]
+        'go to the kitchen'
     """
-    return [{"prompt": chat_messages(normalize(r["sentence"]).text),
+    return [{"prompt": chat_messages(" ".join(strip_wrappers(normalize(r["sentence"]).words))),
              "completion": [{"role": "assistant", "content": target_text(gold_command(r))}]} for r in records]
 
 

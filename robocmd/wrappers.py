@@ -8,7 +8,8 @@ never annotated:
 
 - leading: "please" (69 times there, 0 annotated), "robot" (71, 0), "hey" (2, 0), "sorry" (2, 0);
   "hi", "hello", "ok", "okay", "so", "now", "excuse me" (never in HuRIC, so never annotated);
-- a leading name before a verb or "can you" ("michael go to ...", "john can you ..."; 6, 0);
+- a leading name before a verb, "can you", "please" or a subject ("michael go to ...", "john can
+  you ..."; 6, 0);
 - "please" right after a leading "can / could / would / will / may you" (21, 0). The modal and
   "you" stay: HuRIC annotates that "you" (93 of 93 times, as Agent or Theme);
 - trailing: "please" (31, 0), "thanks" (1, 0), "thank you" (1, 0), "now" (never in HuRIC).
@@ -37,25 +38,33 @@ TRAILING = frozenset("please thanks now".split())
 TRAILING_PAIRS = (("thank", "you"),)
 MODALS = frozenset("can could would will may".split())
 # Words that are never a name: a name is an open-class word before a verb ("michael go ...").
-_NOT_NAMES = (DETERMINERS | PREPOSITIONS | WH_WORDS | MODALS | ACTION_VERBS | ADVERBS
+_NOT_NAMES = (DETERMINERS | PREPOSITIONS | WH_WORDS | MODALS | ACTION_VERBS | ADVERBS | {"thank"}
               | frozenset("i you he she we they it there this these here let do does did is are".split()))
 
 
 def _lead(words: list[str]) -> int:
-    """How many words at the start are wrappers."""
-    i = 0
+    """How many words at the start are wrappers (one name among them at most)."""
+    i, named = 0, False
     while i < len(words):
         if tuple(words[i:i + 2]) in LEADING_PAIRS:
             i += 2
         elif words[i] in LEADING:
             i += 1
-        elif (i + 1 < len(words) and words[i] not in _NOT_NAMES and words[i].isalpha() and not words[i].endswith("ly")
-              and (words[i + 1] in ACTION_VERBS or (words[i + 1] in MODALS and words[i + 2:i + 3] == ["you"]))):
-            i += 1  # a name, then a verb or "can you" (not "carefully search ...": a Manner)
-            break
+        elif not named and _name_before(words, i):
+            i, named = i + 1, True
         else:
             break
     return i
+
+
+def _name_before(words: list[str], i: int) -> bool:
+    """Whether ``words[i]`` is a name addressing the robot: an open-class word, then a verb, "can you",
+    "please" or a subject ("michael go ...", "john can you ...", "michael please ...", "michael i want ...")."""
+    word, after = words[i], words[i + 1:i + 2]
+    if not after or word in _NOT_NAMES or not word.isalpha() or word.endswith("ly"):
+        return False  # not "carefully search ...": a Manner
+    return (after[0] in ACTION_VERBS or after[0] in LEADING or after[0] in ("i", "we")
+            or (after[0] in MODALS and words[i + 2:i + 3] == ["you"]))
 
 
 def _tail(words: list[str], start: int) -> int:

@@ -16,6 +16,7 @@ from _params import ROOT, load_params, section
 
 from robocmd.jsonl import read_jsonl, write_json, write_jsonl
 from robocmd.lexicon import build_lexicon, save_lexicon
+from robocmd.wrappers import strip_record
 from robocmd.metrics import score_predictions
 from robocmd.evaluation import prediction_row
 from robocmd.parser import CommandParser
@@ -48,7 +49,7 @@ def main(fold: int) -> None:
     train_records, test_records = fold_records(params, fold)
     out = ROOT / f"data/cv/{fold}"
     print(f"cv fold {fold}: {len(train_records)} train / {len(test_records)} test", flush=True)
-    save_lexicon(build_lexicon(train_records), out / "lexicon.json")
+    save_lexicon(build_lexicon([strip_record(r) for r in train_records]), out / "lexicon.json")  # as stages/lexicon.py
     models = {"grammar_nlu": {"lexicon": str(out / "lexicon.json")}, "zero_shot": {}}
     if NEEDS_ADAPTER & set(params.methods):
         noncommands = read_jsonl(ROOT / "data/split/noncommands_train.jsonl", required=("sentence", "frames"))

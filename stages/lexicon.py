@@ -1,6 +1,7 @@
 """DVC stage `lexicon`: the grammar NLU's lexicon, counted on the training split only.
 
-Reads lexicon.train (data/split/train.jsonl), writes lexicon.output (data/lexicon.json).
+Reads lexicon.train (data/split/train.jsonl), writes lexicon.output (data/lexicon.json). The records are
+counted without their wrapper words (robocmd.wrappers.strip_record), the surface CommandParser gives the method.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from _params import ROOT, load_params
 
 from robocmd.jsonl import read_jsonl
 from robocmd.lexicon import build_lexicon, save_lexicon
+from robocmd.wrappers import strip_record
 
 
 @dataclass(frozen=True)
@@ -25,7 +27,7 @@ def main() -> None:
     if Path(params.train).stem != "train":
         raise SystemExit(f"lexicon.train is {params.train}: the lexicon must be counted on the training split only")
     records = read_jsonl(ROOT / params.train, required=("id", "tokens", "frames"))
-    lexicon = build_lexicon(records)
+    lexicon = build_lexicon([strip_record(r) for r in records])
     save_lexicon(lexicon, ROOT / params.output)
     print(f"lexicon: {len(records)} training commands -> {len(lexicon['verbs'])} verbs, "
           f"{len(lexicon['frames'])} frames -> {params.output}")

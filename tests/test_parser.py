@@ -30,11 +30,15 @@ def make(monkeypatch, method, **kw):
     return CommandParser("echo", **kw)
 
 
-def test_every_method_gets_the_normalized_text(monkeypatch):
+def test_every_method_gets_the_normalized_text_without_wrappers(monkeypatch):
     method = Echo()
-    result = make(monkeypatch, method).predict_many(["Robot, let's go to the Kitchen!"])[0]
-    assert method.seen == ["robot let 's go to the kitchen"]
-    assert result["normalized"] == "robot let 's go to the kitchen" and result["command"] == GO
+    results = make(monkeypatch, method).predict_many(["Robot, let's go to the Kitchen!", "let 's go to the kitchen"])
+    assert method.seen == ["let 's go to the kitchen", "let 's go to the kitchen"]
+    assert results[0]["normalized"] == "robot let 's go to the kitchen" and results[0]["command"] == GO
+    assert results[0]["stripped"] == "let 's go to the kitchen" and "stripped" not in results[1]
+    kept = Echo()
+    make(monkeypatch, kept, wrappers=False).predict_many(["Robot, let's go to the Kitchen!"])
+    assert kept.seen == ["robot let 's go to the kitchen"]
 
 
 @pytest.mark.parametrize("text,reason", [("", "empty command"), ("?!?!", "empty command"),
@@ -100,7 +104,7 @@ def test_commands_beside_the_speech_acts_still_reach_the_method(monkeypatch):
     method = Echo()
     texts = ["stop the tap", "robot why don't you go around and search for my hat", "I'm hungry, go to the kitchen"]
     results = make(monkeypatch, method).predict_many(texts)
-    assert method.seen == ["stop the tap", "robot why do n't you go around and search for my hat",
+    assert method.seen == ["stop the tap", "why do n't you go around and search for my hat",
                            "i 'm hungry go to the kitchen"]
     assert all(r["command"] == GO for r in results)
     off = Echo()
