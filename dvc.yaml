@@ -19,8 +19,9 @@ stages:
     cmd: python stages/convert.py
     params: [convert.huric_dir]
     # the corpus folder is not a DVC dep: $HURIC_DIR may point elsewhere; after changing the corpus, `dvc repro -f convert`
-    # robocmd/__init__.py imports the parser: every stage that imports robocmd also runs parser, normalize, command
-    deps: [stages/convert.py, stages/_params.py, robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/parser.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark]
+    # robocmd/__init__.py imports the parser: every stage that imports robocmd also runs parser (speech_act, verb_forms,
+    # wrappers), normalize, command
+    deps: [stages/convert.py, stages/_params.py, robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/parser.py, robocmd/speech_act.py, robocmd/verb_forms.py, robocmd/wrappers.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark]
     outs:
       - data/huric.jsonl
       - metrics/details/corpus.json: {cache: false}   # corpus statistics: a committed file, not a metric
@@ -28,28 +29,28 @@ stages:
   split:  # seeded test split (the study's 66), dev from the rest; the non-command set into train/dev/test parts
     cmd: python stages/split.py
     params: [split]
-    deps: [stages/split.py, stages/_params.py, robocmd/splitting.py, robocmd/noncommands.py, robocmd/jsonl.py,
-           robocmd/__init__.py, robocmd/parser.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark, data/huric.jsonl, "${split.noncommands}"]
+    deps: [stages/split.py, stages/_params.py, robocmd/splitting.py, robocmd/noncommands.py, robocmd/wrapping.py, robocmd/jsonl.py,
+           robocmd/__init__.py, robocmd/parser.py, robocmd/speech_act.py, robocmd/verb_forms.py, robocmd/wrappers.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark, data/huric.jsonl, "${split.noncommands}"]
     outs: [data/split]
 
   lexicon:  # the grammar NLU's lexicon (verbs -> frames, phrase shapes -> elements), from the training split only
     cmd: python stages/lexicon.py
     params: [lexicon]
     deps: [stages/lexicon.py, stages/_params.py, robocmd/lexicon.py, robocmd/jsonl.py,
-           robocmd/__init__.py, robocmd/parser.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark, "${lexicon.train}"]
+           robocmd/__init__.py, robocmd/parser.py, robocmd/speech_act.py, robocmd/verb_forms.py, robocmd/wrappers.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark, "${lexicon.train}"]
     outs: ["${lexicon.output}"]
 
   base_model:  # base.model (embedded GGUF, hub id or local dir) -> a plain safetensors model directory
     cmd: python stages/base_model.py
     params: [base.model]
-    deps: [stages/base_model.py, stages/_params.py, robocmd/models.py, robocmd/__init__.py, robocmd/parser.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark]
+    deps: [stages/base_model.py, stages/_params.py, robocmd/models.py, robocmd/__init__.py, robocmd/parser.py, robocmd/speech_act.py, robocmd/verb_forms.py, robocmd/wrappers.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark]
     outs: [models/base]
 
   train:  # LoRA SFT with TRL on train + the non-commands' train part: only the adapter is written
     cmd: python stages/train.py ${adapter}
     params: [train]
     deps: [stages/train.py, stages/_params.py, robocmd/training.py, robocmd/prompts.py, robocmd/models.py,
-           robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/parser.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark,
+           robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/parser.py, robocmd/speech_act.py, robocmd/verb_forms.py, robocmd/wrappers.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark,
            data/split/train.jsonl, data/split/noncommands_train.jsonl, models/base]
     outs:
       - "${adapter}"
@@ -59,7 +60,7 @@ stages:
     plots:
       - dvclive/plots/metrics: {cache: false, x: step}
 
-  infer:  # every method on the test split, its as-typed variant, the non-commands' test part, and the dev parts
+  infer:  # every method on the test split, its as-typed and wrapped variants, the non-commands' test part, and the dev parts
     foreach: ${methods}
     do:
       cmd: python stages/infer.py ${key} ${item.option}=${item.model}
@@ -96,7 +97,9 @@ stages:
       - metrics/sim_valid.json: {cache: false}
       - metrics/failed.json: {cache: false}
       - metrics/em_typed.json: {cache: false}
+      - metrics/em_wrapped.json: {cache: false}          # the test split with "hey robot, ... thanks" (robocmd/wrapping.py)
       - metrics/false_action.json: {cache: false}
+      - metrics/false_action_by_category: {cache: false}  # one file per non-command category, one key per method
       - metrics/false_abstain.json: {cache: false}
       - metrics/ece.json: {cache: false}
     outs:  # drawn by the top-level plots below, which name several columns of one file

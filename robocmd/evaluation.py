@@ -5,6 +5,8 @@ Beside accuracy on the test split, a method is judged on trust (shared/design.md
 - ``false_abstain_rate``: HuRIC test commands answered with no frames on purpose (abstained or unsure;
   a failed output is counted in ``failed_rate`` instead);
 - ``exact_match_typed``: exact match on the as-typed variant of the test split;
+- ``exact_match_wrapped``: exact match on the wrapped variant (robocmd.wrapping: "hey robot, ... thanks");
+- ``false_action_by_category``: the false-action rate of each non-command category of the test part;
 - ``ece``: the expected calibration error of the confidence against exact match on the test split.
 """
 
@@ -13,6 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from robocmd.jsonl import read_jsonl
+from robocmd.noncommands import CATEGORIES
 from robocmd.parser import is_failure
 from robocmd.metrics import PREDICTION_FIELDS, aggregate, headline as accuracy_headline, score_predictions
 from robocmd.stats import expected_calibration_error, reliability_bins
@@ -69,19 +72,38 @@ def evaluate_method(pred_dir: Path, split_dir: Path, resamples: int = 2000, seed
     test_refs = load_references(split_dir / "test.jsonl")
     test, test_scores = score_file(pred_dir / "test.jsonl", test_refs, resamples=resamples, seed=seed)
     typed, typed_scores = score_file(pred_dir / "typed.jsonl", test_refs, resamples=resamples, seed=seed)
+    wrapped, wrapped_scores = score_file(pred_dir / "wrapped.jsonl", test_refs, resamples=resamples, seed=seed)
     noncommands = read_jsonl(pred_dir / "noncommands.jsonl", required=PREDICTION_FIELDS)
+    categories = {r["id"]: r["category"] for r in read_jsonl(split_dir / "noncommands_test.jsonl", required=("id", "category"))}
     test_predictions = read_jsonl(pred_dir / "test.jsonl", required=PREDICTION_FIELDS)
     ece, reliability = calibration(test_scores, bins)
     trust = {
         "false_action_rate": rate(acts, noncommands),
         "false_abstain_rate": rate(chose_no_frames, test_predictions),
         "exact_match_typed": typed["exact_match"],
+        "exact_match_wrapped": wrapped["exact_match"],
+        "false_action_by_category": false_action_by_category(noncommands, categories),
         "ece": ece,
         "n_noncommands": len(noncommands),
     }
-    details = {"test": test, "typed": typed, "trust": trust, "reliability": reliability}
-    nc_scores = [{"id": p["id"], "acts": acts(p), "confidence": p.get("confidence")} for p in noncommands]
-    return details, {"test": test_scores, "typed": typed_scores, "noncommands": nc_scores}
+    details = {"test": test, "typed": typed, "wrapped": wrapped, "trust": trust, "reliability": reliability}
+    nc_scores = [{"id": p["id"], "category": categories.get(p["id"]), "acts": acts(p), "confidence": p.get("confidence")}
+                 for p in noncommands]
+    return details, {"test": test_scores, "typed": typed_scores, "wrapped": wrapped_scores, "noncommands": nc_scores}
+
+
+def false_action_by_category(noncommands: list[dict], categories: dict[str, str]) -> dict[str, float]:
+    """The false-action rate of each category (robocmd.noncommands.CATEGORIES order), from predictions and id -> category.
+
+    Example: two "prohibition" predictions, one with a frame -> {"prohibition": 0.5}
+    """
+    missing = sorted({p["id"] for p in noncommands} - set(categories))
+    if missing:
+        raise ValueError(f"non-command ids {missing[:5]} have no category in the split; rerun the split and infer stages")
+    by_category: dict[str, list[dict]] = {}
+    for p in noncommands:
+        by_category.setdefault(categories[p["id"]], []).append(p)
+    return {c: rate(acts, by_category[c]) for c in CATEGORIES if c in by_category}
 
 
 def headline(details: dict) -> dict[str, float | None]:
@@ -89,5 +111,7 @@ def headline(details: dict) -> dict[str, float | None]:
     trust = details["trust"]
     r = (lambda v: None if v is None else round(v, 4))
     return {**accuracy_headline(details["test"]), "em_typed": r(trust["exact_match_typed"]),
+            "em_wrapped": r(trust["exact_match_wrapped"]),
             "false_action": r(trust["false_action_rate"]), "false_abstain": r(trust["false_abstain_rate"]),
-            "ece": r(trust["ece"])}
+            "ece": r(trust["ece"]),
+            "false_action_by_category": {c: r(v) for c, v in trust["false_action_by_category"].items()}}

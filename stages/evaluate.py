@@ -29,6 +29,7 @@ def main(method: str) -> None:
     test, trust = details["test"], details["trust"]
     print(f"evaluate {method}: EM {test['exact_match']:.3f} [{test['exact_match_low']:.3f}, {test['exact_match_high']:.3f}]  "
           f"similarity {test['json_similarity']:.3f}  failed {test['failed_rate']:.3f}  typed EM {trust['exact_match_typed']:.3f}  "
+          f"wrapped EM {trust['exact_match_wrapped']:.3f}  "
           f"false action {trust['false_action_rate']:.3f}  false abstain {trust['false_abstain_rate']:.3f}  "
           f"ECE {'n/a' if trust['ece'] is None else format(trust['ece'], '.3f')}  (n={test['n']})")
 

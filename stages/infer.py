@@ -20,10 +20,11 @@ from robocmd.jsonl import read_jsonl, write_jsonl
 from robocmd.evaluation import prediction_row
 from robocmd.parser import CommandParser
 
-# set name -> the split file it reads. test, typed and noncommands report; dev and dev_noncommands tune.
+# set name -> the split file it reads. test, typed, wrapped and noncommands report; dev and dev_noncommands tune.
 SETS = {
     "test": "data/split/test.jsonl",
     "typed": "data/split/test_typed.jsonl",
+    "wrapped": "data/split/test_wrapped.jsonl",
     "noncommands": "data/split/noncommands_test.jsonl",
     "dev": "data/split/dev.jsonl",
     "dev_noncommands": "data/split/noncommands_dev.jsonl",

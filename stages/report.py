@@ -2,7 +2,10 @@
 
 The table is one small file per figure with one key per method (metrics/em.json: {"grammar_nlu": 0.712, ...}),
 so that `dvc metrics show` prints one row per figure and one column per method, and stays narrow however many
-figures are added. The methods are those of dvc.yaml's `evaluated`, in that order.
+figures are added. A figure with one value per category (false_action_by_category) is a folder of such files,
+one per category (metrics/false_action_by_category/prohibition.json: {"grammar_nlu": 0.0, ...}), so that it too
+prints as rows (one per category) in the method columns; a nested file would print method x category columns.
+The methods are those of dvc.yaml's `evaluated`, in that order.
 """
 
 from __future__ import annotations
@@ -26,8 +29,12 @@ def main() -> None:
     details = {m: json.loads((ROOT / f"metrics/details/{m}.json").read_text(encoding="utf-8")) for m in methods()
                if (ROOT / f"metrics/details/{m}.json").is_file()}
     rows = {m: headline(d) for m, d in details.items()}
-    for figure in next(iter(rows.values()), {}):
-        write_json(ROOT / f"metrics/{figure}.json", {m: rows[m][figure] for m in rows})
+    for figure, value in next(iter(rows.values()), {}).items():
+        if isinstance(value, dict):
+            for key in value:
+                write_json(ROOT / f"metrics/{figure}/{key}.json", {m: rows[m][figure].get(key) for m in rows})
+        else:
+            write_json(ROOT / f"metrics/{figure}.json", {m: rows[m][figure] for m in rows})
     scores = {m: read_jsonl(ROOT / f"data/scores/{m}/test.jsonl") for m in details}
     write_plots(scores, ROOT / "plots", methods=methods())
     print("report: " + ", ".join(f"{m} EM {r['em']:.3f}" for m, r in rows.items()))

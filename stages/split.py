@@ -4,6 +4,8 @@
   it reports and is never tuned on.
 - train.jsonl / dev.jsonl: the rest, with a seeded dev part (about 10 %) for every tuning decision.
 - test_typed.jsonl: the test commands as a person types them (robocmd.normalize.as_typed), same gold.
+- test_wrapped.jsonl: the test commands with politeness and address words added (robocmd.wrapping,
+  seeded by split.seed and each id), same gold.
 - noncommands_{train,dev,test}.jsonl: the non-command set, split by category; its train part joins
   training with the target {"frames": []}.
 """
@@ -18,6 +20,7 @@ from robocmd.jsonl import read_jsonl, write_jsonl
 from robocmd.noncommands import CATEGORIES, read_noncommands, split_noncommands
 from robocmd.normalize import as_typed
 from robocmd.splitting import shuffled_ids, train_test_split
+from robocmd.wrapping import wrapped
 
 
 @dataclass
@@ -46,6 +49,7 @@ def main() -> None:
     write_jsonl(out / "dev.jsonl", dev)
     write_jsonl(out / "test.jsonl", test)
     write_jsonl(out / "test_typed.jsonl", ({**r, "sentence": as_typed(r["sentence"])} for r in test))
+    write_jsonl(out / "test_wrapped.jsonl", ({**r, "sentence": wrapped(r, params.seed)} for r in test))
 
     noncommands = read_noncommands(ROOT / params.noncommands)
     if params.max_commands:  # the same number, spread over the categories so that every part has each one

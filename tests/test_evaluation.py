@@ -28,31 +28,45 @@ def folders(tmp_path):
     _write(split / "test.jsonl", [{"id": "1", "command": GO}, {"id": "2", "command": TAKE}])
     _write(preds / "test.jsonl", [_pred("1", GO, 0.9), _pred("2", NONE, 0.6)])   # right; abstained
     _write(preds / "typed.jsonl", [_pred("1", GO, 0.9), _pred("2", None, 0.0)])  # right; failed
+    _write(preds / "wrapped.jsonl", [_pred("1", NONE, 0.9), _pred("2", None, 0.0)])  # wrong; failed
     _write(preds / "noncommands.jsonl", [_pred("n1", TAKE, 0.7), _pred("n2", NONE, 0.9), _pred("n3", None, 0.0)])
+    _write(split / "noncommands_test.jsonl", [{"id": "n1", "category": "report"}, {"id": "n2", "category": "report"},
+                                              {"id": "n3", "category": "prohibition"}])
     return preds, split
 
 
 def test_trust_figures(folders):
     """false action: n1 acts, n2 chose no frames, n3 failed (no action) -> 1/3.
-    false abstain: test "2" chose no frames on purpose -> 1/2. typed EM: 1/2.
+    false abstain: test "2" chose no frames on purpose -> 1/2. typed EM: 1/2; wrapped EM: 0.
+    by category: report n1 acts, n2 not -> 1/2; prohibition n3 failed -> 0 (listed in CATEGORIES order).
     ECE, 10 bins: "1" conf 0.9 right (bin 9: |1 - 0.9| = 0.1), "2" conf 0.6 wrong (bin 6: 0.6);
     each weighs 1/2 -> 0.05 + 0.3 = 0.35."""
     details, scores = evaluate_method(*folders, resamples=100, seed=0, bins=10)
     trust = details["trust"]
     assert trust["false_action_rate"] == pytest.approx(1 / 3)
     assert trust["false_abstain_rate"] == 0.5
-    assert trust["exact_match_typed"] == 0.5
+    assert trust["exact_match_typed"] == 0.5 and trust["exact_match_wrapped"] == 0.0
+    assert list(trust["false_action_by_category"].items()) == [("prohibition", 0.0), ("report", 0.5)]
     assert trust["ece"] == pytest.approx(0.35)
     assert details["test"]["exact_match"] == 0.5 and details["test"]["failed_rate"] == 0.0
     assert details["typed"]["failed_rate"] == 0.5
     assert [s["acts"] for s in scores["noncommands"]] == [True, False, False]
+    assert [s["category"] for s in scores["noncommands"]] == ["report", "report", "prohibition"]
 
 
 def test_headline_names_every_figure_of_the_table(folders):
     row = headline(evaluate_method(*folders, resamples=100, seed=0)[0])
     assert list(row) == ["em", "em_low", "em_high", "sim", "sim_low", "sim_high", "sim_valid", "failed",
-                         "em_typed", "false_action", "false_abstain", "ece"]
+                         "em_typed", "em_wrapped", "false_action", "false_abstain", "ece", "false_action_by_category"]
     assert (row["em"], row["false_action"], row["ece"]) == (0.5, 0.3333, 0.35)
+    assert row["em_wrapped"] == 0.0 and row["false_action_by_category"] == {"prohibition": 0.0, "report": 0.5}
+
+
+def test_a_non_command_without_a_category_is_an_error(folders):
+    preds, split = folders
+    _write(split / "noncommands_test.jsonl", [{"id": "n1", "category": "report"}])
+    with pytest.raises(ValueError, match="n2"):
+        evaluate_method(preds, split, resamples=100)
 
 
 def test_a_method_without_confidences_has_no_ece(folders):
