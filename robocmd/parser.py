@@ -17,6 +17,17 @@ What the parser adds to every method:
   dev by robocmd.thresholds.fit_power; 1 = as the method says), the method's own kept as ``raw_confidence``;
 - abstention when unsure: a command with frames whose confidence is below ``min_confidence``
   becomes ``{"frames": []}``, and the trace holds an attempt of kind "unsure" with what it replaced;
+- never acting on "don't" (robocmd.speech_act): before the method runs, a prohibition ("don't open
+  the fridge") is answered ``{"frames": []}`` with an attempt of kind "prohibition", and a report, a
+  question about an action or a mention ("i already closed the window") with one of kind "abstain";
+  confidence 1, the method is not asked. ``speech_act=False`` turns the check off (measurements);
+- stability under added words (robocmd.wrappers): the politeness, address and filler words that
+  HuRIC never annotates ("hey robot, ... please", "michael, ...") are stripped before the method,
+  so "please bring me the book, thanks" reaches it as "bring me the book". Training
+  (robocmd.training.sft_examples) and the lexicon count (stages/lexicon.py, stages/cv_fold.py) strip
+  them too, so that the methods learn the surface they are given. The trace keeps the normalized
+  text as ``normalized``, and what the method saw as ``stripped`` when it differs. ``wrappers=False``
+  leaves them (measurements: scripts/measure_wrappers.py);
 - groundings, when the robot gives its semantic map (robocmd.grounding; grammars/groundings.md): the
   checked command gains ``"groundings"``, the atom of each element the map names. A malformed map
   answers ``{"frames": []}`` with an attempt of kind "input" saying what is wrong. Without a map the
@@ -33,6 +44,8 @@ from robocmd.command import EMPTY_COMMAND, canonical_text, is_valid
 from robocmd.grounding.ground import ground
 from robocmd.grounding.semantic_map import MapError, SemanticMap
 from robocmd.normalize import normalize
+from robocmd.speech_act import classify, explanation
+from robocmd.wrappers import strip_wrappers
 
 # method id -> "module:loader"; a loader takes the method's options and returns a method.
 METHODS = {
@@ -63,6 +76,13 @@ def refused(sentence: str, reason: str, kind: str = "input") -> dict:
             "attempts": [{"kind": kind, "output": None, "error": reason}]}
 
 
+def not_asked(act) -> dict:
+    """The answer to a sentence that names an action without asking for it (robocmd.speech_act)."""
+    kind = "prohibition" if act.kind == "prohibition" else "abstain"
+    return {"output": canonical_text(EMPTY_COMMAND), "command": EMPTY_COMMAND, "confidence": 1.0,
+            "attempts": [{"kind": kind, "output": None, "error": explanation(act)}], "speech_act": act.kind}
+
+
 def is_failure(result: dict) -> bool:
     """Whether the method failed to produce a valid command (its ``{"frames": []}`` is a fallback).
 
@@ -78,11 +98,14 @@ class CommandParser:
     ``confidence_power``: the calibration exponent (confidence = raw ** power, chosen on dev);
     ``min_confidence``: below it (calibrated) a command with frames is replaced by ``{"frames": []}``
     ("unsure"); 0 never abstains. ``strict``: let a method's exception propagate (DVC stages) instead of
-    answering ``{"frames": []}`` (robots at run time).
+    answering ``{"frames": []}`` (robots at run time). ``speech_act``: answer prohibitions, reports,
+    questions about actions and mentions before the method (module docstring); False leaves every
+    input to the method. ``wrappers``: strip the wrapper words before the method (module docstring).
     """
 
     def __init__(self, method: str = "grammar_nlu", max_chars: int = MAX_CHARS, min_confidence: float = 0.0,
-                 strict: bool = False, confidence_power: float = 1.0, **options):
+                 strict: bool = False, confidence_power: float = 1.0, speech_act: bool = True, wrappers: bool = True,
+                 **options):
         if not 0.0 <= min_confidence <= 1.0:
             raise ValueError(f"min_confidence must be between 0 and 1, got {min_confidence}")
         if not confidence_power > 0:
@@ -92,6 +115,8 @@ class CommandParser:
         self.max_chars = max_chars
         self.min_confidence = min_confidence
         self.strict = strict
+        self.speech_act = bool(speech_act)
+        self.wrappers = bool(wrappers)
         self.method = load_method(method, **options)
 
     @classmethod
@@ -141,17 +166,21 @@ class CommandParser:
                 results[i] = refused(text, "empty command")
             elif len(normalized) > self.max_chars:
                 results[i] = refused(text, f"command longer than {self.max_chars} characters")
+            elif self.speech_act and (act := classify(normalized.split())).kind != "request":
+                results[i] = {**not_asked(act), "normalized": normalized}
             else:
                 todo.append((i, normalized))
+        seen = [" ".join(strip_wrappers(t.split())) if self.wrappers else t for _, t in todo]
         if todo:
             try:
-                outputs = self.method.predict_many([t for _, t in todo])
+                outputs = self.method.predict_many(seen)
             except Exception as err:  # a method bug must not reach the robot as an exception
                 if self.strict:
                     raise
                 outputs = [refused(t, f"{self.method_name} failed: {type(err).__name__}: {err}", "fallback") for _, t in todo]
-            for (i, normalized), out in zip(todo, outputs):
-                results[i] = {**self._checked(out), "normalized": normalized}
+            for (i, normalized), stripped, out in zip(todo, seen, outputs):
+                results[i] = {**self._checked(out), "normalized": normalized,
+                              **({"stripped": stripped} if stripped != normalized else {})}
         for i, semantic_map in enumerate(parsed_maps):
             if semantic_map is not None:  # after the check: the grounder reads a valid command's values
                 command = results[i]["command"]

@@ -30,11 +30,15 @@ def make(monkeypatch, method, **kw):
     return CommandParser("echo", **kw)
 
 
-def test_every_method_gets_the_normalized_text(monkeypatch):
+def test_every_method_gets_the_normalized_text_without_wrappers(monkeypatch):
     method = Echo()
-    result = make(monkeypatch, method).predict_many(["Robot, let's go to the Kitchen!"])[0]
-    assert method.seen == ["robot let 's go to the kitchen"]
-    assert result["normalized"] == "robot let 's go to the kitchen" and result["command"] == GO
+    results = make(monkeypatch, method).predict_many(["Robot, let's go to the Kitchen!", "let 's go to the kitchen"])
+    assert method.seen == ["let 's go to the kitchen", "let 's go to the kitchen"]
+    assert results[0]["normalized"] == "robot let 's go to the kitchen" and results[0]["command"] == GO
+    assert results[0]["stripped"] == "let 's go to the kitchen" and "stripped" not in results[1]
+    kept = Echo()
+    make(monkeypatch, kept, wrappers=False).predict_many(["Robot, let's go to the Kitchen!"])
+    assert kept.seen == ["robot let 's go to the kitchen"]
 
 
 @pytest.mark.parametrize("text,reason", [("", "empty command"), ("?!?!", "empty command"),
@@ -148,3 +152,31 @@ def test_a_malformed_map_is_refused_input_never_an_exception(nlu_parser, semanti
 
 def test_refused_and_empty_commands_with_a_map_get_empty_groundings(nlu_parser):
     assert nlu_parser.parse("", HOUSE) == {"frames": [], "groundings": []}
+
+
+@pytest.mark.parametrize("text,kind,attempt,cue", [
+    ("Don't open the fridge!", "prohibition", "prohibition", "do n't"),
+    ("robot, stop following me", "prohibition", "prohibition", "stop following"),
+    ("I already closed the window.", "report", "abstain", "i already closed"),
+    ("Who moved my keys?", "question", "abstain", "who moved"),
+    ("carrying boxes upstairs is hard work", "mention", "abstain", "carrying"),
+])
+def test_a_sentence_that_does_not_ask_never_reaches_the_method(monkeypatch, text, kind, attempt, cue):
+    method = Echo()
+    result = make(monkeypatch, method).predict_many([text])[0]
+    assert method.seen == [] and result["command"] == {"frames": []} and result["confidence"] == 1.0
+    assert result["speech_act"] == kind and not is_failure(result)
+    assert result["attempts"] == [{"kind": attempt, "output": None, "error": result["attempts"][0]["error"]}]
+    assert result["attempts"][0]["error"].startswith(f"{kind}: '{cue}'")
+
+
+def test_commands_beside_the_speech_acts_still_reach_the_method(monkeypatch):
+    method = Echo()
+    texts = ["stop the tap", "robot why don't you go around and search for my hat", "I'm hungry, go to the kitchen"]
+    results = make(monkeypatch, method).predict_many(texts)
+    assert method.seen == ["stop the tap", "why do n't you go around and search for my hat",
+                           "i 'm hungry go to the kitchen"]
+    assert all(r["command"] == GO for r in results)
+    off = Echo()
+    make(monkeypatch, off, speech_act=False).predict_many(["don't open the fridge"])
+    assert off.seen == ["do n't open the fridge"]
