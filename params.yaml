@@ -20,7 +20,7 @@ lexicon:
 
 train:  # LoRA SFT with TRL (robocmd/training.py: TrainConfig documents every field)
   seed: 42                       # training order and LoRA init; independent of the split (split.seed)
-  epochs: 3.5                    # 4 took 15.1 min, over the 15-min budget: see the README training figures
+  epochs: 3                      # passes over the commands; 3.5 before the speed-up (dev check: README training figures)
   learning_rate: 1.0e-3          # LoRA on a 135M model: 2e-4 .. 2e-3
   batch_size: 8
   grad_accum: 1

@@ -66,7 +66,7 @@ class TrainConfig:
     target_modules: str | list[str] = "all-linear"  # "all-linear" or module names, e.g. [q_proj, k_proj, v_proj]
     # optimisation
     learning_rate: float = 1e-3           # LoRA on a 135M model: 2e-4..2e-3
-    epochs: float = 3.5                   # passes over the training commands (see the README training figures)
+    epochs: float = 3.0                   # passes over the training commands (see the README training figures)
     max_steps: int = -1                   # > 0 stops early (tests, benchmarks); -1: epochs decide
     batch_size: int = 8                   # commands per device step
     grad_accum: int = 1                   # steps per optimizer update (effective batch = batch_size * grad_accum)
@@ -84,7 +84,7 @@ class TrainConfig:
                                           # non-commands only teach a bias for no frames, not how to tell them apart
     padding_free: bool = True             # a batch is one row of its examples end to end, each attending only to
                                           # itself (position ids restart per example): no pad tokens are computed
-    noncommands_per_epoch: int | None = None  # non-commands drawn afresh each epoch (seeded); null: all of them
+    noncommands_per_epoch: int | None = 300   # non-commands drawn afresh each epoch (seeded); None: all of them
     gradient_checkpointing: bool = False  # recompute activations in backward: less memory, ~30 % slower
     quantize_4bit: bool = False           # QLoRA: NF4 base weights via bitsandbytes (CUDA only)
     optim: str = "adamw_torch"            # or "paged_adamw_8bit" (CUDA, bitsandbytes) for big models
