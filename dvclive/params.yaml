@@ -1,6 +1,6 @@
 output_dir: /work/main/models/adapters/.smollm2-lora.checkpoints
 per_device_train_batch_size: 8
-num_train_epochs: 3.5
+num_train_epochs: 1
 max_steps: -1
 learning_rate: 0.001
 lr_scheduler_type: cosine
@@ -17,7 +17,7 @@ gradient_accumulation_steps: 1
 average_tokens_across_devices: true
 max_grad_norm: 1.0
 label_smoothing_factor: 0.0
-bf16: true
+bf16: false
 fp16: false
 bf16_full_eval: false
 fp16_full_eval: false
@@ -100,7 +100,7 @@ dataloader_multiprocessing_context:
 dataloader_in_order: true
 remove_unused_columns: true
 label_names:
-train_sampling_strategy: random
+train_sampling_strategy: sequential
 length_column_name: length
 ddp_find_unused_parameters:
 ddp_bucket_cap_mb:
@@ -131,7 +131,7 @@ truncation_mode: keep_start
 shuffle_dataset: false
 packing: false
 packing_strategy: bfd
-padding_free: false
+padding_free: true
 pad_to_multiple_of:
 eval_packing:
 completion_only_loss: true
