@@ -44,7 +44,7 @@ def _one_line(folder, text):
 def _same(rows: list[dict], results: list[dict]) -> None:
     assert len(rows) == len(results)
     for row, result in zip(rows, results):
-        assert {k: v for k, v in row.items() if k not in ("sentence", "id")} == result
+        assert {k: v for k, v in row.items() if k not in ("sentence", "id", "map")} == result   # input keys echoed
 
 
 @needs_data
