@@ -60,6 +60,8 @@ infer:
     head_weight: 1.0    # weight of P(element | frame, head word); 0 = off (chosen by 5-fold CV on train)
     max_words: 60       # longer inputs -> {"frames": []} with a reason
     memo_size: 4096     # per-sentence result cache
+    map_weight: 3.0     # with the robot's map: weight of the readings' map consistency (robocmd/nlu_map.py); 0 = off.
+                        # 5-fold CV on train (scripts/cv_nlu.py --map): EM 0.736 at 0, 0.750 at 1, 0.761 at 3 and 4, 0.755 at 6
     confidence_power: 2.55   # calibration: confidence = raw ** power, fitted on dev commands (scripts/tune_confidence.py)
     min_confidence: 0.0964     # chosen on dev, on the calibrated scale: dev false action 0.040, false abstain 0.034
   # The LLM methods share one set of decoding options (robocmd.llm.LLMOptions; unknown keys fail loudly).
@@ -116,7 +118,7 @@ infer:
   guided:  # grammar_nlu + constrained (robocmd/guided.py): the grammar's parse is the decoder's draft, the surer answer wins
     # grammar_nlu's side: infer.grammar_nlu's settings (tests/test_params_defaults.py keeps them equal); the lexicon and
     # the adapter are passed by dvc.yaml (stage infer_guided)
-    grammar: {alpha: 0.5, min_verb_count: 1, min_slot_count: 1, beam: 24, head_weight: 1.0, max_words: 60, memo_size: 4096}
+    grammar: {alpha: 0.5, min_verb_count: 1, min_slot_count: 1, beam: 24, head_weight: 1.0, max_words: 60, memo_size: 4096, map_weight: 3.0}
     grammar_power: 2.55    # = infer.grammar_nlu.confidence_power: the two confidences are compared calibrated
     llm_power: 2.15        # = infer.constrained.confidence_power
     base_model: models/base

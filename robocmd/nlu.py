@@ -17,6 +17,10 @@ This module is the method: it puts the parts together, in the order one sentence
    the lexicon's training counts.
 4. When the whole sentence does not parse: the ``robust`` start symbol (a command, then
    skipped words) from each token that can begin a command; most words covered wins.
+   With the robot's semantic map (``predict(sentence, semantic_map)``), the k best readings are
+   rescored first: score + map_weight * the reading's map consistency (robocmd/nlu_map.py: a
+   phrase inside an element names something near its head, a Source is near the Theme, a Goal far
+   from it), so the map decides between "take [the mug on the table]" and "take [the mug] [on the table]".
 5. The shared validator (robocmd.command.validate); results memoized per sentence. Every
    result carries a ``confidence`` (robocmd/nlu_trust.py: the posterior share of the best
    reading's command among the k best readings, times the share of words parsed).
@@ -41,6 +45,7 @@ from robocmd.lexicon import load_lexicon
 from robocmd.nlu_earley import build_parser, first_terminals
 from robocmd.nlu_forest import FrameScorer, Readings
 from robocmd.nlu_grammar import grammar_text, rule_names
+from robocmd.nlu_map import MapFit
 from robocmd.nlu_tagger import WordTagger, tokenize
 from robocmd.nlu_trust import QUESTION_WORDS, UNSEEN_VERB_CONFIDENCE, CommandGate, posterior_share
 
@@ -58,6 +63,7 @@ class NLUParams:
     max_words: int = 60         # longer inputs are refused with a reason (HuRIC's longest is ~40)
     head_weight: float = 1.0    # weight of log P(element | frame, head word) / uniform in the score; 0 = off; 0 .. 2
     memo_size: int = 4096       # sentences whose result is kept (a repeated command is not parsed again); 0 = off
+    map_weight: float = 3.0     # weight of the map consistency (robocmd.nlu_map) when a map is given; 0 = ignore the map; 1 .. 5
 
 
 class GrammarNLU:
@@ -146,7 +152,7 @@ class GrammarNLU:
             first = False
         return {"frames": frames}
 
-    def predict(self, sentence: str) -> dict:
+    def predict(self, sentence: str, semantic_map=None) -> dict:
         """One command: {"output", "command", "attempts": [{"kind", "output", "error"}, ...], "confidence"}.
 
         The attempt kinds: "grammar" (a parse, whole or partial: error says which), "abstain"
@@ -155,9 +161,12 @@ class GrammarNLU:
         action verb but nothing valid came out of the grammar (robocmd.parser counts that as
         failed). ``confidence`` in [0, 1]: how sure the answer is right (robocmd.nlu_trust);
         0 for a fallback. Memoized per sentence (up to ``memo_size`` sentences; the result is a
-        pure function of it).
+        pure function of it). ``semantic_map`` (a SemanticMap or its JSON): the readings are rescored
+        by their fit to it (module docstring, step 3); such a result is not memoized (the map is part of it).
         """
         key = sentence if isinstance(sentence, str) else ""
+        if semantic_map is not None and self.params.map_weight:
+            return self._predict_uncached(key, MapFit(semantic_map))
         hit = self._memo.get(key)
         if hit is None:
             hit = self._predict_uncached(key)
@@ -167,8 +176,8 @@ class GrammarNLU:
                 self._memo[key] = hit
         return copy.deepcopy(hit)
 
-    def _predict_uncached(self, sentence: str) -> dict:
-        command, kind, error, confidence = self._predict(sentence)
+    def _predict_uncached(self, sentence: str, fit: MapFit | None = None) -> dict:
+        command, kind, error, confidence = self._predict(sentence, fit)
         try:
             command = validate(canonical_text(command), self.actions)
         except CommandError as err:
@@ -182,10 +191,21 @@ class GrammarNLU:
             confidence = 0.0
         return {"output": output, "command": command, "attempts": attempts, "confidence": round(confidence, 6)}
 
-    def predict_many(self, sentences) -> list[dict]:
-        return [self.predict(s) for s in sentences]
+    def predict_many(self, sentences, maps=None) -> list[dict]:
+        """``maps``: one semantic map (or None) per sentence; robocmd.parser passes them when it has them."""
+        if maps is None:
+            return [self.predict(s) for s in sentences]
+        return [self.predict(s, m) for s, m in zip(sentences, maps, strict=True)]
 
-    def _predict(self, sentence: str) -> tuple[dict, str, str | None, float]:
+    def _rescored(self, words: list[str], readings: list, fit: MapFit | None) -> list:
+        """The readings re-ranked by score + map_weight * fit (robocmd.nlu_map); as they are without a map.
+        Most words covered still comes first (a partial parse's readings differ in coverage)."""
+        if fit is None:
+            return readings
+        scored = [(score + self.params.map_weight * fit(self._command(words, items)), items) for score, items in readings]
+        return sorted(scored, key=lambda r: (-(_cover(r)[1] - _cover(r)[0]), -r[0], r[1]))
+
+    def _predict(self, sentence: str, fit: MapFit | None = None) -> tuple[dict, str, str | None, float]:
         """(command, attempt kind, error, confidence) before validation."""
         words = tokenize(sentence)
         if not words:
@@ -201,13 +221,15 @@ class GrammarNLU:
         if verb is not None and self.gate.knows_nothing_after(words, verb):
             return (EMPTY_COMMAND, "abstain", f"not a command: no word after {verb!r} is one the grammar knows",
                     UNSEEN_VERB_CONFIDENCE)
-        readings = self._parse(words)
+        readings = self._rescored(words, self._parse(words), fit)
         if readings:
             return self._command(words, readings[0][1]), "grammar", None, self._confidence(words, readings)
         # The whole sentence does not parse: the reading that skips the fewest words around it.
         found = self._fallback(words)
         if found is not None:
             readings, first, end = found
+            readings = self._rescored(words, readings, fit)
+            first, end = _cover(readings[0])
             return (self._command(words, readings[0][1]), "grammar",
                     f"parsed only words {first + 1}..{end} of {len(words)}: {' '.join(words[first:end])!r}",
                     self._confidence(words, readings, (end - first) / len(words)))

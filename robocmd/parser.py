@@ -31,12 +31,14 @@ What the parser adds to every method:
 - groundings, when the robot gives its semantic map (robocmd.grounding; grammars/groundings.md): the
   checked command gains ``"groundings"``, the atom of each element the map names. A malformed map
   answers ``{"frames": []}`` with an attempt of kind "input" saying what is wrong. Without a map the
-  result is what it always was.
+  result is what it always was. A method whose ``predict_many`` takes ``maps`` (``uses_map``: grammar_nlu,
+  which lets the map choose between its readings) is given them too; its output is grounded the same way.
 """
 
 from __future__ import annotations
 
 import importlib
+import inspect
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -81,6 +83,14 @@ def not_asked(act) -> dict:
     kind = "prohibition" if act.kind == "prohibition" else "abstain"
     return {"output": canonical_text(EMPTY_COMMAND), "command": EMPTY_COMMAND, "confidence": 1.0,
             "attempts": [{"kind": kind, "output": None, "error": explanation(act)}], "speech_act": act.kind}
+
+
+def uses_map(method) -> bool:
+    """Whether a method's ``predict_many`` takes the semantic maps (``maps=``) to choose its answer."""
+    try:
+        return "maps" in inspect.signature(getattr(method, "predict_many", None)).parameters
+    except (TypeError, ValueError):  # no signature to read (a builtin): it takes none
+        return False
 
 
 def is_failure(result: dict) -> bool:
@@ -172,8 +182,11 @@ class CommandParser:
                 todo.append((i, normalized))
         seen = [" ".join(strip_wrappers(t.split())) if self.wrappers else t for _, t in todo]
         if todo:
+            given = [parsed_maps[i] for i, _ in todo]
+            # a method that reads maps gets them only when there is one: without a map, the call of old
+            extra = {"maps": given} if any(m is not None for m in given) and uses_map(self.method) else {}
             try:
-                outputs = self.method.predict_many(seen)
+                outputs = self.method.predict_many(seen, **extra)
             except Exception as err:  # a method bug must not reach the robot as an exception
                 if self.strict:
                     raise

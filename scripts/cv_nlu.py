@@ -1,8 +1,10 @@
 """k-fold cross-validation of the grammar NLU inside the TRAINING split (for tuning nlu params).
 
     PYTHONPATH=. python scripts/cv_nlu.py --folds 5 --param alpha=0.25
+    PYTHONPATH=. python scripts/cv_nlu.py --map --param map_weight=2   # with each command's semantic map
 Each fold counts a lexicon on the other folds and scores the held-out one (EM, similarity,
-failed), so a setting is judged on commands its lexicon never saw. Never reads the test split.
+failed), so a setting is judged on commands its lexicon never saw. ``--map``: each held-out command
+is parsed with its record's map (robocmd.nlu_map rescoring). Never reads the test split.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ def main() -> None:
     ap.add_argument("--train", default="data/split/train.jsonl")
     ap.add_argument("--folds", type=int, default=5)
     ap.add_argument("--seed", type=int, default=42)
+    ap.add_argument("--map", action="store_true", help="parse each command with its record's semantic map")
     ap.add_argument("--param", action="append", default=[], help="NAME=VALUE (an NLU param, YAML value: robocmd.config)")
     args = ap.parse_args()
     if "test" in args.train:
@@ -35,10 +38,12 @@ def main() -> None:
         held = [records[i] for i in order[k::args.folds]]
         rest = [records[i] for j, i in enumerate(order) if j % args.folds != k]
         nlu = GrammarNLU(build_lexicon(rest), params)
-        preds = [{"id": r["id"], **res} for r, res in zip(held, nlu.predict_many([r["sentence"] for r in held]))]
+        maps = [r["map"] for r in held] if args.map else None
+        results = nlu.predict_many([r["sentence"] for r in held], maps=maps)
+        preds = [{"id": r["id"], **res} for r, res in zip(held, results)]
         rows += score_predictions(preds, held)
     agg = aggregate(rows)
-    print(f"cv{args.folds} {' '.join(args.param) or 'defaults'}: EM={agg['exact_match']:.3f} "
+    print(f"cv{args.folds}{' map' if args.map else ''} {' '.join(args.param) or 'defaults'}: EM={agg['exact_match']:.3f} "
           f"sim={agg['json_similarity']:.3f} failed={agg['failed_rate']:.3f}")
 
 

@@ -85,7 +85,7 @@ def ground(command: dict, sentence: str | Iterable[dict], semantic_map: Semantic
     """
     entities = SemanticMap.from_json(semantic_map).entities
     text, lemmas = _sentence(sentence)
-    names = _Names(entities, lemmas)
+    names = EntityNames(entities, lemmas)
     # every value once, in sentence order, so that a pronoun finds the element said before it
     values = [(i, element, k, value) for i, frame in enumerate(command["frames"])
               for element, raw in frame["elements"].items() for k, value in enumerate(element_values(raw))]
@@ -141,7 +141,7 @@ def _antecedent(said: list[tuple[int, str, Entity]], frame: int) -> Entity | Non
 # ---------------------------------------------------------------- names of the map's entities
 
 
-class _Names:
+class EntityNames:
     """Which entities a phrase names, and which one of several a mention means."""
 
     def __init__(self, entities: tuple[Entity, ...], lemmas: dict[str, str]):
