@@ -60,7 +60,7 @@ stages:
     plots:
       - dvclive/plots/metrics: {cache: false, x: step}
 
-  infer:  # every method on the test split, its as-typed and wrapped variants, the non-commands' test part, and the dev parts
+  infer:  # every method on the test split (also with each command's map), its as-typed and wrapped variants, the non-commands' test part, and the dev parts
     foreach: ${methods}
     do:
       cmd: python stages/infer.py ${key} ${item.option}=${item.model}
@@ -98,6 +98,9 @@ stages:
       - metrics/failed.json: {cache: false}
       - metrics/em_typed.json: {cache: false}
       - metrics/em_wrapped.json: {cache: false}          # the test split with "hey robot, ... thanks" (robocmd/wrapping.py)
+      - metrics/em_map.json: {cache: false}              # the test split parsed with each command's semantic map: frames
+      - metrics/grounding_accuracy.json: {cache: false}  # ... and its groundings against the gold atoms (robocmd/metrics.py)
+      - metrics/grounded_em.json: {cache: false}         # ... frames exact and every gold atom right
       - metrics/false_action.json: {cache: false}
       - metrics/false_action_by_category: {cache: false}  # one file per non-command category, one key per method
       - metrics/false_abstain.json: {cache: false}

@@ -8,16 +8,23 @@ Beside accuracy on the test split, a method is judged on trust (shared/design.md
 - ``exact_match_wrapped``: exact match on the wrapped variant (robocmd.wrapping: "hey robot, ... thanks");
 - ``false_action_by_category``: the false-action rate of each non-command category of the test part;
 - ``ece``: the expected calibration error of the confidence against exact match on the test split.
+
+With the robot's map (the ``test_map`` set: the test split, each command parsed with its record's map), a
+method is also judged on what it acts on (``map``): ``exact_match`` of its frames (a method that reads the
+map, grammar_nlu, may choose other frames with it), and against the gold atoms (robocmd.metrics)
+``grounding_accuracy`` and ``grounded_em``.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from robocmd.huric import gold_command
 from robocmd.jsonl import read_jsonl
 from robocmd.noncommands import CATEGORIES
 from robocmd.parser import is_failure
-from robocmd.metrics import PREDICTION_FIELDS, aggregate, headline as accuracy_headline, score_predictions
+from robocmd.metrics import (PREDICTION_FIELDS, aggregate, grounded_em, grounding_accuracy, headline as accuracy_headline,
+                             score_predictions)
 from robocmd.stats import expected_calibration_error, reliability_bins
 
 
@@ -31,6 +38,26 @@ def score_file(predictions_path: str | Path, references: list[dict], **aggregate
     predictions = read_jsonl(predictions_path, required=PREDICTION_FIELDS)
     scores = score_predictions(predictions, references, source=str(predictions_path))
     return aggregate(scores, **aggregate_options), scores
+
+
+def grounded_reference(record: dict) -> dict:
+    """The gold command with its gold groundings: from the record's annotated frames (stage convert's
+    element atoms) when it has them, else its ``command`` as written (which may carry ``groundings``)."""
+    return gold_command(record, grounded=True) if record.get("frames") else record["command"]
+
+
+def map_figures(predictions: list[dict], records: list[dict], **aggregate_options) -> tuple[dict, list[dict]]:
+    """(figures, per-command scores) of the predictions made with maps: exact match on frames (with its
+    interval), grounding accuracy and grounded exact match against the gold atoms."""
+    scores = score_predictions(predictions, records, source="test_map")
+    frames = aggregate(scores, **aggregate_options)
+    by_id = {p["id"]: p.get("command") for p in predictions}
+    said = [by_id[r["id"]] for r in records]
+    gold = [grounded_reference(r) for r in records]
+    figures = {"exact_match": frames["exact_match"], "exact_match_low": frames["exact_match_low"],
+               "exact_match_high": frames["exact_match_high"], "grounding_accuracy": grounding_accuracy(said, gold),
+               "grounded_em": grounded_em(said, gold), "n": len(records)}
+    return figures, scores
 
 
 def prediction_row(record: dict, result: dict) -> dict:
@@ -73,6 +100,9 @@ def evaluate_method(pred_dir: Path, split_dir: Path, resamples: int = 2000, seed
     test, test_scores = score_file(pred_dir / "test.jsonl", test_refs, resamples=resamples, seed=seed)
     typed, typed_scores = score_file(pred_dir / "typed.jsonl", test_refs, resamples=resamples, seed=seed)
     wrapped, wrapped_scores = score_file(pred_dir / "wrapped.jsonl", test_refs, resamples=resamples, seed=seed)
+    map_records = read_jsonl(split_dir / "test.jsonl", required=("id", "command"))
+    with_map, map_scores = map_figures(read_jsonl(pred_dir / "test_map.jsonl", required=PREDICTION_FIELDS), map_records,
+                                       resamples=resamples, seed=seed)
     noncommands = read_jsonl(pred_dir / "noncommands.jsonl", required=PREDICTION_FIELDS)
     categories = {r["id"]: r["category"] for r in read_jsonl(split_dir / "noncommands_test.jsonl", required=("id", "category"))}
     test_predictions = read_jsonl(pred_dir / "test.jsonl", required=PREDICTION_FIELDS)
@@ -86,10 +116,11 @@ def evaluate_method(pred_dir: Path, split_dir: Path, resamples: int = 2000, seed
         "ece": ece,
         "n_noncommands": len(noncommands),
     }
-    details = {"test": test, "typed": typed, "wrapped": wrapped, "trust": trust, "reliability": reliability}
+    details = {"test": test, "typed": typed, "wrapped": wrapped, "map": with_map, "trust": trust, "reliability": reliability}
     nc_scores = [{"id": p["id"], "category": categories.get(p["id"]), "acts": acts(p), "confidence": p.get("confidence")}
                  for p in noncommands]
-    return details, {"test": test_scores, "typed": typed_scores, "wrapped": wrapped_scores, "noncommands": nc_scores}
+    return details, {"test": test_scores, "typed": typed_scores, "wrapped": wrapped_scores, "test_map": map_scores,
+                     "noncommands": nc_scores}
 
 
 def false_action_by_category(noncommands: list[dict], categories: dict[str, str]) -> dict[str, float]:
@@ -112,6 +143,8 @@ def headline(details: dict) -> dict[str, float | None]:
     r = (lambda v: None if v is None else round(v, 4))
     return {**accuracy_headline(details["test"]), "em_typed": r(trust["exact_match_typed"]),
             "em_wrapped": r(trust["exact_match_wrapped"]),
+            "em_map": r(details["map"]["exact_match"]), "grounding_accuracy": r(details["map"]["grounding_accuracy"]),
+            "grounded_em": r(details["map"]["grounded_em"]),
             "false_action": r(trust["false_action_rate"]), "false_abstain": r(trust["false_abstain_rate"]),
             "ece": r(trust["ece"]),
             "false_action_by_category": {c: r(v) for c, v in trust["false_action_by_category"].items()}}

@@ -30,6 +30,8 @@ def main(method: str) -> None:
     print(f"evaluate {method}: EM {test['exact_match']:.3f} [{test['exact_match_low']:.3f}, {test['exact_match_high']:.3f}]  "
           f"similarity {test['json_similarity']:.3f}  failed {test['failed_rate']:.3f}  typed EM {trust['exact_match_typed']:.3f}  "
           f"wrapped EM {trust['exact_match_wrapped']:.3f}  "
+          f"with map: EM {details['map']['exact_match']:.3f} grounding {details['map']['grounding_accuracy']:.3f} "
+          f"grounded EM {details['map']['grounded_em']:.3f}  "
           f"false action {trust['false_action_rate']:.3f}  false abstain {trust['false_abstain_rate']:.3f}  "
           f"ECE {'n/a' if trust['ece'] is None else format(trust['ece'], '.3f')}  (n={test['n']})")
 

@@ -22,15 +22,17 @@ from robocmd.jsonl import read_jsonl, write_jsonl
 from robocmd.evaluation import prediction_row
 from robocmd.parser import CommandParser
 
-# set name -> the split file it reads. test, typed, wrapped and noncommands report; dev and dev_noncommands tune.
+# set name -> the split file it reads. test, typed, wrapped, test_map and noncommands report; dev and dev_noncommands tune.
 SETS = {
     "test": "data/split/test.jsonl",
+    "test_map": "data/split/test.jsonl",   # the same commands, each parsed with its record's semantic map (MAP_SETS)
     "typed": "data/split/test_typed.jsonl",
     "wrapped": "data/split/test_wrapped.jsonl",
     "noncommands": "data/split/noncommands_test.jsonl",
     "dev": "data/split/dev.jsonl",
     "dev_noncommands": "data/split/noncommands_dev.jsonl",
 }
+MAP_SETS = {"test_map"}  # sets parsed with each record's ``map``: groundings, and grammar_nlu lets the map choose
 
 
 def build_parser(method: str, overrides: list[str], params: Path = PARAMS) -> CommandParser:
@@ -46,8 +48,9 @@ def main(method: str, overrides: list[str]) -> None:
         sys.exit(f"infer: {err}")
     records = {name: read_jsonl(ROOT / path, required=("id", "sentence")) for name, path in SETS.items()}
     flat = [r for rows in records.values() for r in rows]
+    maps = [r.get("map") if name in MAP_SETS else None for name, rows in records.items() for r in rows]
     start = time.perf_counter()
-    results = iter(parser.predict_many([r["sentence"] for r in flat]))  # one call: the model batches across sets
+    results = iter(parser.predict_many([r["sentence"] for r in flat], maps))  # one call: the model batches across sets
     seconds = time.perf_counter() - start
     for name, rows in records.items():
         write_jsonl(ROOT / f"data/predictions/{method}/{name}.jsonl",

@@ -25,10 +25,14 @@ def _pred(id_, command, confidence):
 @pytest.fixture
 def folders(tmp_path):
     split, preds = tmp_path / "split", tmp_path / "pred"
-    _write(split / "test.jsonl", [{"id": "1", "command": GO}, {"id": "2", "command": TAKE}])
+    # the references carry their gold atoms (as gold_command(record, grounded=True) writes them)
+    _write(split / "test.jsonl", [{"id": "1", "command": {**GO, "groundings": [{"Goal": "kitchen_1"}]}},
+                                  {"id": "2", "command": {**TAKE, "groundings": [{"Theme": "mug_1"}]}}])
     _write(preds / "test.jsonl", [_pred("1", GO, 0.9), _pred("2", NONE, 0.6)])   # right; abstained
     _write(preds / "typed.jsonl", [_pred("1", GO, 0.9), _pred("2", None, 0.0)])  # right; failed
     _write(preds / "wrapped.jsonl", [_pred("1", NONE, 0.9), _pred("2", None, 0.0)])  # wrong; failed
+    _write(preds / "test_map.jsonl", [_pred("1", {**GO, "groundings": [{"Goal": "kitchen_1"}]}, 0.9),   # both right
+                                      _pred("2", {**TAKE, "groundings": [{"Theme": "mug_2"}]}, 0.8)])  # frames right, atom wrong
     _write(preds / "noncommands.jsonl", [_pred("n1", TAKE, 0.7), _pred("n2", NONE, 0.9), _pred("n3", None, 0.0)])
     _write(split / "noncommands_test.jsonl", [{"id": "n1", "category": "report"}, {"id": "n2", "category": "report"},
                                               {"id": "n3", "category": "prohibition"}])
@@ -54,10 +58,29 @@ def test_trust_figures(folders):
     assert [s["category"] for s in scores["noncommands"]] == ["report", "report", "prohibition"]
 
 
+def test_map_figures(folders):
+    """With the map: frames exact 2/2; gold grounded values: kitchen_1 right, mug_1 (said mug_2) wrong -> 1/2;
+    grounded EM: only "1" has frames and every atom right -> 1/2."""
+    details, scores = evaluate_method(*folders, resamples=100, seed=0)
+    assert details["map"]["exact_match"] == 1.0 and details["map"]["n"] == 2
+    assert details["map"]["grounding_accuracy"] == 0.5 and details["map"]["grounded_em"] == 0.5
+    assert [s["exact"] for s in scores["test_map"]] == [True, True]
+    row = headline(details)
+    assert (row["em_map"], row["grounding_accuracy"], row["grounded_em"]) == (1.0, 0.5, 0.5)
+
+
+def test_grounded_reference_reads_the_annotated_atoms():
+    from robocmd.evaluation import grounded_reference
+    record = {"id": "9", "command": GO, "frames": [{"frame": "Motion", "elements": [
+        {"type": "Goal", "text": "to the kitchen", "atom": "kitchen_1"}]}]}
+    assert grounded_reference(record) == {**GO, "groundings": [{"Goal": "kitchen_1"}]}
+    assert grounded_reference({"id": "9", "command": GO}) == GO
+
+
 def test_headline_names_every_figure_of_the_table(folders):
     row = headline(evaluate_method(*folders, resamples=100, seed=0)[0])
     assert list(row) == ["em", "em_low", "em_high", "sim", "sim_low", "sim_high", "sim_valid", "failed",
-                         "em_typed", "em_wrapped", "false_action", "false_abstain", "ece", "false_action_by_category"]
+                         "em_typed", "em_wrapped", "em_map", "grounding_accuracy", "grounded_em", "false_action", "false_abstain", "ece", "false_action_by_category"]
     assert (row["em"], row["false_action"], row["ece"]) == (0.5, 0.3333, 0.35)
     assert row["em_wrapped"] == 0.0 and row["false_action_by_category"] == {"prohibition": 0.0, "report": 0.5}
 
