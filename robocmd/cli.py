@@ -6,6 +6,8 @@
     robocmd parse --input commands.txt --output parsed.jsonl # one command per line -> one JSON line per line
     robocmd parse --method guided "go to the kitchen"        # the pipeline's lexicon, adapter and settings
     robocmd parse --params other.yaml --set min_confidence=0.2 "go to the kitchen"
+    robocmd parse --map map.json "take the mug"              # grounded: the atoms of the robot's map (groundings.md)
+    robocmd parse --input commands.jsonl                     # a line's own "map" grounds that line (else --map's)
 """
 
 from __future__ import annotations
@@ -52,6 +54,24 @@ def _parser_options(args) -> dict:
     return {**options, **{k: v for k, v in flags.items() if v is not None}}
 
 
+class MapFileError(ValueError):
+    """A --map file that is not a semantic map: the message names the file and what is wrong."""
+
+
+def read_map_file(path: Path):
+    """The SemanticMap of a --map file; MapFileError "map.json: entities[0]: no 'atom'" when it is not one."""
+    from robocmd.grounding.semantic_map import MapError, SemanticMap
+
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise MapFileError(f"{path}: cannot read it ({err.strerror if isinstance(err, OSError) else err})") from None
+    try:
+        return SemanticMap.from_json(text)
+    except MapError as err:
+        raise MapFileError(f"{path}: not a semantic map: {err}") from None
+
+
 def _parse(args) -> int:
     from robocmd.inputs import read_input_lines
     from robocmd.parser import CommandParser, refused
@@ -59,13 +79,21 @@ def _parse(args) -> int:
     if not args.input and not args.text:
         print("robocmd parse: give a command, or --input FILE", file=sys.stderr)
         return 2
+    try:  # before loading the method: a wrong map file is the user's to fix, and says so at once
+        semantic_map = read_map_file(args.map) if args.map else None
+    except MapFileError as err:
+        print(f"robocmd parse: --map {err}", file=sys.stderr)
+        return 2
     parser = CommandParser(args.method, **_parser_options(args))
     if not args.input:
-        print(canonical_text(parser.parse(" ".join(args.text))))
+        print(canonical_text(parser.parse(" ".join(args.text), semantic_map)))
         return 0
     lines = read_input_lines(args.input)
     readable = [line for line in lines if line.error is None]
-    results = dict(zip((line.number for line in readable), parser.predict_many([line.sentence for line in readable])))
+    # a JSONL line's own "map" is its map (a malformed one refuses that line only); else --map's, if any
+    maps = [line.extra.get("map", semantic_map) for line in readable]
+    given = maps if any(m is not None for m in maps) else None
+    results = dict(zip((line.number for line in readable), parser.predict_many([line.sentence for line in readable], given)))
     rows = []
     for line in lines:  # one output row per input line, in order
         result = results[line.number] if line.error is None else refused(None, line.error)
@@ -103,6 +131,9 @@ def main(argv: list[str] | None = None) -> int:
     parse.add_argument("--method", default="grammar_nlu")
     parse.add_argument("--input", type=Path, help="a file, one command per line (.jsonl: one {\"sentence\": ...} "
                                                "object per line); writes one JSON line per input line")
+    parse.add_argument("--map", type=Path, help="the robot's semantic map (JSON, grammars/semantic_map.schema.json): "
+                                                "the command gains the atoms of its elements (grammars/groundings.md); "
+                                                "an --input .jsonl line's own \"map\" takes its place for that line")
     parse.add_argument("--output", type=Path, help="where --input results go (default: standard output)")
     parse.add_argument("--params", type=Path, help="the params file whose infer.<method> settings are used "
                                                    "(default: ./params.yaml when it exists, else the library defaults)")

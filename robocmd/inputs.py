@@ -1,8 +1,8 @@
 """The lines of a ``robocmd parse --input`` file: one entry per line, so that output line i answers input line i.
 
 A text file holds one command per line. A ``.jsonl`` file holds one ``{"sentence": ...}`` object per line;
-its ``id`` and ``map`` keys, when present, are passed through to the output row untouched (``map``: room for
-the environment a command refers to). A line that cannot be read (bad UTF-8, not such an object) is not
+its ``id`` and ``map`` keys, when present, are passed through to the output row untouched; ``map`` is also
+the semantic map that line is parsed and grounded with (robocmd.cli; a malformed one refuses that line). A line that cannot be read (bad UTF-8, not such an object) is not
 dropped: its entry carries an error naming the file and line, and the rest of the file is read on.
 """
 

@@ -57,13 +57,15 @@ def test_every_line_gets_an_answer_blank_and_undecodable_ones_included(echo, tmp
 
 def test_jsonl_lines_are_sentence_objects_and_id_and_map_pass_through(echo, tmp_path, capsys):
     path = tmp_path / "commands.jsonl"
-    room = {"objects": [{"name": "book", "at": [1, 2]}]}
+    room = {"entities": [{"atom": "kitchen_1", "type": "Kitchen", "lexical_references": ["kitchen"],
+                          "coordinates": {"x": 1, "y": 2, "z": 0}, "contain_ability": False, "support_ability": False}]}
     lines = [json.dumps({"sentence": "go to the kitchen", "id": "a", "map": room, "frames": ["not copied"]}),
              json.dumps({"text": "no sentence key"}), "not json", "", json.dumps({"sentence": "Go to the kitchen!"})]
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     rows = _parse(path, capsys)
     assert len(rows) == 5
-    assert rows[0]["id"] == "a" and rows[0]["map"] == room and rows[0]["command"] == GO and "frames" not in rows[0]
+    assert rows[0]["id"] == "a" and rows[0]["map"] == room and "frames" not in rows[0]
+    assert rows[0]["command"] == {**GO, "groundings": [{"Goal": "kitchen_1"}]}  # the line's map grounds it
     assert 'line 2: no "sentence" string' in rows[1]["attempts"][-1]["error"]
     assert "line 3: not JSON" in rows[2]["attempts"][-1]["error"]
     assert rows[3]["attempts"][-1] == {"kind": "input", "output": None, "error": "empty command"}

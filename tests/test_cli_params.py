@@ -44,7 +44,7 @@ def _one_line(folder, text):
 def _same(rows: list[dict], results: list[dict]) -> None:
     assert len(rows) == len(results)
     for row, result in zip(rows, results):
-        assert {k: v for k, v in row.items() if k not in ("sentence", "id")} == result
+        assert {k: v for k, v in row.items() if k not in ("sentence", "id", "map")} == result
 
 
 @needs_data
@@ -80,10 +80,11 @@ def test_grammar_nlu_cli_api_and_stage_agree_on_dev(capsys, monkeypatch, tmp_pat
     assert f"settings from {params}" in err
     records = [json.loads(line) for line in DEV.read_text(encoding="utf-8").splitlines()]
     assert [r["id"] for r in rows] == [r["id"] for r in records]  # a .jsonl input's ids pass through
-    sentences = [r["sentence"] for r in records]
-    api = CommandParser.from_params("grammar_nlu", params).predict_many(sentences)
-    stage = _stage(monkeypatch).build_parser("grammar_nlu", [f"lexicon={LEXICON}"], params).predict_many(sentences)
+    sentences, maps = [r["sentence"] for r in records], [r["map"] for r in records]  # each line's map is used
+    api = CommandParser.from_params("grammar_nlu", params).predict_many(sentences, maps)
+    stage = _stage(monkeypatch).build_parser("grammar_nlu", [f"lexicon={LEXICON}"], params).predict_many(sentences, maps)
     _same(rows, api)
+    assert all("groundings" in r["command"] for r in api)
     assert api == stage
     assert any("raw_confidence" in r for r in api)  # the file's calibration power is in force
 
@@ -106,8 +107,10 @@ def project(tiny_llm, tmp_path_factory):
     shutil.copytree(adapter, folder / config.ADAPTER_DIR)
     (folder / "data").mkdir()
     shutil.copy(LEXICON, folder / config.LEXICON_FILE)
-    records = DEV.read_text(encoding="utf-8").splitlines()[:LLM_N]
-    (folder / "dev.jsonl").write_text("\n".join(records) + "\n", encoding="utf-8")
+    records = [json.loads(line) for line in DEV.read_text(encoding="utf-8").splitlines()[:LLM_N]]
+    # without their maps: these tests compare settings, not groundings (tests/test_cli_map.py has those)
+    (folder / "dev.jsonl").write_text("".join(json.dumps({k: v for k, v in r.items() if k != "map"}) + "\n"
+                                              for r in records), encoding="utf-8")
     return folder
 
 
