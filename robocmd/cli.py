@@ -2,6 +2,7 @@
 
     robocmd score data/predictions/grammar_nlu.jsonl        # metrics JSON against data/split/test.jsonl
     robocmd compare data/predictions/finetuned.jsonl data/predictions/hybrid.jsonl  # is B better than A?
+    robocmd compare --grounded A/test_map.jsonl B/test_map.jsonl  # ... on grounded exact match (with maps)
     robocmd parse "go to the kitchen"                        # command JSON, with ./params.yaml's settings
     robocmd parse --input commands.txt --output parsed.jsonl # one command per line -> one JSON line per line
     robocmd parse --method guided "go to the kitchen"        # the pipeline's lexicon, adapter and settings
@@ -31,7 +32,7 @@ def _score(args) -> int:
 def _compare(args) -> int:
     from robocmd.compare import compare_files, format_comparison
 
-    result = compare_files(args.a, args.b, args.reference, resamples=args.resamples, seed=args.seed)
+    result = compare_files(args.a, args.b, args.reference, resamples=args.resamples, seed=args.seed, grounded=args.grounded)
     print(json.dumps(result, indent=2) if args.json else format_comparison(result))
     return 0
 
@@ -121,6 +122,8 @@ def main(argv: list[str] | None = None) -> int:
     compare.add_argument("b", type=Path, help="predictions JSONL of method B")
     compare.add_argument("--reference", type=Path, default=Path("data/split/test.jsonl"),
                          help="reference split (default: data/split/test.jsonl)")
+    compare.add_argument("--grounded", action="store_true",
+                         help="exact match = frames exact and every gold atom right (predictions made with maps)")
     compare.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     compare.add_argument("--resamples", type=int, default=2000, help="bootstrap resamples (default 2000; 1000 or more)")
     compare.add_argument("--seed", type=int, default=0, help="bootstrap seed (default 0)")

@@ -7,6 +7,11 @@ Both predictions files are scored on the same test commands, so the comparison i
 - the exact McNemar p-value on exact match, from the commands where only one method is exact.
 - per-command wins: on exact match (one right, the other wrong) and on similarity (strictly higher).
 
+Predictions made with a map carry ``groundings``: exact match and similarity ignore them (robocmd.metrics
+compares frames), so such files compare as any others. ``grounded=True`` (`--grounded`) makes the exact
+match a grounded one: frames exact AND every gold atom right (robocmd.metrics.grounded_exact_match, the gold
+atoms from the reference records' annotated elements, robocmd.evaluation.grounded_reference).
+
 On 66 commands a gap of 3 exact matches (4.5 points) is usually inside the interval.
 The two tests disagree when few commands are discordant: the percentile bootstrap is too narrow
 for rare events. On the 66-command split, 4 commands won by A and none by B already give a
@@ -95,15 +100,29 @@ def compare_scores(scores_a: list[dict], scores_b: list[dict], resamples: int = 
 
 
 def compare_files(path_a: str | Path, path_b: str | Path, reference: str | Path, resamples: int = 2000,
-                  seed: int = 0) -> dict:
-    """Score two predictions files against ``reference`` (a split file) and compare them."""
+                  seed: int = 0, grounded: bool = False) -> dict:
+    """Score two predictions files against ``reference`` (a split file) and compare them; ``grounded``: the
+    exact match is grounded (module docstring), ``"grounded": true`` in the result."""
     from robocmd.evaluation import load_references, score_file
 
     references = load_references(reference)
     _, scores_a = score_file(path_a, references)
     _, scores_b = score_file(path_b, references)
+    if grounded:
+        scores_a, scores_b = (_grounded(path, scores, references) for path, scores in ((path_a, scores_a), (path_b, scores_b)))
     result = compare_scores(scores_a, scores_b, resamples=resamples, seed=seed, sources=(str(path_a), str(path_b)))
-    return {**result, "reference": str(reference)}
+    return {**result, "reference": str(reference), "grounded": grounded}
+
+
+def _grounded(path: str | Path, scores: list[dict], references: list[dict]) -> list[dict]:
+    """The score rows with ``exact`` made grounded: frames exact and every gold atom right."""
+    from robocmd.evaluation import grounded_reference
+    from robocmd.jsonl import read_jsonl
+    from robocmd.metrics import grounded_exact_match
+
+    said = {p["id"]: p.get("command") for p in read_jsonl(path, required=("id",))}
+    gold = {r["id"]: grounded_reference(r) for r in references}
+    return [{**row, "exact": grounded_exact_match(said[row["id"]], gold[row["id"]])} for row in scores]
 
 
 def format_comparison(result: dict) -> str:
@@ -119,7 +138,8 @@ def format_comparison(result: dict) -> str:
         "",
         f"{'':16} {'A':>6} {'B':>6} {'B - A':>7}   95 % interval",
     ]
-    for label, row in (("exact match", em), ("JSON similarity", sim)):
+    exact = "grounded EM" if result.get("grounded") else "exact match"
+    for label, row in ((exact, em), ("JSON similarity", sim)):
         lines.append(f"{label:16} {row['a']:6.3f} {row['b']:6.3f} {row['diff']:+7.3f}   "
                      f"[{row['low']:+.3f}, {row['high']:+.3f}]  {row['verdict']}")
     lines += [
@@ -127,6 +147,6 @@ def format_comparison(result: dict) -> str:
         f"McNemar exact p (exact match): {result['mcnemar_p']:.4f}   (from the {ew['a'] + ew['b']} commands where only one is exact)",
         f"wins on exact match:  A {ew['a']}, B {ew['b']}, ties {ew['ties']}",
         f"wins on similarity:   A {sw['a']}, B {sw['b']}, ties {sw['ties']}",
-        f"exact match: {em['conclusion']}   (a method is better when its interval excludes 0 and p < {ALPHA})",
+        f"{exact}: {em['conclusion']}   (a method is better when its interval excludes 0 and p < {ALPHA})",
     ]
     return "\n".join(lines)

@@ -156,3 +156,24 @@ def test_verdict(low, high, expected):
 ])
 def test_conclusion(low, high, p, expected):
     assert conclusion(low, high, p) == expected
+
+
+def test_predictions_with_maps_compare_on_frames_unless_grounded(tmp_path, capsys):
+    """Both files have every frame exact; Q names the wrong atom on commands 1 and 2. Frames: 8/8 each, all ties.
+    --grounded: P 8/8, Q 6/8, P wins 2, ties 6."""
+    grounded = {i: {**c, "groundings": [{"Theme": f"book_{i}", "Goal": f"kitchen_{i}"}]} for i, c in GOLD.items()}
+    ref = write(tmp_path / "test.jsonl", [{"id": i, "command": c} for i, c in grounded.items()])
+    wrong = {i: {**c, "groundings": [{"Theme": "book_x"}]} if i in "12" else c for i, c in grounded.items()}
+    p, q = (write(tmp_path / f"{name}.jsonl", [{"id": i, "sentence": "s", "output": "", "command": c, "attempts": []}
+                                               for i, c in outputs.items()]) for name, outputs in (("p", grounded), ("q", wrong)))
+    assert main(["compare", str(p), str(q), "--reference", str(ref), "--json", "--resamples", "1000"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert (out["exact_match"]["a"], out["exact_match"]["b"], out["grounded"]) == (1.0, 1.0, False)
+    assert out["exact_wins"] == {"a": 0, "b": 0, "ties": 8}
+    assert main(["compare", str(p), str(q), "--reference", str(ref), "--json", "--resamples", "1000", "--grounded"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert (out["exact_match"]["a"], out["exact_match"]["b"], out["grounded"]) == (1.0, 0.75, True)
+    assert out["exact_wins"] == {"a": 2, "b": 0, "ties": 6}
+    assert out["json_similarity"]["diff"] == 0.0  # similarity stays on frames
+    assert main(["compare", str(p), str(q), "--reference", str(ref), "--grounded"]) == 0
+    assert "grounded EM" in capsys.readouterr().out
