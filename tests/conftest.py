@@ -149,3 +149,34 @@ def tiny_llm(tmp_path_factory):
     lora = get_peft_model(model, LoraConfig(r=2, lora_alpha=4, target_modules=["q_proj", "v_proj"], init_lora_weights=False))
     lora.save_pretrained(adapter)
     return base, adapter
+
+
+GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
+
+
+class Echo:
+    """A method that answers GO to every sentence it is given; records the sentences of each call."""
+
+    def __init__(self):
+        self.calls: list[list[str]] = []
+
+    @property
+    def seen(self) -> list[str]:
+        return [sentence for call in self.calls for sentence in call]
+
+    def predict_many(self, sentences):
+        from robocmd.command import canonical_text
+
+        self.calls.append(list(sentences))
+        return [{"output": canonical_text(GO), "command": GO, "attempts": [], "confidence": 1.0} for _ in sentences]
+
+
+@pytest.fixture
+def echo(monkeypatch, tmp_path):
+    """CommandParser's method replaced by Echo, in a folder without params.yaml (library defaults)."""
+    import robocmd.parser as parser_module
+
+    method = Echo()
+    monkeypatch.setattr(parser_module, "load_method", lambda name, **options: method)
+    monkeypatch.chdir(tmp_path)
+    return method

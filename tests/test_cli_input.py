@@ -4,35 +4,10 @@ from __future__ import annotations
 
 import json
 
-import pytest
+from conftest import GO
 
 from robocmd import cli
-from robocmd.command import canonical_text
 from robocmd.inputs import read_input_lines
-
-GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
-
-
-class Echo:
-    """A method that answers GO to every sentence it is given, and records them."""
-
-    def __init__(self):
-        self.seen = []
-
-    def predict_many(self, sentences):
-        self.seen += sentences
-        return [{"output": canonical_text(GO), "command": GO, "attempts": [{"kind": "echo"}], "confidence": 1.0}
-                for _ in sentences]
-
-
-@pytest.fixture
-def echo(monkeypatch, tmp_path):
-    import robocmd.parser as parser_module
-
-    method = Echo()
-    monkeypatch.setattr(parser_module, "load_method", lambda name, **options: method)
-    monkeypatch.chdir(tmp_path)  # no params.yaml here: library defaults
-    return method
 
 
 def _parse(path, capsys) -> list[dict]:

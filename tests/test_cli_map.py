@@ -5,38 +5,15 @@ from __future__ import annotations
 import json
 
 import pytest
+from conftest import GO
 
 from robocmd import cli
-from robocmd.command import canonical_text
-
-GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
 
 
 def kitchen(atom: str, **changes) -> dict:
     entity = {"atom": atom, "type": "Kitchen", "lexical_references": ["kitchen"], "coordinates": {"x": 1, "y": 2, "z": 0},
               "contain_ability": False, "support_ability": False}
     return {**entity, **changes}
-
-
-class Echo:
-    """Answers GO to every sentence; counts its calls (a wrong map file must stop before the method runs)."""
-
-    def __init__(self):
-        self.calls = 0
-
-    def predict_many(self, sentences):
-        self.calls += 1
-        return [{"output": canonical_text(GO), "command": GO, "attempts": [], "confidence": 1.0} for _ in sentences]
-
-
-@pytest.fixture
-def echo(monkeypatch, tmp_path):
-    import robocmd.parser as parser_module
-
-    method = Echo()
-    monkeypatch.setattr(parser_module, "load_method", lambda name, **options: method)
-    monkeypatch.chdir(tmp_path)  # no params.yaml here: library defaults
-    return method
 
 
 def test_a_map_file_grounds_the_command(echo, tmp_path, capsys):
@@ -57,7 +34,7 @@ def test_a_malformed_map_file_is_one_line_naming_file_and_problem(echo, tmp_path
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err.count("\n") == 1
     assert captured.err.startswith("robocmd parse: --map bad.json: ") and problem in captured.err
-    assert echo.calls == 0
+    assert echo.calls == []
 
 
 def test_a_missing_map_file_is_exit_2(echo, capsys):
