@@ -142,5 +142,6 @@ evaluate:
 cv:  # k-fold cross-validation over all 656 commands (cv/dvc.yaml; not part of the default `dvc repro`)
   folds: [0, 1, 2, 3, 4]   # the fold ids; k = their number (5). Reduced CI runs: [0, 1]
   seed: 42
-  methods: [grammar_nlu, zero_shot, finetuned, hybrid, constrained, guided]
+  methods: [grammar_nlu, finetuned, hybrid, constrained, guided]  # zero_shot: not trained, not ranked (issue 21)
+  map_methods: [grammar_nlu]  # also run with each command's semantic map, reported as grammar_nlu_map
   max_commands: null       # a seeded sample of the corpus (reduced CI runs)

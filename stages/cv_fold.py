@@ -3,7 +3,9 @@
 The folds partition the corpus (robocmd.splitting.k_folds, seed cv.seed, k = len(cv.folds)). For fold i,
 everything a method learns comes from the other folds: the grammar NLU's lexicon, and one LoRA adapter
 trained with the train params (plus the non-commands' train part, as in the main pipeline). Every method in
-cv.methods then parses fold i's commands -> data/cv/<i>/predictions/<method>.jsonl and data/cv/<i>/scores/.
+cv.methods then parses fold i's commands -> data/cv/<i>/predictions/<method>.jsonl and data/cv/<i>/scores/;
+each method in cv.map_methods parses them a second time with each command's semantic map, as "<method>_map".
+Wall seconds per method -> data/cv/<i>/times.json (the adapter's training: train.json).
 """
 
 from __future__ import annotations
@@ -32,6 +34,11 @@ class CVParams:
     seed: int
     methods: list[str] = field(default_factory=list)
     max_commands: int | None = None
+    map_methods: list[str] = field(default_factory=list)  # also run with each command's map, as "<method>_map"
+
+    def reported(self) -> list[str]:
+        """The names whose scores each fold writes: every method, then the with-map runs."""
+        return [*self.methods, *(f"{m}_map" for m in self.map_methods if m in self.methods)]
 
 
 def fold_records(params: CVParams, fold: int) -> tuple[list[dict], list[dict]]:
@@ -59,14 +66,20 @@ def main(fold: int) -> None:
         write_json(out / "train.json", {**result["metrics"], "wall_s": round(time.perf_counter() - start, 1)})
         models.update({m: {"adapter": str(out / "adapter")} for m in NEEDS_ADAPTER})
         models["guided"] = {"lexicon": str(out / "lexicon.json"), "adapter": str(out / "adapter")}
+    times = {}  # the adapter's training time is in train.json
+    sentences = [r["sentence"] for r in test_records]
     for method in params.methods:
-        options = {**section(f"infer.{method}"), **models[method]}
-        start = time.perf_counter()
-        results = CommandParser(method, strict=True, **options).predict_many([r["sentence"] for r in test_records])
-        rows = [prediction_row(r, res) for r, res in zip(test_records, results)]
-        write_jsonl(out / f"predictions/{method}.jsonl", rows)
-        write_jsonl(out / f"scores/{method}.jsonl", score_predictions(rows, test_records, source=f"cv fold {fold}"))
-        print(f"cv fold {fold}: {method} in {time.perf_counter() - start:.1f} s", flush=True)
+        parser = CommandParser(method, strict=True, **{**section(f"infer.{method}"), **models[method]})
+        runs = [(method, None)] + ([(f"{method}_map", [r.get("map") for r in test_records])]
+                                   if method in params.map_methods else [])
+        for name, maps in runs:
+            start = time.perf_counter()
+            rows = [prediction_row(r, res) for r, res in zip(test_records, parser.predict_many(sentences, maps))]
+            times[name] = round(time.perf_counter() - start, 1)
+            write_jsonl(out / f"predictions/{name}.jsonl", rows)
+            write_jsonl(out / f"scores/{name}.jsonl", score_predictions(rows, test_records, source=f"cv fold {fold}"))
+            print(f"cv fold {fold}: {name} in {times[name]:.1f} s", flush=True)
+    write_json(out / "times.json", times)
 
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ def main() -> None:
     cv = load_params("cv", CVParams)
     ev = section("evaluate")
     report = {"folds": len(cv.folds), "methods": {}}
-    for method in cv.methods:
+    for method in cv.reported():
         per_fold = [read_jsonl(ROOT / f"data/cv/{i}/scores/{method}.jsonl") for i in cv.folds]
         pooled = [s for fold in per_fold for s in fold]
         figures = {}

@@ -128,7 +128,8 @@ def test_cross_validation_reduced(reproduced):
     out = _run([sys.executable, "-m", "dvc", "repro", "cv/dvc.yaml"], project).stdout
     assert "Running stage 'cv/dvc.yaml:cv_fold@0'" in out or "cv_fold@0" in out
     cv = json.loads((project / "metrics/cv.json").read_text())
-    assert cv["folds"] == 2 and list(cv["methods"]) == METHODS
+    ranked = [m for m in METHODS if m != "zero_shot"]  # params.yaml's cv.methods, and grammar_nlu with the map
+    assert cv["folds"] == 2 and list(cv["methods"]) == [*ranked, "grammar_nlu_map"]
     for method, figures in cv["methods"].items():
         assert figures["n"] == 20, method  # the two test folds partition the 20 commands
         em = figures["exact_match"]
