@@ -19,9 +19,10 @@ stages:
     cmd: python stages/convert.py
     params: [convert.huric_dir]
     # the corpus folder is not a DVC dep: $HURIC_DIR may point elsewhere; after changing the corpus, `dvc repro -f convert`
-    # robocmd/__init__.py imports the parser: every stage that imports robocmd also runs parser (speech_act, verb_forms,
-    # wrappers), normalize, command
-    deps: [stages/convert.py, stages/_params.py, robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/parser.py, robocmd/config.py, robocmd/grounding, robocmd/speech_act.py, robocmd/verb_forms.py, robocmd/wrappers.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark]
+    # each stage's deps are the modules its script imports (tests/test_dvc_wiring.py); robocmd/__init__.py loads the
+    # parser only on first use, so the data and training stages do not depend on the methods
+    deps: [stages/convert.py, stages/_params.py, robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/config.py,
+           robocmd/command.py, robocmd/grounding/semantic_map.py, grammars/actions.yaml, grammars/command.lark]
     outs:
       - data/huric.jsonl
       - metrics/details/corpus.json: {cache: false}   # corpus statistics: a committed file, not a metric
@@ -30,27 +31,29 @@ stages:
     cmd: python stages/split.py
     params: [split]
     deps: [stages/split.py, stages/_params.py, robocmd/splitting.py, robocmd/noncommands.py, robocmd/wrapping.py, robocmd/jsonl.py,
-           robocmd/__init__.py, robocmd/parser.py, robocmd/config.py, robocmd/grounding, robocmd/speech_act.py, robocmd/verb_forms.py, robocmd/wrappers.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark, data/huric.jsonl, "${split.noncommands}"]
+           robocmd/__init__.py, robocmd/config.py, robocmd/normalize.py, data/huric.jsonl, "${split.noncommands}"]
     outs: [data/split]
 
   lexicon:  # the grammar NLU's lexicon (verbs -> frames, phrase shapes -> elements), from the training split only
     cmd: python stages/lexicon.py
     params: [lexicon]
-    deps: [stages/lexicon.py, stages/_params.py, robocmd/lexicon.py, robocmd/jsonl.py,
-           robocmd/__init__.py, robocmd/parser.py, robocmd/config.py, robocmd/grounding, robocmd/speech_act.py, robocmd/verb_forms.py, robocmd/wrappers.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark, "${lexicon.train}"]
+    deps: [stages/lexicon.py, stages/_params.py, robocmd/lexicon.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/config.py,
+           robocmd/wrappers.py, robocmd/word_classes.py, robocmd/verb_forms.py, "${lexicon.train}"]
     outs: ["${lexicon.output}"]
 
   base_model:  # base.model (embedded GGUF, hub id or local dir) -> a plain safetensors model directory
     cmd: python stages/base_model.py
     params: [base.model]
-    deps: [stages/base_model.py, stages/_params.py, robocmd/models.py, robocmd/__init__.py, robocmd/parser.py, robocmd/config.py, robocmd/grounding, robocmd/speech_act.py, robocmd/verb_forms.py, robocmd/wrappers.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark]
+    deps: [stages/base_model.py, stages/_params.py, robocmd/models.py, robocmd/__init__.py, robocmd/config.py]
     outs: [models/base]
 
   train:  # LoRA SFT with TRL on train + the non-commands' train part: only the adapter is written
     cmd: python stages/train.py ${adapter}
     params: [train]
     deps: [stages/train.py, stages/_params.py, robocmd/training.py, robocmd/prompts.py, robocmd/models.py,
-           robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/parser.py, robocmd/config.py, robocmd/grounding, robocmd/speech_act.py, robocmd/verb_forms.py, robocmd/wrappers.py, robocmd/normalize.py, robocmd/command.py, grammars/actions.yaml, grammars/command.lark,
+           robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/config.py, robocmd/wrappers.py,
+           robocmd/word_classes.py, robocmd/verb_forms.py, robocmd/normalize.py, robocmd/command.py,
+           robocmd/grounding/semantic_map.py, grammars/actions.yaml, grammars/command.lark,
            data/split/train.jsonl, data/split/noncommands_train.jsonl, models/base]
     outs:
       - "${adapter}"

@@ -1,21 +1,34 @@
 # k-fold cross-validation over all HuRIC commands, every method: `dvc repro cv/dvc.yaml` (not part of the default
 # `dvc repro`: on the 2-core CPU it trains one adapter per fold). Reduced: -S cv.folds=[0,1] -S cv.max_commands=40.
+# Training and inference are stages of their own, so that a change to a method reruns only the folds' inference.
 vars:
   - ../params.yaml
 stages:
-  cv_fold:  # fold i: lexicon and LoRA adapter from the other folds (same train params), every method on fold i
+  cv_train:  # fold i's LoRA adapter, trained on the other folds (same train params as the main pipeline)
     foreach: ${cv.folds}
     do:
       wdir: ..
-      cmd: python stages/cv_fold.py ${item}
-      params: [cv, lexicon, train, infer, evaluate]
-      deps: [stages/cv_fold.py, stages/_params.py, stages/infer.py, robocmd, grammars, data/huric.jsonl,
-             data/split/noncommands_train.jsonl, models/base]
+      cmd: python stages/cv_train.py ${item}
+      params: [cv.folds, cv.seed, cv.max_commands, train]
+      deps: [stages/cv_train.py, stages/_cv.py, stages/_params.py, robocmd/training.py, robocmd/prompts.py,
+             robocmd/models.py, robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/config.py,
+             robocmd/splitting.py, robocmd/wrappers.py, robocmd/word_classes.py, robocmd/verb_forms.py,
+             robocmd/normalize.py, robocmd/command.py, robocmd/grounding/semantic_map.py, grammars/actions.yaml,
+             grammars/command.lark, data/huric.jsonl, data/split/noncommands_train.jsonl, models/base]
+      outs: ["models/cv/${item}"]
+  cv_infer:  # fold i: the lexicon from the other folds, then every method (and each map method with the map) on fold i
+    foreach: ${cv.folds}
+    do:
+      wdir: ..
+      cmd: python stages/cv_infer.py ${item}
+      params: [cv, lexicon, infer, evaluate]
+      deps: [stages/cv_infer.py, stages/_cv.py, stages/_params.py, robocmd, grammars, data/huric.jsonl,
+             models/base, "models/cv/${item}"]
       outs: ["data/cv/${item}"]
   cv_report:  # per method: mean over folds, per-fold values, 95 % interval over the pooled commands
     wdir: ..
     cmd: python stages/cv_report.py
     params: [cv, evaluate]
-    deps: [stages/cv_report.py, stages/cv_fold.py, stages/_params.py, robocmd, grammars, data/cv]
+    deps: [stages/cv_report.py, stages/_cv.py, stages/_params.py, robocmd, grammars, data/cv]
     outs:
       - metrics/cv.json: {cache: false}

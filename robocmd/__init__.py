@@ -5,7 +5,17 @@
     parser.parse("bring the book to the kitchen")
 """
 
-from robocmd.command import CommandError, canonical_text, validate
-from robocmd.parser import CommandParser
+from importlib import import_module
 
-__all__ = ["CommandParser", "CommandError", "canonical_text", "validate"]
+# The package's names, loaded on first use (PEP 562), so that `import robocmd.training` does not load the
+# parser and every method: the training stages' deps (dvc.yaml) are then what training runs. The import walk of
+# tests/test_dvc_wiring.py reads this table.
+EXPORTS = {"CommandParser": "robocmd.parser", "CommandError": "robocmd.command",
+           "canonical_text": "robocmd.command", "validate": "robocmd.command"}
+__all__ = list(EXPORTS)
+
+
+def __getattr__(name: str):
+    if name in EXPORTS:
+        return getattr(import_module(EXPORTS[name]), name)
+    raise AttributeError(f"module 'robocmd' has no attribute {name!r}")

@@ -24,7 +24,7 @@ What the parser adds to every method:
 - stability under added words (robocmd.wrappers): the politeness, address and filler words that
   HuRIC never annotates ("hey robot, ... please", "michael, ...") are stripped before the method,
   so "please bring me the book, thanks" reaches it as "bring me the book". Training
-  (robocmd.training.sft_examples) and the lexicon count (stages/lexicon.py, stages/cv_fold.py) strip
+  (robocmd.training.sft_examples) and the lexicon count (stages/lexicon.py, stages/cv_infer.py) strip
   them too, so that the methods learn the surface they are given. The trace keeps the normalized
   text as ``normalized``, and what the method saw as ``stripped`` when it differs. ``wrappers=False``
   leaves them (measurements: scripts/measure_wrappers.py);

@@ -29,7 +29,7 @@ Example:
 
 from __future__ import annotations
 
-from robocmd.speech_act import ADVERBS, DETERMINERS, PREPOSITIONS, WH_WORDS
+from robocmd.word_classes import ADVERBS, DETERMINERS, PREPOSITIONS, WH_WORDS
 from robocmd.verb_forms import ACTION_VERBS
 
 LEADING = frozenset("please robot hey hi hello ok okay so now sorry".split())

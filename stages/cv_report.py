@@ -6,8 +6,8 @@ and a 95 % bootstrap interval over the pooled per-command scores of all folds (e
 
 from __future__ import annotations
 
-from _params import ROOT, load_params, section
-from cv_fold import CVParams
+from _params import ROOT, section
+from _cv import cv_params
 
 from robocmd.jsonl import read_jsonl, write_json
 from robocmd.stats import bootstrap_interval
@@ -17,7 +17,7 @@ FIGURES = {"exact_match": lambda s: float(s["exact"]), "json_similarity": lambda
 
 
 def main() -> None:
-    cv = load_params("cv", CVParams)
+    cv = cv_params()
     ev = section("evaluate")
     report = {"folds": len(cv.folds), "methods": {}}
     for method in cv.reported():

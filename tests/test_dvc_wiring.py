@@ -19,15 +19,28 @@ from conftest import ROOT
 DATA_FILE = re.compile(r"^([\w-]+\.(?:lark|yaml))$")
 
 
+def _package_exports() -> dict[str, str]:
+    """robocmd/__init__.py's EXPORTS table: `from robocmd import CommandParser` loads robocmd.parser (PEP 562)."""
+    for node in ast.parse((ROOT / "robocmd" / "__init__.py").read_text(encoding="utf-8")).body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", "") == "EXPORTS" for t in node.targets):
+            return ast.literal_eval(node.value)
+    return {}
+
+
+EXPORTS = _package_exports()
+
+
 def _module_path(name: str) -> Path | None:
     head = name.split(".")[0]
+    if name.startswith("robocmd.") and name.count(".") == 1 and name.split(".")[1] in EXPORTS:
+        name = EXPORTS[name.split(".")[1]]
     if head == "robocmd":
         parts = name.split(".")
         for candidate in (ROOT.joinpath(*parts).with_suffix(".py"), ROOT.joinpath(*parts, "__init__.py")):
             if candidate.is_file():
                 return candidate
         return None
-    candidate = ROOT / "stages" / f"{name}.py"  # stages import their siblings (_params, cv_fold) by bare name
+    candidate = ROOT / "stages" / f"{name}.py"  # stages import their siblings (_params, _cv) by bare name
     return candidate if candidate.is_file() else None
 
 

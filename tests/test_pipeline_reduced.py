@@ -77,7 +77,7 @@ def test_reduced_pipeline_runs_every_stage(reproduced):
                   *(f"infer@{m}" for m in METHODS if m != "guided"), *(f"evaluate@{m}" for m in METHODS)):
         assert f"Running stage '{stage}'" in out, stage
     assert "split: 24 train / 3 dev / 3 test" in out
-    assert "cv_fold" not in out  # cross-validation is not part of the default pipeline
+    assert "cv_train" not in out and "cv_infer" not in out  # cross-validation is not part of the default pipeline
     assert (project / "models/adapters/smollm2-lora/adapter_config.json").is_file()
     assert (project / "dvclive/plots/metrics/train/loss.tsv").is_file()  # the loss curve, through DVCLive
 
@@ -126,7 +126,7 @@ def test_training_lexicon_and_tuning_never_open_the_test_split(reproduced):
 def test_cross_validation_reduced(reproduced):
     project, _ = reproduced
     out = _run([sys.executable, "-m", "dvc", "repro", "cv/dvc.yaml"], project).stdout
-    assert "Running stage 'cv/dvc.yaml:cv_fold@0'" in out or "cv_fold@0" in out
+    assert "cv_train@0" in out and "cv_infer@0" in out
     cv = json.loads((project / "metrics/cv.json").read_text())
     ranked = [m for m in METHODS if m != "zero_shot"]  # params.yaml's cv.methods, and grammar_nlu with the map
     assert cv["folds"] == 2 and list(cv["methods"]) == [*ranked, "grammar_nlu_map"]
