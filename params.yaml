@@ -143,5 +143,5 @@ cv:  # k-fold cross-validation over all 656 commands (cv/dvc.yaml; not part of t
   folds: [0, 1, 2, 3, 4]   # the fold ids; k = their number (5). Reduced CI runs: [0, 1]
   seed: 42
   methods: [grammar_nlu, finetuned, hybrid, constrained, guided]  # zero_shot: not trained, not ranked (issue 21)
-  map_methods: [grammar_nlu]  # also run with each command's semantic map, reported as grammar_nlu_map
+  map_methods: [grammar_nlu, guided]  # also run with each command's semantic map, reported as <method>_map
   max_commands: null       # a seeded sample of the corpus (reduced CI runs)

@@ -25,10 +25,14 @@ stages:
       deps: [stages/cv_infer.py, stages/_cv.py, stages/_params.py, robocmd, grammars, data/huric.jsonl,
              models/base, "models/cv/${item}"]
       outs: ["data/cv/${item}"]
-  cv_report:  # per method: mean over folds, per-fold values, 95 % interval over the pooled commands
+  cv_report:  # per method: mean over folds, per-fold values, 95 % interval; cross-fitted calibration; every pair compared
     wdir: ..
     cmd: python stages/cv_report.py
     params: [cv, evaluate]
     deps: [stages/cv_report.py, stages/_cv.py, stages/_params.py, robocmd, grammars, data/cv]
     outs:
       - metrics/cv.json: {cache: false}
+      - data/cv_pooled   # every method's out-of-fold predictions, one file each: `robocmd compare` reads them
+      - plots/cv_reliability.csv: {cache: false}
+    plots:
+      - plots/cv_reliability.png: {cache: false}   # accuracy against cross-fitted confidence, per method

@@ -9,6 +9,9 @@
    confidence raised to its own ``confidence_power``, both fitted on dev
    (scripts/tune_confidence.py), so that the two are on one scale. When both agree, that is the
    answer, with the higher of the two confidences.
+4. with the robot's semantic map, grammar_nlu reads the command with it (the map chooses between its
+   readings, robocmd.nlu_map), and when the two answers differ, the one the map bears out better
+   (robocmd.nlu_map.MapFit) wins; the confidences decide only a tie.
 
 Designs tried on dev (the README, "guided"): stacking, the grammar's parse in the prompt of an
 adapter trained on cross-fitted parses, copied the parse on 56 of 59 dev commands and scored
@@ -18,6 +21,7 @@ below either method; this selector scored above both.
 from __future__ import annotations
 
 from robocmd.command import canonical_text
+from robocmd.nlu_map import MapFit
 from robocmd.parser import is_failure
 
 
@@ -36,24 +40,34 @@ class GuidedMethod:
         self.nlu, self.decoder = nlu, decoder
         self.grammar_power, self.llm_power = grammar_power, llm_power
 
-    def predict_many(self, sentences: list[str]) -> list[dict]:
-        parses = self.nlu.predict_many(sentences)
+    def predict_many(self, sentences: list[str], maps: list | None = None) -> list[dict]:
+        """``maps``: one semantic map (or None) per sentence, for the grammar's side, where the map chooses
+        between readings (robocmd.nlu_map); the decoder reads the words alone, as it was trained."""
+        parses = self.nlu.predict_many(sentences, maps)
         drafts = [p["output"] for p in parses] if self.decoder.options.draft_hint else None
         replies = self.decoder.predict_many(sentences, drafts=drafts)
-        return [self._select(p, r) for p, r in zip(parses, replies)]
+        return [self._select(p, r, m) for p, r, m in zip(parses, replies, maps or [None] * len(sentences))]
 
-    def _select(self, parse: dict, reply: dict) -> dict:
+    def _select(self, parse: dict, reply: dict, semantic_map=None) -> dict:
         confidences = {"grammar_nlu": calibrated(parse, self.grammar_power),
                        "constrained": calibrated(reply, self.llm_power)}
         agree = not is_failure(parse) and parse["command"] == reply["command"]
         chose = "grammar_nlu" if confidences["grammar_nlu"] > confidences["constrained"] else "constrained"
+        fits = None
+        if semantic_map is not None and not agree and not is_failure(parse) and not is_failure(reply) \
+                and parse["command"]["frames"] and reply["command"]["frames"]:
+            # chosen on dev with maps (README, "Grounded commands"): 47 of 59 against 46 for confidence alone
+            fit = MapFit(semantic_map)
+            fits = {"grammar_nlu": fit(parse["command"]), "constrained": fit(reply["command"])}
+            if fits["grammar_nlu"] != fits["constrained"]:
+                chose = max(fits, key=fits.get)
         winner = parse if chose == "grammar_nlu" else reply
         # each side's trace is kept under its method's name: a grammar no-parse is not a failure of guided
         attempts = [{"kind": "grammar_nlu", "output": parse["output"], "confidence": confidences["grammar_nlu"],
                      "error": "; ".join(a["error"] for a in parse["attempts"] if a.get("error")) or None},
                     *reply["attempts"],
                     {"kind": "select", "output": canonical_text(winner["command"]), "error": None, "chose": chose,
-                     "agree": agree, "confidences": confidences}]
+                     "agree": agree, "confidences": confidences, **({"map_fit": fits} if fits else {})}]
         if is_failure(winner):  # both failed: the decoder's fallback stands
             attempts.append({"kind": "fallback", "output": None, "error": "neither method gave a valid command"})
         return {"output": winner["output"], "command": winner["command"], "attempts": attempts,

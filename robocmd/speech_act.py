@@ -212,8 +212,8 @@ def prohibition(w: list[str]) -> str | None:
                 continue  # "why do n't you go around": HuRIC 3123, a request
             if nxt2 == "you" and _at(w, k + 3) in ("think", "know", "want", "like", "remember", "see", "mind"):
                 continue  # "do n't you think ..."
-            if nxt2 in ("forget", "hesitate", "fail") and _at(w, k + 3) == "to":
-                continue  # "do n't forget to close the window" asks for the action
+            if nxt2 == "forget" or (nxt2 in ("hesitate", "fail") and _at(w, k + 3) == "to"):
+                continue  # "do n't forget to close the window", "do n't forget the pen" ask for the action
             if (before in SUBJECT_PRONOUNS and before != "it") or before in ("you", "if") or before in RELATIVES:
                 # ("leave it , do n't touch the glass": "it" ends the clause before)
                 # "i do n't know" is not a prohibition; "you do n't need to check" and "we do n't need you to" are
@@ -221,7 +221,7 @@ def prohibition(w: list[str]) -> str | None:
                     return _words(w, k - 1, 5 if _at(w, k + 3) in ("to", "you") else 4)
                 continue
             return _words(w, k, 2)
-        if word == "never" and _clause_start(w, k, first) and nxt != "mind":
+        if word == "never" and _clause_start(w, k, first) and nxt not in ("mind", "forget"):
             return "never"
         if word in ("must", "should", "may", "can", "ca", "shall") and nxt in NEGATIONS and \
                 (_at(w, k - 1) == "you" or (word in ("must", "should") and _clause_start(w, k, first))):

@@ -49,6 +49,21 @@ def fit_power(confidences: list[float], correct: list[bool], powers=POWERS) -> f
     return min(powers, key=lambda t: (round(log_loss([c ** t for c in confidences], correct), 9), abs(t - 1)))
 
 
+def cross_fitted_powers(confidences: list[list[float]], correct: list[list[bool]]) -> list[float]:
+    """Per fold, the power fitted on every *other* fold (``fit_power``): applied to its own fold, it is out of
+    sample, so an ECE over the pooled folds measures calibration as a new command would meet it.
+
+    Example: fold 0 at confidence 0.9 with 81 of 100 right, fold 1 at 0.9 with 90 of 100 right: fold 0 gets
+    fold 1's power (0.9 ** 1 = 0.9) and fold 1 gets fold 0's (0.9 ** 2 = 0.81).
+        >>> cross_fitted_powers([[0.9] * 100, [0.9] * 100], [[True] * 81 + [False] * 19, [True] * 90 + [False] * 10])
+        [1.0, 2.0]
+    """
+    if len(confidences) != len(correct):
+        raise ValueError(f"cross_fitted_powers: {len(confidences)} folds of confidences, {len(correct)} of outcomes")
+    return [fit_power([c for j, fold in enumerate(confidences) if j != i for c in fold],
+                      [y for j, fold in enumerate(correct) if j != i for y in fold]) for i in range(len(confidences))]
+
+
 def original_command(prediction: dict) -> dict | None:
     """The command before any "unsure" replacement (None for a failed output)."""
     for attempt in prediction.get("attempts") or []:

@@ -1,38 +1,107 @@
-"""DVC stage `cv_report` (cv/dvc.yaml): data/cv/<i>/scores/ -> metrics/cv.json.
+"""DVC stage `cv_report` (cv/dvc.yaml): the folds' predictions and scores -> metrics/cv.json, the ranking.
 
-Per method and figure (exact match, JSON similarity, failed rate): the mean over folds, the per-fold values,
-and a 95 % bootstrap interval over the pooled per-command scores of all folds (every command scored once).
+For every method (and each with-map run) over the pooled out-of-fold commands (every command once):
+- exact match, JSON similarity, failed rate: the mean over folds, the per-fold values, and a 95 % bootstrap
+  interval over the pooled per-command scores;
+- calibration: the ECE of the confidences as the method ran (params.yaml's powers, fitted on the main dev
+  split), and the *cross-fitted* ECE: each fold's power fitted on the other folds only
+  (robocmd.thresholds.cross_fitted_powers), so that every confidence is out of sample; both with a bootstrap
+  interval. A failed output, which has no confidence, counts as confidence 0;
+- "comparisons": every pair, paired on the pooled commands (robocmd.compare.compare_scores: EM difference,
+  its interval, McNemar p, wins), and "ranking": the methods by mean CV exact match.
+Also data/cv_pooled/<method>.jsonl (the pooled predictions, for `robocmd compare A B --reference
+data/huric.jsonl`) and plots/cv_reliability.{csv,png} (the cross-fitted confidences).
 """
 
 from __future__ import annotations
 
-from _params import ROOT, section
-from _cv import cv_params
+from itertools import combinations
 
-from robocmd.jsonl import read_jsonl, write_json
-from robocmd.stats import bootstrap_interval
+from _cv import cv_params
+from _params import ROOT, section
+
+from robocmd.compare import compare_scores
+from robocmd.jsonl import read_jsonl, write_json, write_jsonl
+from robocmd.plots import write_reliability
+from robocmd.stats import bootstrap_interval, expected_calibration_error
+from robocmd.thresholds import cross_fitted_powers, raw_confidence
 
 FIGURES = {"exact_match": lambda s: float(s["exact"]), "json_similarity": lambda s: s["similarity"],
            "failed_rate": lambda s: float(not s["success"])}
+
+
+def _interval(values: list, statistic, ev: dict) -> tuple[float, float]:
+    return bootstrap_interval(values, statistic, resamples=ev["resamples"], seed=ev["seed"])
+
+
+def figures(per_fold: list[list[dict]], ev: dict) -> dict:
+    """Mean over folds, per-fold values and the pooled interval of each figure of one method."""
+    pooled = [s for fold in per_fold for s in fold]
+    out = {"n": len(pooled)}
+    for name, value in FIGURES.items():
+        folds = [sum(map(value, fold)) / len(fold) for fold in per_fold]
+        low, high = _interval([value(s) for s in pooled], lambda v: sum(v) / len(v), ev)
+        out[name] = {"mean": round(sum(folds) / len(folds), 4), "low": round(low, 4), "high": round(high, 4),
+                     "folds": [round(v, 4) for v in folds]}
+    return out
+
+
+def ece_entry(pairs: list[tuple[float, bool]], ev: dict) -> dict:
+    """The ECE of (confidence, exact) pairs and its bootstrap interval over the commands."""
+    bins = ev["calibration_bins"]
+
+    def ece(sample):
+        return expected_calibration_error([c for c, _ in sample], [y for _, y in sample], bins)
+
+    low, high = _interval(pairs, ece, ev)
+    return {"value": round(ece(pairs), 4), "low": round(low, 4), "high": round(high, 4)}
+
+
+def calibration(predictions: list[list[dict]], scores: list[list[dict]], ev: dict) -> tuple[dict, list[list[dict]]]:
+    """({"ece": as run, "ece_cross_fitted", "powers": per fold}, the score rows with cross-fitted confidences)."""
+    as_run = [[p.get("confidence") or 0.0 for p in fold] for fold in predictions]
+    raw = [[raw_confidence(p) or 0.0 for p in fold] for fold in predictions]
+    exact = [[bool(s["exact"]) for s in fold] for fold in scores]
+    powers = cross_fitted_powers(raw, exact)
+    fitted = [[c ** t for c in fold] for fold, t in zip(raw, powers)]
+    rows = [[{**s, "confidence": c} for s, c in zip(fold, conf)] for fold, conf in zip(scores, fitted)]
+    flat = lambda folds: [x for fold in folds for x in fold]  # noqa: E731
+    return {"ece": ece_entry(list(zip(flat(as_run), flat(exact))), ev),
+            "ece_cross_fitted": ece_entry(list(zip(flat(fitted), flat(exact))), ev),
+            "powers": powers}, rows
+
+
+def comparison(name_a: str, name_b: str, scores_a: list[dict], scores_b: list[dict], ev: dict) -> dict:
+    """One pair's row of the README's ranking table (B - A on the pooled commands)."""
+    c = compare_scores(scores_a, scores_b, resamples=ev["resamples"], seed=ev["seed"], sources=(name_a, name_b))
+    em = c["exact_match"]
+    return {"a": name_a, "b": name_b, "n": c["n"], "em_a": round(em["a"], 4), "em_b": round(em["b"], 4),
+            "diff": round(em["diff"], 4), "low": round(em["low"], 4), "high": round(em["high"], 4),
+            "mcnemar_p": round(c["mcnemar_p"], 4), "wins_a": c["exact_wins"]["a"], "wins_b": c["exact_wins"]["b"],
+            "conclusion": em["conclusion"]}
 
 
 def main() -> None:
     cv = cv_params()
     ev = section("evaluate")
     report = {"folds": len(cv.folds), "methods": {}}
-    for method in cv.reported():
-        per_fold = [read_jsonl(ROOT / f"data/cv/{i}/scores/{method}.jsonl") for i in cv.folds]
-        pooled = [s for fold in per_fold for s in fold]
-        figures = {}
-        for name, value in FIGURES.items():
-            folds = [sum(map(value, fold)) / len(fold) for fold in per_fold]
-            low, high = bootstrap_interval([value(s) for s in pooled], resamples=ev["resamples"], seed=ev["seed"])
-            figures[name] = {"mean": round(sum(folds) / len(folds), 4), "low": round(low, 4), "high": round(high, 4),
-                             "folds": [round(v, 4) for v in folds]}
-        report["methods"][method] = {"n": len(pooled), **figures}
-        em = figures["exact_match"]
-        print(f"cv {method}: EM {em['mean']:.3f} [{em['low']:.3f}, {em['high']:.3f}] folds {em['folds']}")
+    pooled_scores, fitted_scores = {}, {}
+    for name in cv.reported():
+        predictions = [read_jsonl(ROOT / f"data/cv/{i}/predictions/{name}.jsonl") for i in cv.folds]
+        scores = [read_jsonl(ROOT / f"data/cv/{i}/scores/{name}.jsonl") for i in cv.folds]
+        calibrated, fitted_scores[name] = calibration(predictions, scores, ev)
+        report["methods"][name] = {**figures(scores, ev), **calibrated}
+        pooled_scores[name] = [s for fold in scores for s in fold]
+        write_jsonl(ROOT / f"data/cv_pooled/{name}.jsonl", [p for fold in predictions for p in fold])
+        em, ece = report["methods"][name]["exact_match"], report["methods"][name]["ece_cross_fitted"]
+        print(f"cv {name}: EM {em['mean']:.3f} [{em['low']:.3f}, {em['high']:.3f}] folds {em['folds']}; "
+              f"cross-fitted ECE {ece['value']:.3f} [{ece['low']:.3f}, {ece['high']:.3f}]", flush=True)
+    report["ranking"] = sorted(report["methods"], key=lambda m: -report["methods"][m]["exact_match"]["mean"])
+    report["comparisons"] = [comparison(a, b, pooled_scores[a], pooled_scores[b], ev)
+                             for a, b in combinations(report["ranking"], 2)]
     write_json(ROOT / "metrics/cv.json", report)
+    write_reliability({m: [s for fold in rows for s in fold] for m, rows in fitted_scores.items()},
+                      ROOT / "plots/cv_reliability.csv", ev["calibration_bins"])
 
 
 if __name__ == "__main__":

@@ -75,3 +75,24 @@ def test_calibrated_confidence_known_answers():
     assert calibrated(result(GO, 0.9, failed=True), 1.0) == 0.0
     with pytest.raises(ValueError, match="powers must be > 0"):
         GuidedMethod(None, None, 0.0, 1.0)
+
+
+def test_with_a_map_the_reading_the_map_bears_out_wins_and_confidence_breaks_ties():
+    """The mug is on the table: "the mug on the table" is one Theme (fit +1), a Goal "on the table" is where
+    the mug already is (fit -1). The LLM is surer, but the map decides; without a map the confidences do."""
+    from test_nlu_map import HOUSE
+
+    whole = {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug on the table"}}]}
+    split = {"frames": [{"frame": "Bringing", "elements": {"Theme": "the mug", "Goal": "on the table"}}]}
+
+    def guided(maps):
+        method = GuidedMethod(Stub([result(whole, 0.5)]), Stub([result(split, 0.9, "constrained")]), 1.0, 1.0)
+        return method.predict_many(["take the mug on the table"], maps)[0]
+
+    with_map, without = guided([HOUSE]), guided(None)
+    assert with_map["command"] == whole and with_map["attempts"][-1]["map_fit"] == {"grammar_nlu": 1, "constrained": -1}
+    assert with_map["confidence"] == pytest.approx(0.5)  # the chosen answer's own confidence
+    assert without["command"] == split and "map_fit" not in without["attempts"][-1]
+    # a map that names nothing of the command gives no evidence: the confidences decide
+    elsewhere = {"entities": [e for e in HOUSE["entities"] if e["atom"] == "couch_1"]}
+    assert guided([elsewhere])["command"] == split

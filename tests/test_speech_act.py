@@ -36,6 +36,8 @@ COMMANDS = [
     "i need you to open the door",
     "it would be great if you brought me a glass of water",
     "Don't forget to close the window.",                 # asks for the action
+    "take the book, don't forget the pen",               # "do n't forget" + an object asks for it too
+    "do not forget the keys",
     "tom put the keys in the drawer",                     # a name, an ambiguous form, no time: an imperative
     "i dropped my fork bring me a new one",               # a report, then a run-on request
     "The cup you brought me is dirty, bring me another one.",

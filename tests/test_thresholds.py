@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from robocmd.command import canonical_text
-from robocmd.thresholds import calibrate, choose_threshold, fit_power, original_command, replay
+from robocmd.thresholds import calibrate, choose_threshold, cross_fitted_powers, fit_power, original_command, replay
 
 GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
 TAKE = {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug"}}]}
@@ -69,3 +69,14 @@ def test_calibrate_fits_the_power_then_thresholds_the_calibrated_confidence():
     assert row["confidence_power"] == 5.0
     assert row["min_confidence"] == pytest.approx(0.9 ** 5) and row["false_action_rate"] == 0.0
     assert row["exact_match"] == 0.5 and row["score"] == 0.75
+
+
+def test_cross_fitted_powers_fit_each_fold_on_the_others_only():
+    # fold 0: 0.9 with 81 % right (power 2); fold 1: 0.9 with 90 % right (power 1); fold 2 like fold 0
+    folds = [[0.9] * 100] * 3
+    right = [[True] * 81 + [False] * 19, [True] * 90 + [False] * 10, [True] * 81 + [False] * 19]
+    powers = cross_fitted_powers(folds, right)
+    # fold 1 sees only folds 0 and 2 (81 %: 2.0); folds 0 and 2 see 171 of 200 right: 0.9 ** T = 0.855, T = 1.5
+    assert powers[1] == 2.0 and powers[0] == powers[2] == 1.5
+    with pytest.raises(ValueError, match="2 folds of confidences, 1 of outcomes"):
+        cross_fitted_powers(folds[:2], right[:1])
