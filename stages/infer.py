@@ -22,8 +22,7 @@ from robocmd.jsonl import read_jsonl, write_jsonl
 from robocmd.evaluation import prediction_row
 from robocmd.parser import CommandParser
 
-# set name -> the split file it reads. test, typed, wrapped, test_map and noncommands report; dev, dev_map and
-# dev_noncommands tune.
+# set name -> the split file it reads. test, typed, wrapped, test_map and noncommands report; dev and dev_noncommands tune.
 SETS = {
     "test": "data/split/test.jsonl",
     "test_map": "data/split/test.jsonl",   # the same commands, each parsed with its record's semantic map (MAP_SETS)
@@ -32,9 +31,8 @@ SETS = {
     "noncommands": "data/split/noncommands_test.jsonl",
     "dev": "data/split/dev.jsonl",
     "dev_noncommands": "data/split/noncommands_dev.jsonl",
-    "dev_map": "data/split/dev.jsonl",     # the dev commands with their maps: where map designs are chosen
 }
-MAP_SETS = {"test_map", "dev_map"}  # sets parsed with each record's ``map``: groundings, and grammar_nlu lets the map choose
+MAP_SETS = {"test_map"}  # sets parsed with each record's ``map``: groundings, and grammar_nlu lets the map choose
 
 
 def build_parser(method: str, overrides: list[str], params: Path = PARAMS) -> CommandParser:
