@@ -110,3 +110,9 @@ def test_installed_cli_without_lexicon_says_the_fix(installed, outside):
     assert result.returncode == 1
     assert f"data/lexicon.json (in {outside})" in result.stderr
     assert "dvc repro lexicon" in result.stderr and "--lexicon PATH" in result.stderr
+
+
+def test_the_readme_lists_every_script():
+    readme = (ROOT / "README.md").read_text()
+    missing = [p.name for p in sorted((ROOT / "scripts").iterdir()) if p.is_file() and f"`scripts/{p.name}`" not in readme]
+    assert not missing, f"README.md's script table lacks {missing}"

@@ -128,8 +128,18 @@ def test_cross_validation_reduced(reproduced):
     out = _run([sys.executable, "-m", "dvc", "repro", "cv/dvc.yaml"], project).stdout
     assert "cv_train@0" in out and "cv_infer@0" in out
     cv = json.loads((project / "metrics/cv.json").read_text())
-    ranked = [m for m in METHODS if m != "zero_shot"]  # params.yaml's cv.methods, and grammar_nlu with the map
-    assert cv["folds"] == 2 and list(cv["methods"]) == [*ranked, "grammar_nlu_map"]
+    ranked = [m for m in METHODS if m != "zero_shot"]  # params.yaml's cv.methods, then its map methods with the map
+    names = [*ranked, "grammar_nlu_map", "guided_map"]
+    assert cv["folds"] == 2 and list(cv["methods"]) == names
+    assert sorted(cv["ranking"]) == sorted(names) and len(cv["comparisons"]) == len(names) * (len(names) - 1) // 2
+    first = cv["comparisons"][0]
+    assert first["wins_a"] + first["wins_b"] <= first["n"] == 20 and 0 <= first["mcnemar_p"] <= 1
+    assert first["diff"] == pytest.approx(first["em_b"] - first["em_a"], abs=1e-3)
+    for name in names:
+        assert (project / f"data/cv_pooled/{name}.jsonl").read_text().count("\n") == 20, name
+        fitted = cv["methods"][name]["ece_cross_fitted"]
+        assert len(cv["methods"][name]["powers"]) == 2 and 0 <= fitted["low"] <= fitted["high"] <= 1
+    assert (project / "plots/cv_reliability.png").stat().st_size > 0
     for method, figures in cv["methods"].items():
         assert figures["n"] == 20, method  # the two test folds partition the 20 commands
         em = figures["exact_match"]
