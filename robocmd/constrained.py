@@ -30,8 +30,9 @@ import time
 import torch
 
 from robocmd.command import EMPTY_COMMAND, ActionList, CommandError, load_action_list, validate
-from robocmd.generate import (COPY_DRAFT, DRAFT_MATCH, CopyIndex, ReplyMemory, confidence, generate,
-                              min_token_confidence, sequence_confidence, warm_prefix)
+from robocmd.drafts import COPY_DRAFT, DRAFT_MATCH, CopyIndex, ReplyMemory
+from robocmd.forward import warm_prefix
+from robocmd.generate import confidence, generate, min_token_confidence, sequence_confidence
 
 MAX_FRAMES = 3        # HuRIC has at most 3 frames per command; 1 .. 5 (each adds a frame to the grammar)
 MAX_LIST = 3          # most values of one repeated element (HuRIC: 2); 1 disables lists
@@ -292,7 +293,7 @@ _VALUE = re.compile(r'"([A-Za-z_]+)":"((?:[^"\\]|\\.)*)"')  # "Element":"value" 
 
 
 class CommandCopies(CopyIndex):
-    """The command's words as drafts (``robocmd.generate.CopyIndex`` over ``ConstrainedDecoder._copies``),
+    """The command's words as drafts (``robocmd.drafts.CopyIndex`` over ``ConstrainedDecoder._copies``),
     and at a value's start, the words after the previous value: a command's values mostly come in
     its word order ("take | the box | from the table | to the kitchen"), the first after the first word
     (the verb, most often). On dev this took the mean forward passes of one command from 8.3 to 7.7."""
@@ -423,7 +424,7 @@ class ConstrainedDecoder:
         return self.tokenizer(text, add_special_tokens=False)["input_ids"] + [self.lltok.eos_token]
 
     def _copies(self, sentence: str) -> list[list[int]]:
-        """The token sequences a value of ``sentence`` is made of (``robocmd.generate.CopyIndex``).
+        """The token sequences a value of ``sentence`` is made of (``robocmd.drafts.CopyIndex``).
 
         A value is words i..j as JSON writes them: word i with no space before it, then " word" each.
         Byte-level BPE tokenizes each word on its own, so the reply's tokens are these words' tokens:

@@ -16,9 +16,8 @@ comes from these, measured in scripts/bench_latency.py and scripts/bench_infer.p
   without asking the model (a greedy or sampled choice among one token is that token), and
   all such tokens of a row go into the next forward pass together. The output is token for
   token that of step-by-step decoding (scripts/check_fast_forward.py counts it on HuRIC);
-- drafts (greedy speculative decoding): tokens that a draft reply, the command's words
-  (``CopyIndex``), the last replies (``ReplyMemory``) or the constraint's forced text propose are
-  fed with the next step and kept as far as the model would have chosen them itself, so a right
+- drafts (greedy speculative decoding, robocmd.drafts): tokens that the constraint's forced text,
+  a draft reply, the command's words or the last replies propose are fed with the next step and kept as far as the model would have chosen them itself, so a right
   guess costs no pass of its own; at most ``SPECULATION_POSITIONS`` a step, so one command drafts
   freely and a full batch does not;
 - under a constraint, logits for the allowed tokens only (``_gather_head``).
@@ -44,17 +43,16 @@ Example:
 
 from __future__ import annotations
 
-import inspect
 import math
 import sys
-import weakref
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
 import torch
 
-MIN_SHARED_PREFIX = 8  # tokens; below this a shared cache saves less than its copies cost
+from robocmd.drafts import CopyIndex, Drafter, ReplyMemory, chain
+from robocmd.forward import _common_prefix, _forward, _gather_head, _prefix_for, _scores, render
 
 
 @dataclass(frozen=True)
@@ -127,26 +125,9 @@ class Constraint(Protocol):
         (ending with eos when only eos is left), taken too; else []."""
 
     def forced_text(self, row: int) -> list[int]:
-        """Optional, a drafter: the tokens of the text the constraint forces next, as the model would likely split
-        it (it may split it otherwise; speculative decoding checks them). Consulted only while ``generate``
-        speculates, that is, when it is given ``drafts`` or ``copies``; a constraint without it drafts nothing."""
-
-
-def render(tokenizer, conversations: Sequence[list[dict]]) -> list[list[int]]:
-    """Token ids of each conversation's prompt, ending with the assistant header."""
-    texts = [tokenizer.apply_chat_template(c, tokenize=False, add_generation_prompt=True) for c in conversations]
-    # The chat template writes every special token itself.
-    return [tokenizer(t, add_special_tokens=False)["input_ids"] for t in texts]
-
-
-def _common_prefix(rows: Sequence[Sequence[int]]) -> int:
-    n = min(len(r) for r in rows)
-    first = rows[0]
-    for i in range(n):
-        token = first[i]
-        if any(r[i] != token for r in rows):
-            return i
-    return n
+        """The tokens of the text the constraint forces next, as the model would likely split it (it may split
+        it otherwise; speculative decoding checks them), or []: the first source of drafts (robocmd.drafts).
+        Consulted only while ``generate`` speculates, that is, when it is given ``drafts`` or ``copies``."""
 
 
 def _progress(total: int, desc: str, enabled: bool | None):
@@ -157,122 +138,12 @@ def _progress(total: int, desc: str, enabled: bool | None):
                 disable=(total < 32) if enabled is None else not enabled)
 
 
-# ---------------------------------------------------------------- the shared prefix, once per process
-
-# model -> (prefix ids, [(key, value)] per layer for batch 1); dropped with the model
-_PREFIXES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
-def _cache_kwarg(module) -> str:
-    """The name of ``module.forward``'s key/value cache argument (transformers 5 renamed past_key_values to cache)."""
-    base = module.get_base_model() if hasattr(module, "get_base_model") else module
-    return "cache" if "cache" in inspect.signature(base.forward).parameters else "past_key_values"
-
-
-def _forward(model, ids, mask, positions, cache, keep: int = 1, head=None):
-    """The last ``keep`` positions, [rows, keep, ...]: float logits over the vocabulary, or with ``head``
-    (``_gather_head``), the decoder's hidden states, whose logits ``_scores`` computes where needed."""
-    module = head.decoder if head is not None else model
-    name = getattr(module, "_robocmd_cache_kwarg", None)
-    if name is None:
-        name = _cache_kwarg(module)
-        try:
-            module._robocmd_cache_kwarg = name
-        except AttributeError:
-            pass
-    kwargs = dict(input_ids=ids, attention_mask=mask, position_ids=positions, use_cache=True, **{name: cache})
-    if head is not None:
-        return module(**kwargs).last_hidden_state[:, -keep:, :]
-    return model(**kwargs, logits_to_keep=keep).logits[:, -keep:, :].float()
-
-
-# Model types whose logits are a bias-free linear map of the decoder's last hidden state (no scaling or soft-capping).
-PLAIN_HEAD_MODELS = {"llama", "mistral", "qwen2", "qwen3"}
-GATHER_MAX = 8192  # allowed tokens beyond which the whole vocabulary is scored (the gather then saves little)
-
-
-@dataclass(frozen=True)
-class _Head:
-    decoder: torch.nn.Module
-    weight: torch.Tensor  # [vocab, hidden]
-
-
-def _gather_head(model) -> _Head | None:
-    """The decoder and output weights of a model whose logits may be computed for some tokens only, else None.
-
-    Under a constraint only the allowed tokens' logits are needed: a few dozen rows of the 49152 x 576
-    output matrix instead of all of it, the largest single matrix of SmolLM2's pass. The gathered
-    rows' logits are bit for bit those of the whole matrix (scripts/check_fast_forward.py counts it).
-    """
-    base = model.get_base_model() if hasattr(model, "get_base_model") else model
-    config = getattr(base, "config", None)
-    out = base.get_output_embeddings() if hasattr(base, "get_output_embeddings") else None
-    if getattr(config, "model_type", None) not in PLAIN_HEAD_MODELS or not isinstance(out, torch.nn.Linear) \
-            or out.bias is not None or not hasattr(base, "get_decoder"):
-        return None
-    return _Head(base.get_decoder(), out.weight)
-
-
-def _scores(states: torch.Tensor, picks: list[tuple[int, int]], allowed: torch.Tensor | None,
-            head: _Head | None) -> torch.Tensor:
-    """Float scores [len(picks), vocab] at the (row, position) picks of a forward pass's output: its logits,
-    or its hidden states times the allowed tokens' output rows; -inf where ``allowed`` is False."""
-    vectors = torch.stack([states[p, j] for p, j in picks])
-    if head is None or allowed is None:
-        scores = vectors if head is None else torch.nn.functional.linear(vectors, head.weight).float()
-        return scores if allowed is None else scores.masked_fill(~allowed, float("-inf"))
-    cols = allowed.any(0).nonzero().squeeze(-1)
-    if len(cols) > GATHER_MAX:
-        scores = torch.nn.functional.linear(vectors, head.weight).float()
-    else:
-        scores = torch.full(allowed.shape, float("-inf"), device=vectors.device)
-        scores[:, cols] = torch.nn.functional.linear(vectors, head.weight[cols]).float()
-    return scores.masked_fill(~allowed, float("-inf"))
-
-
-def warm_prefix(model, tokenizer, conversations: Sequence[list[dict]]) -> int:
-    """Compute and keep the key/value cache of the conversations' common prompt prefix; returns its length.
-
-    A method calls it once at load with two prompts that differ only in the command, so that
-    even one-command calls start from the cached system turn.
-    Example: warm_prefix(model, tok, [chat_messages("a"), chat_messages("b")]) -> ~80 (the system turn)
-    """
-    rows = render(tokenizer, conversations)
-    n = min(_common_prefix(rows), min(len(r) for r in rows) - 1)
-    return _store_prefix(model, rows[0][:n]) if n >= MIN_SHARED_PREFIX else 0
-
-
-@torch.inference_mode()
-def _store_prefix(model, ids: list[int]) -> int:
-    from transformers import DynamicCache
-
-    device = next(model.parameters()).device
-    cache = DynamicCache()
-    x = torch.tensor([ids], device=device)
-    _forward(model, x, torch.ones_like(x), torch.arange(len(ids), device=device)[None], cache)
-    _PREFIXES[model] = (list(ids), [(k, v) for k, v, *_ in cache])
-    return len(ids)
-
-
-def _prefix_for(model, rows: list[list[int]], share: bool) -> tuple[int, list | None]:
-    """(length, per-layer key/values) of the longest cached prefix all rows share; computes one when none fits."""
-    if not share:
-        return 0, None
-    limit = min(len(r) for r in rows) - 1  # each prompt keeps >= 1 token of its own
-    stored = _PREFIXES.get(model)
-    if stored is not None:
-        n = min(_common_prefix([stored[0], *rows]), limit)
-        if n >= MIN_SHARED_PREFIX:
-            return n, [(k[:, :, :n], v[:, :, :n]) for k, v in stored[1]]
-    if len(rows) > 1:
-        n = min(_common_prefix(rows), limit)
-        if n >= MIN_SHARED_PREFIX:
-            _store_prefix(model, rows[0][:n])
-            return n, _PREFIXES[model][1]
-    return 0, None
-
-
 # ---------------------------------------------------------------- the loop
+
+# Positions one step may feed in all, drafts included. Up to here a pass costs little more than one token (SmolLM2, bf16,
+# 2 cores: 1 position 42 ms, 8: 48 ms, 32: 61 ms): one command drafts freely; 33 rows, whose pass is already compute-bound,
+# do not draft at all (a batch of 656 HuRIC commands took 92 s with drafts, 68 s without), and a batch's last rows do.
+SPECULATION_POSITIONS = 64
 
 # The cost of one forward pass beyond its token positions, in positions (bench_latency.py: a pass of
 # one 33-row step costs about as much as ~12 extra positions). A step feeds each row up to ``width``
@@ -354,10 +225,10 @@ def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: De
         for start in range(0, len(order), batch_size):
             idx = order[start:start + batch_size]
             constraint = constraint_for_batch(list(idx)) if constraint_for_batch is not None else None
+            drafters = None if drafts is None and copies is None else \
+                [chain(None if drafts is None else drafts[i], None if copies is None else copies[i]) for i in idx]
             for i, g in zip(idx, _generate_batch(model, tokenizer, [rows[i] for i in idx], n_prefix, prefix, decoding,
-                                                 constraint, fast_forward, generator,
-                                                 None if drafts is None else [list(drafts[i]) for i in idx],
-                                                 None if copies is None else [copies[i] for i in idx])):
+                                                 constraint, fast_forward, generator, drafters)):
                 results[i] = g
                 if memory is not None:
                     memory.add(g.tokens)
@@ -365,94 +236,6 @@ def generate(model, tokenizer, conversations: Sequence[list[dict]], decoding: De
     finally:
         bar.close()
     return results  # type: ignore[return-value]
-
-
-DRAFT_MATCH = 3  # tokens: after a disagreement, the draft resumes where it holds the reply's last 3 tokens
-COPY_DRAFT = 8   # tokens copied from the command per step: a value rarely has more words, and the pass costs more per token
-# Positions one step may feed in all, drafts included. Up to here a pass costs little more than one token (SmolLM2, bf16,
-# 2 cores: 1 position 42 ms, 8: 48 ms, 32: 61 ms): one command drafts freely; 33 rows, whose pass is already compute-bound,
-# do not draft at all (a batch of 656 HuRIC commands took 92 s with drafts, 68 s without), and a batch's last rows do.
-SPECULATION_POSITIONS = 64
-
-
-def draft_continuation(draft: Sequence[int], reply: Sequence[int], limit: int) -> list[int]:
-    """What the draft says comes next after the reply so far, at most ``limit`` tokens.
-
-    While the reply is the draft's start, the rest of the draft. After the reply left it (another
-    element name, say), the draft's text after the last place where it holds the reply's last
-    ``DRAFT_MATCH`` tokens (the same value, the next frame), so one disagreement does not cost
-    the rest of the draft; nothing when there is no such place.
-
-    Example: draft 1 2 3 4 5 6: after the reply 1 2 (its start), 3 4 5 6; after 1 2 9 3 4 5, which
-    left it, [6] (the draft holds 3 4 5, then 6); after 1 2 9 4 5, nothing (no 9 4 5 in the draft).
-        >>> draft_continuation([1, 2, 3, 4, 5, 6], [1, 2], 9), draft_continuation([1, 2, 3, 4, 5, 6], [1, 2, 9, 3, 4, 5], 9)
-        ([3, 4, 5, 6], [6])
-        >>> draft_continuation([1, 2, 3, 4, 5, 6], [1, 2, 9, 4, 5], 9)
-        []
-    """
-    if limit <= 0:
-        return []
-    n = len(reply)
-    if list(draft[:n]) == list(reply):
-        return list(draft[n:n + limit])
-    if n < DRAFT_MATCH:
-        return []
-    tail = list(reply[-DRAFT_MATCH:])
-    for i in range(len(draft) - DRAFT_MATCH, -1, -1):
-        if list(draft[i:i + DRAFT_MATCH]) == tail:
-            return list(draft[i + DRAFT_MATCH:i + DRAFT_MATCH + limit])
-    return []
-
-
-class CopyIndex:
-    """Where a reply may copy its command from: the token n-grams of ``sequences`` and what follows each.
-
-    The values of a command are spans of its words, so once a reply is inside a value, the
-    command's next words are the likeliest continuation (prompt-lookup decoding). ``sequences``
-    are token sequences the reply may copy (robocmd.constrained: the command's words as they
-    tokenize inside a JSON value); ``continuation`` finds the longest suffix of the reply, up to
-    ``DRAFT_MATCH`` tokens, at its first place in them, and proposes what follows it there.
-
-    Example: sequences [[5, 6, 7, 8]]: after a reply ending 9 6, [7, 8]; after 9, nothing.
-        >>> CopyIndex([[5, 6, 7, 8]]).continuation([9, 6], 4), CopyIndex([[5, 6, 7, 8]]).continuation([9], 4)
-        ([7, 8], [])
-    """
-
-    def __init__(self, sequences: Sequence[Sequence[int]], fallback: CopyIndex | None = None):
-        self.sequences = [list(s) for s in sequences]
-        self.fallback = fallback  # asked when no suffix of the reply is in these sequences
-        self._build()
-
-    def _build(self) -> None:
-        self.index: dict[tuple[int, ...], tuple[int, int]] = {}  # n-gram -> (sequence, end) of its first place
-        for k, seq in enumerate(self.sequences):
-            for end in range(1, len(seq)):  # an n-gram at the very end has nothing after it
-                for n in range(1, min(DRAFT_MATCH, end) + 1):
-                    self.index.setdefault(tuple(seq[end - n:end]), (k, end))
-
-    def continuation(self, reply: Sequence[int], limit: int) -> list[int]:
-        for n in range(min(DRAFT_MATCH, len(reply)), 0, -1):
-            found = self.index.get(tuple(reply[-n:]))
-            if found is not None:
-                k, end = found
-                return self.sequences[k][end:end + max(limit, 0)]
-        return self.fallback.continuation(reply, limit) if self.fallback is not None else []
-
-
-class ReplyMemory(CopyIndex):
-    """The last ``size`` replies as a ``CopyIndex``, the newest first: the structure of the command language
-    (``"}}]}`` after a last value, ``","`` then an element's name) recurs from one reply to the next.
-    ``generate`` adds each reply as it finishes, so one call of many commands drafts from the earlier ones.
-    """
-
-    def __init__(self, size: int):
-        super().__init__([])
-        self.size = size
-
-    def add(self, tokens: Sequence[int]) -> None:
-        if self.size > 0 and tokens:
-            self.sequences = ([list(tokens)] + self.sequences)[:self.size]
-            self._build()  # ~1 ms for 16 replies
 
 
 def _fit(allowed: torch.Tensor, vocab: int) -> torch.Tensor:
@@ -464,7 +247,7 @@ def _fit(allowed: torch.Tensor, vocab: int) -> torch.Tensor:
 
 def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, prefix, decoding: Decoding,
                     constraint: Constraint | None, fast_forward: bool, generator,
-                    drafts: list[list[int]] | None = None, copies: list[CopyIndex] | None = None) -> list[Generation]:
+                    drafters: list[Drafter] | None = None) -> list[Generation]:
     from transformers import DynamicCache
 
     device = next(model.parameters()).device
@@ -494,23 +277,18 @@ def _generate_batch(model, tokenizer, prompts: list[list[int]], n_prefix: int, p
     pending = {r: [] for r in live}  # tokens taken but not yet fed to the model
     proposed = {r: [] for r in live}  # draft tokens fed after the pending ones in the last step, not yet verified
     budget = decoding.max_new_tokens
-    speculate = (drafts is not None or copies is not None) and decoding.temperature <= 0 \
-        and decoding.repetition_penalty == 1.0
+    speculate = drafters is not None and decoding.temperature <= 0 and decoding.repetition_penalty == 1.0
 
-    forced_text = getattr(constraint, "forced_text", None)
+    forced_text = constraint.forced_text if constraint is not None else None
 
     def propose(r: int, room: int) -> list[int]:
         """What comes next after row r's pending tokens, as far as the constraint forces its text, then as its
-        draft, else its command, says (what the next step feeds after its pending tokens): at most ``room``."""
+        drafters say (robocmd.drafts): what the next step feeds after its pending tokens, at most ``room``."""
         limit = min(budget - 1 - len(out_tokens[r]), room)
         if limit <= 0:
             return []
         forced = forced_text(r)[:limit] if forced_text is not None else []
-        reply, limit = out_tokens[r] + forced, limit - len(forced)
-        got = draft_continuation(drafts[r], reply, limit) if drafts is not None else []
-        if not got and copies is not None:
-            got = copies[r].continuation(reply, min(limit, COPY_DRAFT))
-        return forced + got
+        return forced + drafters[r].continuation(out_tokens[r] + forced, limit - len(forced))
 
     def take(r: int, token: int, lp: float, single: bool) -> list[int]:
         """Record row r's chosen token and the tokens the constraint then forces; returns them."""

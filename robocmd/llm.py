@@ -34,9 +34,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from robocmd.canonicalize import canonicalize
-from robocmd.config import BASE_MODEL_DIR
 from robocmd.command import EMPTY_COMMAND, CommandError, load_action_list, validate
-from robocmd.generate import Decoding, confidence, generate, min_token_confidence, sequence_confidence, warm_prefix
+from robocmd.config import BASE_MODEL_DIR
+from robocmd.forward import warm_prefix
+from robocmd.generate import Decoding, confidence, generate, min_token_confidence, sequence_confidence
 from robocmd.prompts import chat_messages, feedback_messages
 
 MAX_SENTENCE_CHARS = 2000  # the parser refuses beyond 1000; this guards direct callers of predict_many

@@ -24,7 +24,7 @@ def interval(entry: dict, key: str = "mean") -> str:
 def main() -> int:
     cv = json.loads((ROOT / "metrics/cv.json").read_text())
     methods, ranking = cv["methods"], cv["ranking"]
-    print(f"| method | exact match | per fold | JSON similarity | ECE as run | ECE cross-fitted |\n|---|---|---|---|---|---|")
+    print("| method | exact match | per fold | JSON similarity | ECE as run | ECE cross-fitted |\n|---|---|---|---|---|---|")
     for name in ranking:
         m = methods[name]
         print(f"| `{name}` | {interval(m['exact_match'])} | {' '.join(f'{v:.3f}' for v in m['exact_match']['folds'])} "

@@ -57,6 +57,10 @@ def ece_entry(pairs: list[tuple[float, bool]], ev: dict) -> dict:
     return {"value": round(ece(pairs), 4), "low": round(low, 4), "high": round(high, 4)}
 
 
+def flat(folds: list[list]) -> list:
+    return [x for fold in folds for x in fold]
+
+
 def calibration(predictions: list[list[dict]], scores: list[list[dict]], ev: dict) -> tuple[dict, list[list[dict]]]:
     """({"ece": as run, "ece_cross_fitted", "powers": per fold}, the score rows with cross-fitted confidences)."""
     as_run = [[p.get("confidence") or 0.0 for p in fold] for fold in predictions]
@@ -65,7 +69,6 @@ def calibration(predictions: list[list[dict]], scores: list[list[dict]], ev: dic
     powers = cross_fitted_powers(raw, exact)
     fitted = [[c ** t for c in fold] for fold, t in zip(raw, powers)]
     rows = [[{**s, "confidence": c} for s, c in zip(fold, conf)] for fold, conf in zip(scores, fitted)]
-    flat = lambda folds: [x for fold in folds for x in fold]  # noqa: E731
     return {"ece": ece_entry(list(zip(flat(as_run), flat(exact))), ev),
             "ece_cross_fitted": ece_entry(list(zip(flat(fitted), flat(exact))), ev),
             "powers": powers}, rows

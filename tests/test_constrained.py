@@ -335,7 +335,7 @@ def test_forced_text_drafts_the_quote_the_model_takes(tokenizer):
 
 
 def test_copies_are_the_command_words_as_a_value_tokenizes(tokenizer, tiny_model):
-    from robocmd.generate import CopyIndex
+    from robocmd.drafts import CopyIndex
 
     decoder = ConstrainedDecoder(tiny_model, tokenizer, options())
     copies = decoder._copies('put the "red" box')

@@ -10,6 +10,8 @@ import pytest
 import torch
 from fixtures.tiny_llama import build_tiny_model_dir
 
+from robocmd import drafts
+from robocmd import forward as fwd
 from robocmd import generate as gen
 from robocmd.generate import Decoding, Generation, generate, min_token_confidence, render, sequence_confidence
 from robocmd.models import load_model
@@ -80,15 +82,15 @@ def test_batches_and_single_commands_give_the_same_tokens(tiny):
 
 def test_the_shared_prefix_is_computed_once_per_process(tiny, monkeypatch):
     model, tokenizer = tiny
-    gen._PREFIXES.pop(model, None)
+    fwd._PREFIXES.pop(model, None)
     stored = []
-    real = gen._store_prefix
-    monkeypatch.setattr(gen, "_store_prefix", lambda m, ids: stored.append(len(ids)) or real(m, ids))
-    n = gen.warm_prefix(model, tokenizer, conversations(["a", "b"]))
+    real = fwd._store_prefix
+    monkeypatch.setattr(fwd, "_store_prefix", lambda m, ids: stored.append(len(ids)) or real(m, ids))
+    n = fwd.warm_prefix(model, tokenizer, conversations(["a", "b"]))
     for batch in (conversations(), conversations(SENTENCES[:1]), conversations(SENTENCES[2:])):
         generate(model, tokenizer, batch, Decoding(max_new_tokens=3))
-        assert gen._prefix_for(model, render(tokenizer, batch), True)[0] == n  # one command too
-    assert stored == [n] and n >= gen.MIN_SHARED_PREFIX
+        assert fwd._prefix_for(model, render(tokenizer, batch), True)[0] == n  # one command too
+    assert stored == [n] and n >= fwd.MIN_SHARED_PREFIX
 
 
 # ---------------------------------------------------------------- sampling and the repetition penalty
@@ -234,7 +236,7 @@ def test_drafts_under_the_grammar_constraint_change_nothing(tiny):
 
 
 def test_copy_index_proposes_what_follows_the_longest_matching_suffix():
-    index = gen.CopyIndex([[1, 2, 3, 4], [9, 2, 3, 7, 8]])
+    index = drafts.CopyIndex([[1, 2, 3, 4], [9, 2, 3, 7, 8]])
     assert index.continuation([5, 2, 3], 9) == [4]          # 2 3 first appears in the first sequence
     assert index.continuation([9, 2, 3], 9) == [7, 8]       # 9 2 3 only in the second: the longer match wins
     assert index.continuation([5, 7], 1) == [8]             # at most limit tokens
@@ -251,15 +253,15 @@ def test_copies_give_the_same_tokens_in_fewer_passes(tiny, monkeypatch):
     without = passes[0]
     passes[0] = 0
     copied = generate(model, tokenizer, conversations(), decoding, batch_size=1,
-                      copies=[gen.CopyIndex([g.tokens]) for g in plain])
+                      copies=[drafts.CopyIndex([g.tokens]) for g in plain])
     assert [g.tokens for g in copied] == [g.tokens for g in plain]
     assert passes[0] < without
 
 
 def test_reply_memory_drafts_from_the_newest_replies_it_was_given():
-    memory = gen.ReplyMemory(2)
+    memory = drafts.ReplyMemory(2)
     for reply in ([1, 2, 3], [1, 2, 4], [1, 2, 5]):
         memory.add(reply)
     assert memory.continuation([9, 1, 2], 5) == [5]       # the newest reply holding 1 2 first
     assert memory.continuation([9, 2, 3], 5) == []        # [1, 2, 3] was dropped: two are kept
-    assert gen.CopyIndex([[7, 8]], fallback=memory).continuation([1, 2], 5) == [5]   # asked when the copies fail
+    assert drafts.CopyIndex([[7, 8]], fallback=memory).continuation([1, 2], 5) == [5]   # asked when the copies fail

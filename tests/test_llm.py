@@ -256,6 +256,9 @@ def test_constraint_for_batch_sees_each_batch(tiny):
         def advance(self, row, token, fast_forward):
             return []
 
+        def forced_text(self, row):
+            return []
+
     def make(idx):
         batches.append(idx)
         return EndAtOnce()

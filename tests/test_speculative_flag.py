@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from conftest import ROOT
 
-import robocmd.generate as gen
+import robocmd.drafts as drafts
 from robocmd import constrained
 from robocmd.parser import CommandParser
 
@@ -26,8 +26,8 @@ def consulted(monkeypatch):
             return real(*args, **kwargs)
         return wrapper
 
-    monkeypatch.setattr(gen, "draft_continuation", counting("draft", gen.draft_continuation))
-    for cls in (gen.CopyIndex, constrained.CommandCopies):  # the command's words; ReplyMemory is a CopyIndex
+    monkeypatch.setattr(drafts, "draft_continuation", counting("draft", drafts.draft_continuation))
+    for cls in (drafts.CopyIndex, constrained.CommandCopies):  # the command's words; ReplyMemory is a CopyIndex
         monkeypatch.setattr(cls, "continuation", counting("copies", cls.continuation))
     monkeypatch.setattr(constrained.GrammarConstraint, "forced_text",
                         counting("forced_text", constrained.GrammarConstraint.forced_text))
