@@ -33,7 +33,7 @@ constraint has log-probability 0). ``sequence_confidence`` and ``min_token_confi
 them into a confidence in [0, 1].
 
 A constraint plugs in through ``constraint_for_batch(indices) -> Constraint | None``: see
-``Constraint`` (robocmd.constrained.GrammarConstraint is the one the project uses).
+``Constraint`` (robocmd.command_grammar.GrammarConstraint is the one the project uses).
 
 Example:
     >>> texts = generate(model, tokenizer, [chat_messages("go to the kitchen")])  # doctest: +SKIP

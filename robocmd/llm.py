@@ -192,9 +192,9 @@ class LLMMethod:
     def _processor_for(self, sentences: list[str]):
         if not self.options.constrained_first:
             return None
-        from robocmd import constrained
+        from robocmd import command_grammar  # lazily: llguidance loads only when hybrid decodes constrained first
 
-        return lambda idx: constrained.make_constraint(self.tokenizer, [sentences[i] for i in idx])
+        return lambda idx: command_grammar.make_constraint(self.tokenizer, [sentences[i] for i in idx])
 
     def _hybrid(self, sentences: list[str]) -> list[dict]:
         rounds = self.options.max_feedback_rounds

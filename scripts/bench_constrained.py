@@ -17,8 +17,9 @@ import statistics
 import time
 from pathlib import Path
 
+from robocmd.command_grammar import build_grammar, new_matcher
 from robocmd.config import BASE_MODEL_DIR
-from robocmd.constrained import build_grammar, load_constrained, new_matcher
+from robocmd.constrained import load_constrained
 from robocmd.jsonl import read_jsonl
 
 MODES = ("fast_forward", "step_by_step", "unconstrained")

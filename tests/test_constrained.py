@@ -18,16 +18,8 @@ from hypothesis import strategies as st
 llguidance = pytest.importorskip("llguidance")
 
 from robocmd.command import canonical_text, element_values, is_valid, validate
-from robocmd.constrained import (
-    ConstrainedDecoder,
-    build_grammar,
-    finish,
-    ll_tokenizer,
-    make_constraint,
-    new_matcher,
-    salvage,
-    spans,
-)
+from robocmd.command_grammar import build_grammar, ll_tokenizer, make_constraint, new_matcher, words
+from robocmd.constrained import ConstrainedDecoder, finish, salvage
 from robocmd.generate import CONFIDENCE
 from robocmd.llm import LLMOptions
 from robocmd.parser import is_failure
@@ -84,6 +76,16 @@ def allowed_tokens(matcher) -> list[int]:
     """The token ids the matcher's bitmask allows (bit b of byte i is token 8i + b)."""
     mask = matcher.compute_bitmask()
     return [8 * i + bit for i, byte in enumerate(mask) if byte for bit in range(8) if byte >> bit & 1]
+
+
+def spans(sentence: str) -> list[str]:
+    """The oracle of the grammar's values: every contiguous span of whole words, by start then length, no repeats."""
+    ws = words(sentence)
+    seen: dict[str, None] = {}
+    for i in range(len(ws)):
+        for j in range(i + 1, len(ws) + 1):
+            seen.setdefault(" ".join(ws[i:j]), None)
+    return list(seen)
 
 
 def assert_values_are_spans(command: dict, sentence: str) -> None:
@@ -377,7 +379,8 @@ def test_ll_tokenizer_is_llguidances_view_of_the_tokenizer(tokenizer):
 
 
 def test_a_value_start_drafts_the_words_after_the_previous_value(tokenizer, tiny_model):
-    from robocmd.constrained import CommandCopies, words
+    from robocmd.command_grammar import words
+    from robocmd.constrained import CommandCopies
 
     sentence = "take the box from the table to the kitchen"
     decoder = ConstrainedDecoder(tiny_model, tokenizer, options())

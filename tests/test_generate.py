@@ -119,7 +119,7 @@ def test_repetition_penalty_matches_transformers():
 
 
 def _both_ways(model, tokenizer, sentences, max_new_tokens):
-    from robocmd.constrained import make_constraint
+    from robocmd.command_grammar import make_constraint
 
     made = []
 
@@ -214,7 +214,7 @@ def test_a_wrong_draft_is_corrected_and_the_reply_is_unchanged(tiny):
 
 def test_drafts_under_the_grammar_constraint_change_nothing(tiny):
     pytest.importorskip("llguidance")
-    from robocmd.constrained import make_constraint
+    from robocmd.command_grammar import make_constraint
 
     model, tokenizer = tiny
     decoding = Decoding(max_new_tokens=40)
@@ -225,9 +225,9 @@ def test_drafts_under_the_grammar_constraint_change_nothing(tiny):
     plain = generate(model, tokenizer, conversations(), decoding, batch_size=3, constraint_for_batch=constraint)
     hint = tokenizer('{"frames":[{"frame":"Bringing","elements":{"Theme":"the book","Goal":"to the kitchen"}}]}',
                      add_special_tokens=False)["input_ids"] + [tokenizer.eos_token_id]
-    for drafts in ([list(g.tokens) for g in plain], [hint] * len(SENTENCES)):
+    for given in ([list(g.tokens) for g in plain], [hint] * len(SENTENCES)):
         drafted = generate(model, tokenizer, conversations(), decoding, batch_size=3, constraint_for_batch=constraint,
-                           drafts=drafts)
+                           drafts=given)
         assert [g.tokens for g in drafted] == [g.tokens for g in plain]
         assert [g.forced for g in drafted] == [g.forced for g in plain]
 

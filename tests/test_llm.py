@@ -164,14 +164,14 @@ def test_generation_failure_becomes_a_reason_not_an_exception():
         assert result["command"] == EMPTY_COMMAND and "out of memory" in result["attempts"][-1]["error"]
 
 
-def test_constrained_first_asks_robocmd_constrained(monkeypatch):
+def test_constrained_first_asks_robocmd_command_grammar(monkeypatch):
     asked = []
-    fake = types.ModuleType("robocmd.constrained")
+    fake = types.ModuleType("robocmd.command_grammar")
     fake.make_constraint = lambda tokenizer, sentences: asked.append(sentences) or "constraint"
-    monkeypatch.setitem(sys.modules, "robocmd.constrained", fake)
+    monkeypatch.setitem(sys.modules, "robocmd.command_grammar", fake)
     import robocmd
 
-    monkeypatch.setattr(robocmd, "constrained", fake, raising=False)
+    monkeypatch.setattr(robocmd, "command_grammar", fake, raising=False)
     got = []
 
     def generator(conversations, constraint_for_batch=None, desc=""):
