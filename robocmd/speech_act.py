@@ -42,11 +42,40 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from robocmd.verb_forms import ACTION_VERBS, AMBIGUOUS_PAST, ING, PARTICIPLE, PAST_ONLY, THIRD_PERSON
+from robocmd.clause_shape import (
+    CLOSED,
+    before_adverbs,
+    chain_start,
+    clear_subject,
+    expand,
+    is_gerund,
+    opening,
+    plural_noun,
+    span,
+    subject_kind,
+    verbish,
+    word_at,
+)
+from robocmd.verb_forms import ACTION_VERBS, AMBIGUOUS_PAST, ING, PAST_ONLY, THIRD_PERSON
 from robocmd.word_classes import (
-    PREPOSITIONS, PARTICLES, JOINED, FILLERS, FILLER_PAIRS, CLAUSE_WORDS, COORDINATORS, SUBJECT_PRONOUNS,
-    OBJECT_PRONOUNS, RELATIVES, FAMILY, DETERMINERS, NEGATIONS, MODALS, BE, HAVE, AUXILIARIES, ADVERBS,
-    HABIT_ADVERBS, TIME_CUES, WH_WORDS,
+    AUXILIARIES,
+    BE,
+    CLAUSE_WORDS,
+    COORDINATORS,
+    DETERMINERS,
+    FAMILY,
+    FILLERS,
+    HABIT_ADVERBS,
+    HAVE,
+    MODALS,
+    NEGATIONS,
+    OBJECT_PRONOUNS,
+    PARTICLES,
+    PREPOSITIONS,
+    RELATIVES,
+    SUBJECT_PRONOUNS,
+    TIME_CUES,
+    WH_WORDS,
 )
 
 KINDS = ("request", "prohibition", "report", "question", "mention")
@@ -61,14 +90,8 @@ class SpeechAct:
 # Words a verb's object or complement starts with: "bring ME", "go TO", "turn ON", "grab THE".
 _OBJECT_START = DETERMINERS | OBJECT_PRONOUNS | PREPOSITIONS | PARTICLES | frozenset(
     "this that these those everything something anything one".split())
-# Closed-class words: never a subject noun, a name or a clause of their own.
-_CLOSED = (DETERMINERS | PREPOSITIONS | AUXILIARIES | NEGATIONS | RELATIVES | WH_WORDS | ADVERBS
-           | frozenset("to and or but if when while because as than so not".split()))
 # Verbs that take a bare infinitive after their object: "let us put", "saw the cat go".
 _CAUSATIVE = frozenset("let lets make makes made help helps helped see saw sees watch watched hear heard".split())
-# -ing words that are nouns, not gerunds.
-_NOT_GERUNDS = frozenset("thing something anything everything nothing morning evening ceiling ring king string "
-                         "building wing sibling pudding clothing bedding railing painting spring swing".split())
 # Stories, shows and games: what happens in them is told, not asked ("in the video the robot brings a cup").
 _FRAME_NOUNS = frozenset("video videos film movie movies book story dream dreams game games chess ad advert "
                          "advertisement commercial tutorial show tv news cartoon series novel picture photo song "
@@ -92,103 +115,6 @@ _ADJECTIVE_VERBS = frozenset("open close clean dry empty".split())
 _NICE = frozenset("nice great good lovely cool helpful wonderful fantastic better perfect".split())
 
 
-def _expand(words) -> list[str]:
-    out: list[str] = []
-    for i, word in enumerate(words):
-        if word == "lets" and i == 0:
-            out += ["let", "'s"]  # "lets go" typed at the start; "lets" after a subject is the verb
-        else:
-            out += JOINED.get(word, word).split()
-    return out
-
-
-def _opening(w: list[str], i: int = 0) -> int:
-    """The index of the first word after the fillers from ``i``: "hey robot, no, do n't ..." -> "do"."""
-    while i < len(w):
-        if i + 1 < len(w) and (w[i], w[i + 1]) in FILLER_PAIRS:
-            i += 2
-        elif w[i] in FILLERS:
-            i += 1
-        else:
-            break
-    return i
-
-
-def _at(w: list[str], i: int) -> str:
-    return w[i] if 0 <= i < len(w) else ""
-
-
-def _before_adverbs(w: list[str], j: int) -> int:
-    """The index of the word before ``j``, skipping adverbs ("i ALREADY closed" -> "i")."""
-    k = j - 1
-    while k >= 0 and w[k] in ADVERBS:
-        k -= 1
-    return k
-
-
-def _chain_start(w: list[str], k: int) -> int:
-    """The index of the subject before the auxiliaries ending at ``k``: "the kids HAVE BEEN leaving" -> "kids"."""
-    while k >= 0 and (w[k] in AUXILIARIES or w[k] in ADVERBS):
-        k -= 1
-    return k
-
-
-def _is_gerund(word: str) -> bool:
-    return word in ING or (word.endswith("ing") and len(word) > 5 and word not in _NOT_GERUNDS)
-
-
-def _verbish(word: str) -> bool:
-    """A word that makes a clause: a verb form or a subject pronoun ("i 'm hungry", "i want some fruit")."""
-    return (word in AUXILIARIES or word in ACTION_VERBS or word in PAST_ONLY or word in ING or word in THIRD_PERSON
-            or word in SUBJECT_PRONOUNS or word == "you")
-
-
-def _plural_noun(word: str) -> bool:
-    return (len(word) > 3 and word.endswith("s") and not word.endswith(("ss", "us", "is", "'s"))
-            and word not in _CLOSED and word not in THIRD_PERSON)
-
-
-def _subject(w: list[str], k: int) -> str | None:
-    """What the word at ``k`` is as the subject of the verb after it.
-
-    "pronoun" (i, he, someone), "you", "relative" (who, that), "family" (mom), "np" (a noun after
-    a determiner or a possessive: "my sister", "the man from the shop"), "plural" (robots), "name"
-    (a bare open-class word: a name or an address, "tom", "robot"), or None (no subject: a
-    determiner, a preposition, a verb, nothing).
-    """
-    if k < 0:
-        return None
-    word = w[k]
-    if word in SUBJECT_PRONOUNS:
-        return "pronoun"
-    if word == "you":
-        return "you"
-    if word in RELATIVES:
-        return "relative"
-    if word in FAMILY:
-        return "family"
-    if word in _CLOSED or word in OBJECT_PRONOUNS or word in PARTICLES:
-        return None
-    for back in range(k - 1, max(k - 4, -1), -1):  # "my SISTER", "the hotel ROBOT", "my robot VACUUM"
-        if w[back] in DETERMINERS or w[back] == "'s":
-            return "np"
-        if w[back] in _CLOSED or w[back] in ACTION_VERBS:
-            break
-    if word in ACTION_VERBS or word in PAST_ONLY or word in ING or word in THIRD_PERSON or word in FILLERS:
-        return None  # a verb, or a bare "robot" / "please": an address, not a subject
-    if _plural_noun(word):
-        return "plural"
-    return "name"
-
-
-def _clear_subject(w: list[str], k: int) -> bool:
-    """A subject that cannot be an address: not "you", not a bare name ("robot put ..." is a command)."""
-    return _subject(w, k) in ("pronoun", "relative", "family", "np", "plural")
-
-
-def _words(w: list[str], i: int, n: int) -> str:
-    return " ".join(w[i:i + n])
-
 
 # --- 1. prohibitions ---------------------------------------------------------------------------
 
@@ -203,44 +129,44 @@ def prohibition(w: list[str]) -> str | None:
     Example: prohibition("no no leave it do n't touch the glass".split()) == "do n't";
              prohibition("stop the tap".split()) is None ("stop" + a noun is HuRIC's command)
     """
-    first = _opening(w)
+    first = opening(w)
     for k, word in enumerate(w):
-        nxt, nxt2 = _at(w, k + 1), _at(w, k + 2)
+        nxt, nxt2 = word_at(w, k + 1), word_at(w, k + 2)
         if word == "do" and nxt in NEGATIONS:
-            before = _at(w, k - 1)
+            before = word_at(w, k - 1)
             if before == "why":
                 continue  # "why do n't you go around": HuRIC 3123, a request
-            if nxt2 == "you" and _at(w, k + 3) in ("think", "know", "want", "like", "remember", "see", "mind"):
+            if nxt2 == "you" and word_at(w, k + 3) in ("think", "know", "want", "like", "remember", "see", "mind"):
                 continue  # "do n't you think ..."
-            if nxt2 == "forget" or (nxt2 in ("hesitate", "fail") and _at(w, k + 3) == "to"):
+            if nxt2 == "forget" or (nxt2 in ("hesitate", "fail") and word_at(w, k + 3) == "to"):
                 continue  # "do n't forget to close the window", "do n't forget the pen" ask for the action
             if (before in SUBJECT_PRONOUNS and before != "it") or before in ("you", "if") or before in RELATIVES:
                 # ("leave it , do n't touch the glass": "it" ends the clause before)
                 # "i do n't know" is not a prohibition; "you do n't need to check" and "we do n't need you to" are
                 if nxt2 in ("need", "have") and before in ("you", "we"):
-                    return _words(w, k - 1, 5 if _at(w, k + 3) in ("to", "you") else 4)
+                    return span(w, k - 1, 5 if word_at(w, k + 3) in ("to", "you") else 4)
                 continue
-            return _words(w, k, 2)
+            return span(w, k, 2)
         if word == "never" and _clause_start(w, k, first) and nxt not in ("mind", "forget"):
             return "never"
         if word in ("must", "should", "may", "can", "ca", "shall") and nxt in NEGATIONS and \
-                (_at(w, k - 1) == "you" or (word in ("must", "should") and _clause_start(w, k, first))):
-            return _words(w, k - 1 if _at(w, k - 1) == "you" else k, 3 if _at(w, k - 1) == "you" else 2)
+                (word_at(w, k - 1) == "you" or (word in ("must", "should") and _clause_start(w, k, first))):
+            return span(w, k - 1 if word_at(w, k - 1) == "you" else k, 3 if word_at(w, k - 1) == "you" else 2)
         if word == "not" and nxt == "allowed" and nxt2 == "to":
             return "not allowed to"
-        if word == "not" and nxt == "to" and (_at(w, k - 1) in _SAYING or _at(w, k - 2) in _SAYING
-                                              or _at(w, k - 1) == "try"):
-            return _words(w, k - 2 if _at(w, k - 2) in _SAYING else k - 1, 4 if _at(w, k - 2) in _SAYING else 3)
-        if word == "no" and nxt in ("need", "more") and (nxt == "need" or _is_gerund(nxt2)):
-            return _words(w, k, 2)
+        if word == "not" and nxt == "to" and (word_at(w, k - 1) in _SAYING or word_at(w, k - 2) in _SAYING
+                                              or word_at(w, k - 1) == "try"):
+            return span(w, k - 2 if word_at(w, k - 2) in _SAYING else k - 1, 4 if word_at(w, k - 2) in _SAYING else 3)
+        if word == "no" and nxt in ("need", "more") and (nxt == "need" or is_gerund(nxt2)):
+            return span(w, k, 2)
         if word == "under" and nxt == "no" and nxt2 == "circumstances":
             return "under no circumstances"
         if word == "let" and nxt in ("'s", "us") and nxt2 == "not":
-            return _words(w, k, 3)
-        if word in ("stop", "quit", "avoid") and _is_gerund(nxt) and _clause_start(w, k, first):
-            return _words(w, k, 2)
-        if word == "not" and nxt in _OBJECT_START and nxt != "now" and (k == first or _at(w, k - 1) == "no"):
-            return _words(w, k, 2)  # "no , not the red mug": a correction that calls the action off
+            return span(w, k, 3)
+        if word in ("stop", "quit", "avoid") and is_gerund(nxt) and _clause_start(w, k, first):
+            return span(w, k, 2)
+        if word == "not" and nxt in _OBJECT_START and nxt != "now" and (k == first or word_at(w, k - 1) == "no"):
+            return span(w, k, 2)  # "no , not the red mug": a correction that calls the action off
     return None
 
 
@@ -252,19 +178,19 @@ def story_or_word(w: list[str]) -> str | None:
     Example: story_or_word("in the video the robot brings a cup".split()) == "in the video";
              story_or_word("grab is an informal word".split()) == "grab is"
     """
-    first = _opening(w)
-    a, b, c = _at(w, first), _at(w, first + 1), _at(w, first + 2)
+    first = opening(w)
+    a, b, c = word_at(w, first), word_at(w, first + 1), word_at(w, first + 2)
     if a in ("in", "on") and (b in _FRAME_NOUNS or (b in DETERMINERS and c in _FRAME_NOUNS)):
-        return _words(w, first, 2 if b in _FRAME_NOUNS else 3)
+        return span(w, first, 2 if b in _FRAME_NOUNS else 3)
     if a in ACTION_VERBS and b in _AFTER_VERB_AS_WORD:
-        return _words(w, first, 2)
+        return span(w, first, 2)
     if a == "to" and b in ACTION_VERBS and c in ("means", "is"):
-        return _words(w, first, 3)
+        return span(w, first, 3)
     for k, word in enumerate(w):
         if word in _WORD_TALK:
             return word
-        if word in ("say", "says", "said") and _at(w, k + 1) in ACTION_VERBS and _at(w, k + 2) not in _OBJECT_START:
-            return _words(w, k, 2)  # "my brother says bring instead of take"
+        if word in ("say", "says", "said") and word_at(w, k + 1) in ACTION_VERBS and word_at(w, k + 2) not in _OBJECT_START:
+            return span(w, k, 2)  # "my brother says bring instead of take"
     return None
 
 
@@ -279,26 +205,26 @@ def _imperative(w: list[str], j: int, first: int, doubts: bool, asked: bool) -> 
     without "and" does not leave either ("did you see the cat go out"). After a report a run-on
     clause is a command: "i dropped my fork bring me a new one".
     """
-    if w[j] not in _REQUEST_VERBS or _at(w, j + 1) in _AFTER_VERB_AS_WORD or _at(w, j + 1) in MODALS:
+    if w[j] not in _REQUEST_VERBS or word_at(w, j + 1) in _AFTER_VERB_AS_WORD or word_at(w, j + 1) in MODALS:
         return False
     if j == first:
         return True
     before = w[j - 1]
-    if j == first + 1 and _subject(w, first) == "name":
+    if j == first + 1 and subject_kind(w, first) == "name":
         return True  # "michael carry me the phone", "tom put the keys ..."
-    if (before in CLAUSE_WORDS or before in FILLERS) and _at(w, j - 2) not in DETERMINERS:
+    if (before in CLAUSE_WORDS or before in FILLERS) and word_at(w, j - 2) not in DETERMINERS:
         return not (doubts and before in COORDINATORS)  # ("did THE ROBOT clean": a noun, not an address)
     # a run-on clause ("i 'm hungry go to the kitchen"): after an open-class word, an object follows
-    if asked or before in _CLOSED or before in SUBJECT_PRONOUNS or before in OBJECT_PRONOUNS or before == "you" \
-            or _plural_noun(before) or before in FAMILY or before in THIRD_PERSON:
+    if asked or before in CLOSED or before in SUBJECT_PRONOUNS or before in OBJECT_PRONOUNS or before == "you" \
+            or plural_noun(before) or before in FAMILY or before in THIRD_PERSON:
         return False
     if any(w[k] in _CAUSATIVE for k in range(max(0, j - 3), j)):
         return False  # "let us put", "saw the cat go"
-    if w[j] in _ADJECTIVE_VERBS and _at(w, j + 1) not in DETERMINERS | OBJECT_PRONOUNS:
+    if w[j] in _ADJECTIVE_VERBS and word_at(w, j + 1) not in DETERMINERS | OBJECT_PRONOUNS:
         return False  # "leave the window open by mistake": an adjective; "a mess clean it up": a verb
-    if not any(_verbish(x) for x in w[first:j]):
+    if not any(verbish(x) for x in w[first:j]):
         return False  # only a noun phrase before: its subject ("the robot put my book on the shelf")
-    return _at(w, j + 1) in _OBJECT_START or j + 1 == len(w)
+    return word_at(w, j + 1) in _OBJECT_START or j + 1 == len(w)
 
 
 def request(w: list[str], doubt_from: int | None = None, asked: bool = False) -> str | None:
@@ -309,27 +235,27 @@ def request(w: list[str], doubt_from: int | None = None, asked: bool = False) ->
     Example: request("i 'm hungry go to the kitchen".split()) == "go";
              request("can you bring it".split()) == "can you"; request("i closed the door".split()) is None
     """
-    first = _opening(w)
+    first = opening(w)
     for k, word in enumerate(w):
-        nxt = _at(w, k + 1)
+        nxt = word_at(w, k + 1)
         if word in ("can", "could", "would", "will", "may", "might", "wo", "ca", "shall") and nxt == "you":
-            return _words(w, k, 2)
-        if word == "why" and _words(w, k + 1, 3) == "do n't you":
+            return span(w, k, 2)
+        if word == "why" and span(w, k + 1, 3) == "do n't you":
             return "why do n't you"
         if word == "why" and nxt == "not":
             return "why not"
-        if word == "you" and (nxt in ("should", "must") or _words(w, k + 1, 2) in ("need to", "have to", "'d better")):
-            return _words(w, k, 2)
-        if word in ("need", "want", "like", "love") and nxt == "you" and _at(w, k + 2) in ("to", "in", "here"):
-            return _words(w, k, 3)  # "i need you to bring ...", "i 'd like you to", "i need you in the bathroom"
+        if word == "you" and (nxt in ("should", "must") or span(w, k + 1, 2) in ("need to", "have to", "'d better")):
+            return span(w, k, 2)
+        if word in ("need", "want", "like", "love") and nxt == "you" and word_at(w, k + 2) in ("to", "in", "here"):
+            return span(w, k, 3)  # "i need you to bring ...", "i 'd like you to", "i need you in the bathroom"
         if word == "please":
             return "please"
-        if word in ("forget", "remember") and nxt == "to" and (_at(w, k - 1) in NEGATIONS or _clause_start(w, k, first)):
-            return _words(w, k - 1, 3) if _at(w, k - 1) in NEGATIONS else _words(w, k, 2)  # "do n't forget to close it"
+        if word in ("forget", "remember") and nxt == "to" and (word_at(w, k - 1) in NEGATIONS or _clause_start(w, k, first)):
+            return span(w, k - 1, 3) if word_at(w, k - 1) in NEGATIONS else span(w, k, 2)  # "do n't forget to close it"
         if word == "let" and nxt in ("'s", "us", "me"):
-            return _words(w, k, 2)
-        if word == "if" and nxt == "you" and _at(w, k - 1) in _NICE:
-            return _words(w, k - 1, 3)  # "it would be great if you brought ..."
+            return span(w, k, 2)
+        if word == "if" and nxt == "you" and word_at(w, k - 1) in _NICE:
+            return span(w, k - 1, 3)  # "it would be great if you brought ..."
     for j in range(len(w)):
         if _imperative(w, j, first, doubt_from is not None and doubt_from < j, asked):
             return w[j]
@@ -343,12 +269,12 @@ def scene(w: list[str]) -> str | None:
 
     Example: scene("this is a bed room where we can find a bed".split()) == "this is"
     """
-    first = _opening(w)
-    a, b = _at(w, first), _at(w, first + 1)
+    first = opening(w)
+    a, b = word_at(w, first), word_at(w, first + 1)
     if (a == "there" and b in ("is", "are", "'s", "was", "were")) or (a in ("this", "here") and b in ("is", "'s")) \
-            or (a == "these" and b == "are") or (a == "you" and b in ("are", "'re") and _at(w, first + 2) in PREPOSITIONS) \
+            or (a == "these" and b == "are") or (a == "you" and b in ("are", "'re") and word_at(w, first + 2) in PREPOSITIONS) \
             or (a == "in" and b == "this"):
-        return _words(w, first, 2)
+        return span(w, first, 2)
     return None
 
 
@@ -360,22 +286,22 @@ def question(w: list[str]) -> str | None:
     Example: question("did you close the window".split()) == "did";
              question("why do n't you go around".split()) is None
     """
-    first = _opening(w)
-    a, b = _at(w, first), _at(w, first + 1)
+    first = opening(w)
+    a, b = word_at(w, first), word_at(w, first + 1)
     if a in ("did", "have", "has", "had", "was", "were"):
-        after = _at(w, first + 2) if b in NEGATIONS else b
+        after = word_at(w, first + 2) if b in NEGATIONS else b
         if after and after not in ("a", "an", "some", "any", "to", "no"):
-            return _words(w, first, 2 if b in NEGATIONS else 1)
-    if a in ("is", "are", "am") and any(_is_gerund(x) for x in w[first + 2:first + 5]):
+            return span(w, first, 2 if b in NEGATIONS else 1)
+    if a in ("is", "are", "am") and any(is_gerund(x) for x in w[first + 2:first + 5]):
         return a  # "are you following me"
     if a in WH_WORDS:
-        if _words(w, first + 1, 3) == "do n't you" or b in ("not", "about"):
+        if span(w, first + 1, 3) == "do n't you" or b in ("not", "about"):
             return None
         if b in PAST_ONLY or b in AMBIGUOUS_PAST:
-            return _words(w, first, 2)  # "who moved my keys", "who put the towel on the bed"
+            return span(w, first, 2)  # "who moved my keys", "who put the towel on the bed"
         for k in range(first + 1, min(first + 5, len(w))):
-            if w[k] in ("did", "have", "has", "had", "was", "were") or (w[k] == "'s" and _at(w, k + 1) == "been"):
-                return _words(w, first, k - first + 1) if k - first < 3 else f"{a} ... {w[k]}"
+            if w[k] in ("did", "have", "has", "had", "was", "were") or (w[k] == "'s" and word_at(w, k + 1) == "been"):
+                return span(w, first, k - first + 1) if k - first < 3 else f"{a} ... {w[k]}"
             if w[k] in ("is", "are") and any(x in ING for x in w[k + 1:k + 4]):
                 return f"{a} ... {w[k]}"
     return None
@@ -389,31 +315,31 @@ def report(w: list[str]) -> tuple[str, int] | None:
     """
     time_cue = any(x in TIME_CUES for x in w) or "this morning" in " ".join(w)
     for j, word in enumerate(w):
-        k = _before_adverbs(w, j)
-        subject = _subject(w, k)
-        before = _at(w, k)
-        cue = _words(w, k, j - k + 1) if k >= 0 else word
+        k = before_adverbs(w, j)
+        subject = subject_kind(w, k)
+        before = word_at(w, k)
+        cue = span(w, k, j - k + 1) if k >= 0 else word
         if word in PAST_ONLY:
-            if before in ("was", "were") or before in HAVE or (before == "'s" and _at(w, k - 1) != "let"):
+            if before in ("was", "were") or before in HAVE or (before == "'s" and word_at(w, k - 1) != "let"):
                 return cue, k  # a past passive or a perfect: "the cups were cleaned", "he 's taken"
             if subject is not None:
                 return cue, k
         elif word in AMBIGUOUS_PAST:
             if before in HAVE:
                 return cue, k
-            follows = _at(w, j + 1) in _OBJECT_START
-            if follows and (_clear_subject(w, k) or (subject in ("you", "name") and time_cue)):
+            follows = word_at(w, j + 1) in _OBJECT_START
+            if follows and (clear_subject(w, k) or (subject in ("you", "name") and time_cue)):
                 return cue, k
-        if word in ING and (before in BE - {"being"}) and not (before == "'s" and _at(w, k - 1) == "let"):
-            s = _chain_start(w, k)
-            if _subject(w, s) is not None:
-                return _words(w, s, j - s + 1), s  # "mom is cooking", "the kids have been leaving"
-        if word in ING and before in ("keep", "keeps", "kept") and _subject(w, k - 1) is not None:
-            return _words(w, k - 1, j - k + 2), k - 1  # "my brother keeps taking my charger"
-        if word == "used" and _at(w, j + 1) == "to" and subject is not None:
-            return _words(w, k, j - k + 2), k
-        if word in ACTION_VERBS and before in NEGATIONS and _at(w, k - 1) == "did" and _subject(w, k - 2) is not None:
-            return _words(w, k - 2, j - k + 3), k - 2  # "anna did n't close the window"
+        if word in ING and (before in BE - {"being"}) and not (before == "'s" and word_at(w, k - 1) == "let"):
+            s = chain_start(w, k)
+            if subject_kind(w, s) is not None:
+                return span(w, s, j - s + 1), s  # "mom is cooking", "the kids have been leaving"
+        if word in ING and before in ("keep", "keeps", "kept") and subject_kind(w, k - 1) is not None:
+            return span(w, k - 1, j - k + 2), k - 1  # "my brother keeps taking my charger"
+        if word == "used" and word_at(w, j + 1) == "to" and subject is not None:
+            return span(w, k, j - k + 2), k
+        if word in ACTION_VERBS and before in NEGATIONS and word_at(w, k - 1) == "did" and subject_kind(w, k - 2) is not None:
+            return span(w, k - 2, j - k + 3), k - 2  # "anna did n't close the window"
     return None
 
 
@@ -423,47 +349,47 @@ def mention(w: list[str]) -> str | None:
     Example: mention("carrying boxes upstairs is hard work".split()) == "carrying";
              mention("my friend 's robot can open doors".split()) == "robot can open"
     """
-    first = _opening(w)
-    if first < len(w) and _is_gerund(w[first]):
+    first = opening(w)
+    if first < len(w) and is_gerund(w[first]):
         return w[first]  # a gerund subject: "carrying boxes upstairs is hard work"
     for j, word in enumerate(w):
-        k = _before_adverbs(w, j)
-        before = _at(w, k)
-        nxt = _at(w, j + 1)
-        if word == "wish" and _subject(w, k) is not None:
-            return _words(w, k, j - k + 1)
-        if word in _LIKING and (_at(w, j - 1) not in _WOULD) and _subject(w, k) is not None and (
-                (nxt == "to" and _at(w, j + 2) in ACTION_VERBS) or _is_gerund(nxt)):
-            return _words(w, k, j - k + 2)  # "my dog loves to fetch sticks", "she loves moving furniture"
+        k = before_adverbs(w, j)
+        before = word_at(w, k)
+        nxt = word_at(w, j + 1)
+        if word == "wish" and subject_kind(w, k) is not None:
+            return span(w, k, j - k + 1)
+        if word in _LIKING and (word_at(w, j - 1) not in _WOULD) and subject_kind(w, k) is not None and (
+                (nxt == "to" and word_at(w, j + 2) in ACTION_VERBS) or is_gerund(nxt)):
+            return span(w, k, j - k + 2)  # "my dog loves to fetch sticks", "she loves moving furniture"
         if word == "if" and before in _NICE and nxt != "you":
-            return _words(w, k, 2)  # "it would be nice if the dishes cleaned themselves"
-        if word in _SAYING and _at(w, j + 1 + (nxt in OBJECT_PRONOUNS - {"you"} or nxt == "people")) in ("to", "how"):
-            return _words(w, j, 3)  # "the recipe says to put ...", "the doctor told me to take a walk"
+            return span(w, k, 2)  # "it would be nice if the dishes cleaned themselves"
+        if word in _SAYING and word_at(w, j + 1 + (nxt in OBJECT_PRONOUNS - {"you"} or nxt == "people")) in ("to", "how"):
+            return span(w, j, 3)  # "the recipe says to put ...", "the doctor told me to take a walk"
         if word in ACTION_VERBS and before in MODALS | {"can", "cannot"} | NEGATIONS:
             m = k if before not in NEGATIONS else k - 1
-            modal_subject = _subject(w, _before_adverbs(w, m))
+            modal_subject = subject_kind(w, before_adverbs(w, m))
             negated = before in NEGATIONS
-            who = _at(w, _before_adverbs(w, m))
-            if _at(w, m) in MODALS and modal_subject is not None and modal_subject != "you" \
+            who = word_at(w, before_adverbs(w, m))
+            if word_at(w, m) in MODALS and modal_subject is not None and modal_subject != "you" \
                     and not (negated and who in ("i", "we")) and modal_subject != "name":
-                return _words(w, _before_adverbs(w, m), j - _before_adverbs(w, m) + 1)  # "my friend 's robot can open"
-        if word in HABIT_ADVERBS and _clear_subject(w, j - 1):
-            return _words(w, j - 1, 2)  # "he always forgets to turn off the lights"
-        if word in THIRD_PERSON and (_subject(w, j - 1) == "relative" or (
-                _subject(w, j - 1) in ("pronoun", "np", "family") and nxt not in AUXILIARIES)):
-            return _words(w, j - 1, 2)  # "the hotel robot brings towels", "a robot that cooks"
-        plural_subject = _subject(w, j - 1) == "relative" or _at(w, j - 1) in ("they", "we", "people") or (
-            _subject(w, j - 1) in ("np", "plural") and _plural_noun(w[j - 1]))
+                return span(w, before_adverbs(w, m), j - before_adverbs(w, m) + 1)  # "my friend 's robot can open"
+        if word in HABIT_ADVERBS and clear_subject(w, j - 1):
+            return span(w, j - 1, 2)  # "he always forgets to turn off the lights"
+        if word in THIRD_PERSON and (subject_kind(w, j - 1) == "relative" or (
+                subject_kind(w, j - 1) in ("pronoun", "np", "family") and nxt not in AUXILIARIES)):
+            return span(w, j - 1, 2)  # "the hotel robot brings towels", "a robot that cooks"
+        plural_subject = subject_kind(w, j - 1) == "relative" or word_at(w, j - 1) in ("they", "we", "people") or (
+            subject_kind(w, j - 1) in ("np", "plural") and plural_noun(w[j - 1]))
         if word in ACTION_VERBS and plural_subject and nxt not in AUXILIARIES:
-            return _words(w, j - 1, 2)  # "robots that move chairs", "in my country we take our shoes off"
+            return span(w, j - 1, 2)  # "robots that move chairs", "in my country we take our shoes off"
         if word == "to" and nxt in ACTION_VERBS and before not in _NEED_BEFORE_TO and before != "you" \
-                and not (before in _LIKING and _at(w, k - 1) in _WOULD) and not (
-                    before == "like" and _at(w, k - 1) in ("would", "'d")):
-            return _words(w, j, 2)  # "learning to cook", "it must be hard to carry a fridge"
+                and not (before in _LIKING and word_at(w, k - 1) in _WOULD) and not (
+                    before == "like" and word_at(w, k - 1) in ("would", "'d")):
+            return span(w, j, 2)  # "learning to cook", "it must be hard to carry a fridge"
         if word in ING and before in ("of", "at", "about", "for") and k >= 0:
-            return _words(w, k, 2)  # "i 'm scared of leaving the gas on"
-        if _is_gerund(word) and nxt in ("is", "was", "saves", "makes", "takes", "can") and j > first:
-            return _words(w, j, 2)  # "i think cooking is a form of art"
+            return span(w, k, 2)  # "i 'm scared of leaving the gas on"
+        if is_gerund(word) and nxt in ("is", "was", "saves", "makes", "takes", "can") and j > first:
+            return span(w, j, 2)  # "i think cooking is a form of art"
     return None
 
 
@@ -474,7 +400,7 @@ def classify(words) -> SpeechAct:
 
     Example: classify("i already closed the window".split()) == SpeechAct("report", "i already closed")
     """
-    w = _expand([str(x) for x in words])
+    w = expand([str(x) for x in words])
     cue = prohibition(w)
     if cue:
         return SpeechAct("prohibition", cue)
@@ -483,7 +409,7 @@ def classify(words) -> SpeechAct:
         return SpeechAct("mention", cue)
     asked = question(w)
     told = report(w)
-    doubt_from = _opening(w) if asked else (told[1] if told else None)
+    doubt_from = opening(w) if asked else (told[1] if told else None)
     cue = request(w, doubt_from, asked is not None)
     if cue:
         return SpeechAct("request", cue)
