@@ -21,14 +21,15 @@ below either method; this selector scored above both.
 from __future__ import annotations
 
 from robocmd.command import canonical_text
+from robocmd.confidence import calibrated
 from robocmd.nlu_map import MapFit
 from robocmd.parser import is_failure
 
 
-def calibrated(result: dict, power: float) -> float:
-    """A method's confidence on the shared scale; a failed output has none."""
-    confidence = result.get("confidence")
-    return 0.0 if confidence is None or is_failure(result) else float(confidence) ** power
+def side_confidence(result: dict, power: float) -> float:
+    """One side's confidence on the shared (calibrated) scale; a failed output has none: 0."""
+    confidence = calibrated(result.get("confidence"), power)
+    return 0.0 if confidence is None or is_failure(result) else confidence
 
 
 class GuidedMethod:
@@ -49,8 +50,8 @@ class GuidedMethod:
         return [self._select(p, r, m) for p, r, m in zip(parses, replies, maps or [None] * len(sentences))]
 
     def _select(self, parse: dict, reply: dict, semantic_map=None) -> dict:
-        confidences = {"grammar_nlu": calibrated(parse, self.grammar_power),
-                       "constrained": calibrated(reply, self.llm_power)}
+        confidences = {"grammar_nlu": side_confidence(parse, self.grammar_power),
+                       "constrained": side_confidence(reply, self.llm_power)}
         agree = not is_failure(parse) and parse["command"] == reply["command"]
         chose = "grammar_nlu" if confidences["grammar_nlu"] > confidences["constrained"] else "constrained"
         fits = None

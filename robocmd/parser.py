@@ -43,6 +43,7 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from robocmd.command import EMPTY_COMMAND, canonical_text, is_valid
+from robocmd.confidence import calibrated
 from robocmd.grounding.ground import ground
 from robocmd.grounding.semantic_map import MapError, SemanticMap
 from robocmd.normalize import normalize
@@ -204,7 +205,7 @@ class CommandParser:
     def _checked(self, out: dict) -> dict:
         confidence = out.get("confidence")
         raw = None if confidence is None else min(1.0, max(0.0, float(confidence)))
-        out = {**out, "confidence": None if raw is None else raw ** self.confidence_power}
+        out = {**out, "confidence": calibrated(raw, self.confidence_power)}
         if raw is not None and self.confidence_power != 1.0:
             out["raw_confidence"] = raw
         if not is_valid(out.get("command")):

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 
 from robocmd.command import validate
+from robocmd.confidence import calibrated
 from robocmd.metrics import exact_match
 
 POWERS = tuple(round(0.25 + 0.05 * i, 2) for i in range(96))  # 0.25 .. 5.0: the calibration exponents tried
@@ -108,9 +109,8 @@ def calibrate(dev: list[dict], references: dict[str, dict], noncommands: list[di
     scored = [(c, cmd, ref) for c, cmd, ref in scored if c is not None and cmd is not None]
     power = fit_power([c for c, _, _ in scored], [exact_match(cmd, ref) for _, cmd, ref in scored])
 
-    def calibrated(p: dict) -> dict:
-        raw = raw_confidence(p)
-        return {**p, "confidence": None if raw is None else raw ** power}
+    def recalibrated(p: dict) -> dict:
+        return {**p, "confidence": calibrated(raw_confidence(p), power)}
 
-    best, _ = choose_threshold([calibrated(p) for p in dev], references, [calibrated(p) for p in noncommands])
+    best, _ = choose_threshold([recalibrated(p) for p in dev], references, [recalibrated(p) for p in noncommands])
     return {"confidence_power": power, **best}

@@ -17,49 +17,52 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path[:0] = [str(ROOT), str(ROOT / "stages")]
-
-from infer import build_parser  # noqa: E402
+sys.path.insert(0, str(ROOT))
 
 from robocmd import config  # noqa: E402
-from robocmd.command import validate  # noqa: E402
+from robocmd.command import EMPTY_COMMAND, validate  # noqa: E402
+from robocmd.grounding.semantic_map import SemanticMap  # noqa: E402
+from robocmd.guided import GuidedMethod  # noqa: E402
 from robocmd.jsonl import read_jsonl  # noqa: E402
 from robocmd.metrics import exact_match  # noqa: E402
-from robocmd.nlu_map import MapFit  # noqa: E402
+from robocmd.nlu import load_grammar_nlu  # noqa: E402
 
 
 def frames(command: dict | None) -> dict | None:
     return None if command is None else {"frames": command["frames"]}
 
 
+def stored_reply(said: dict, select: dict) -> dict:
+    """The decoder's answer as guided saw it, rebuilt from the stored trace; its confidence is already on the
+    calibrated scale (the select attempt's), hence llm_power 1 below."""
+    decoded = next(a for a in said["attempts"] if a["kind"] == "constrained")
+    command = validate(decoded["output"]) if decoded["output"] else EMPTY_COMMAND
+    return {"output": decoded["output"], "command": command, "attempts": [decoded],
+            "confidence": select["confidences"]["constrained"]}
+
+
 def main() -> int:
     dev = read_jsonl(ROOT / "data/split/dev.jsonl", required=("id", "sentence", "command"))
     stored = {p["id"]: p for p in read_jsonl(ROOT / "data/predictions/guided/dev.jsonl", required=("id", "attempts"))}
-    grammar_power = config.section(config.load(ROOT / config.PARAMS_FILE), "infer.guided")["grammar_power"]
-    nlu = build_parser("grammar_nlu", ["lexicon=data/lexicon.json"])
-    parses = nlu.predict_many([r["sentence"] for r in dev], [r.get("map") for r in dev])
+    settings = config.section(config.load(ROOT / config.PARAMS_FILE), "infer.guided")
+    nlu = load_grammar_nlu(str(ROOT / "data/lexicon.json"), **settings["grammar"])
+    guided = GuidedMethod(nlu, None, settings["grammar_power"], 1.0)  # the shipped selection rule, GuidedMethod._select
     right = {"no map": 0, "confidence": 0, "map fit": 0}
-    for record, parse in zip(dev, parses):
+    for record in dev:
         said = stored[record["id"]]
-        select = next((a for a in said["attempts"] if a["kind"] == "select"), None)
         gold = record["command"]
         right["no map"] += exact_match(frames(said["command"]), gold)
+        select = next((a for a in said["attempts"] if a["kind"] == "select"), None)
         if select is None:  # refused before the method (speech act, input): the same answer with a map
             right["confidence"] += exact_match(frames(said["command"]), gold)
             right["map fit"] += exact_match(frames(said["command"]), gold)
             continue
-        decoded = next(a for a in said["attempts"] if a["kind"] == "constrained")
-        reply = validate(decoded["output"]) if decoded["output"] else None
-        grammar = parse["command"] if parse["command"]["frames"] else None
-        grammar_conf = parse.get("raw_confidence", parse["confidence"]) ** grammar_power if grammar else 0.0
-        by_confidence = grammar if grammar_conf > select["confidences"]["constrained"] else reply
-        by_fit = by_confidence
-        if record.get("map") and grammar and reply and grammar["frames"] != reply["frames"]:
-            fit = MapFit(record["map"])
-            if fit(grammar) != fit(reply):
-                by_fit = grammar if fit(grammar) > fit(reply) else reply
-        right["confidence"] += exact_match(frames(by_confidence), gold)
-        right["map fit"] += exact_match(frames(by_fit), gold)
+        # the sentence as the method saw it (after normalizing and stripping added words), with the map
+        semantic_map = SemanticMap.from_json(record["map"]) if record.get("map") else None
+        parse = nlu.predict_many([said.get("stripped", said["normalized"])], [semantic_map])[0]
+        reply = stored_reply(said, select)
+        right["confidence"] += exact_match(frames(guided._select(parse, reply)["command"]), gold)
+        right["map fit"] += exact_match(frames(guided._select(parse, reply, semantic_map)["command"]), gold)
     for design, n in right.items():
         print(f"guided, {design:10}: dev EM {n}/{len(dev)} = {n / len(dev):.3f}")
     return 0

@@ -21,6 +21,7 @@ from _cv import cv_params
 from _params import ROOT, section
 
 from robocmd.compare import compare_scores
+from robocmd.confidence import calibrated
 from robocmd.jsonl import read_jsonl, write_json, write_jsonl
 from robocmd.plots import write_reliability
 from robocmd.stats import bootstrap_interval, expected_calibration_error
@@ -67,7 +68,7 @@ def calibration(predictions: list[list[dict]], scores: list[list[dict]], ev: dic
     raw = [[raw_confidence(p) or 0.0 for p in fold] for fold in predictions]
     exact = [[bool(s["exact"]) for s in fold] for fold in scores]
     powers = cross_fitted_powers(raw, exact)
-    fitted = [[c ** t for c in fold] for fold, t in zip(raw, powers)]
+    fitted = [[calibrated(c, t) for c in fold] for fold, t in zip(raw, powers)]
     rows = [[{**s, "confidence": c} for s, c in zip(fold, conf)] for fold, conf in zip(scores, fitted)]
     return {"ece": ece_entry(list(zip(flat(as_run), flat(exact))), ev),
             "ece_cross_fitted": ece_entry(list(zip(flat(fitted), flat(exact))), ev),

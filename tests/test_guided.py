@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from robocmd.command import canonical_text
-from robocmd.guided import GuidedMethod, calibrated
+from robocmd.guided import GuidedMethod, side_confidence
 from robocmd.llm import LLMOptions
 from robocmd.parser import is_failure
 
@@ -71,8 +71,9 @@ def test_a_confident_abstention_can_overrule_an_unsure_action():
 
 
 def test_calibrated_confidence_known_answers():
-    assert calibrated(result(GO, 0.5), 2.0) == 0.25
-    assert calibrated(result(GO, 0.9, failed=True), 1.0) == 0.0
+    assert side_confidence(result(GO, 0.5), 2.0) == 0.25
+    assert side_confidence(result(GO, 0.9, failed=True), 1.0) == 0.0
+    assert side_confidence(result(GO, None), 2.0) == 0.0
     with pytest.raises(ValueError, match="powers must be > 0"):
         GuidedMethod(None, None, 0.0, 1.0)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from robocmd.command import canonical_text
+from robocmd.confidence import calibrated as calibrated_confidence
 from robocmd.thresholds import calibrate, choose_threshold, cross_fitted_powers, fit_power, original_command, replay
 
 GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
@@ -80,3 +81,10 @@ def test_cross_fitted_powers_fit_each_fold_on_the_others_only():
     assert powers[1] == 2.0 and powers[0] == powers[2] == 1.5
     with pytest.raises(ValueError, match="2 folds of confidences, 1 of outcomes"):
         cross_fitted_powers(folds[:2], right[:1])
+
+
+def test_calibrated_is_raw_to_the_power_clipped_to_the_unit_interval():
+    assert calibrated_confidence(0.5, 2.0) == 0.25
+    assert calibrated_confidence(0.81, 0.5) == pytest.approx(0.9)
+    assert calibrated_confidence(1.3, 2.0) == 1.0 and calibrated_confidence(-0.1, 2.0) == 0.0
+    assert calibrated_confidence(None, 2.0) is None
