@@ -12,28 +12,19 @@ from __future__ import annotations
 
 from robocmd.verb_forms import ACTION_VERBS, ING, PAST_ONLY, THIRD_PERSON
 from robocmd.word_classes import (
-    ADVERBS,
-    AUXILIARIES,
-    DETERMINERS,
-    FAMILY,
-    FILLER_PAIRS,
-    FILLERS,
-    JOINED,
-    NEGATIONS,
-    OBJECT_PRONOUNS,
-    PARTICLES,
-    PREPOSITIONS,
-    RELATIVES,
-    SUBJECT_PRONOUNS,
-    WH_WORDS,
+    ADVERBS, AUXILIARIES, DETERMINERS, FAMILY, FILLER_PAIRS, FILLERS, JOINED, NEGATIONS, OBJECT_PRONOUNS, PARTICLES,
+    PREPOSITIONS, RELATIVES, SUBJECT_PRONOUNS, WH_WORDS,
 )
 
+# Words a verb's object or complement starts with: "bring ME", "go TO", "turn ON", "grab THE".
+OBJECT_START = DETERMINERS | OBJECT_PRONOUNS | PREPOSITIONS | PARTICLES | frozenset(
+    "this that these those everything something anything one".split())
 # Closed-class words: never a subject noun, a name or a clause of their own.
 CLOSED = (DETERMINERS | PREPOSITIONS | AUXILIARIES | NEGATIONS | RELATIVES | WH_WORDS | ADVERBS
-           | frozenset("to and or but if when while because as than so not".split()))
+          | frozenset("to and or but if when while because as than so not".split()))
 # -ing words that are nouns, not gerunds.
 NOT_GERUNDS = frozenset("thing something anything everything nothing morning evening ceiling ring king string "
-                         "building wing sibling pudding clothing bedding railing painting spring swing".split())
+                        "building wing sibling pudding clothing bedding railing painting spring swing".split())
 
 
 def expand(words) -> list[str]:
@@ -58,7 +49,7 @@ def opening(w: list[str], i: int = 0) -> int:
     return i
 
 
-def word_at(w: list[str], i: int) -> str:
+def at(w: list[str], i: int) -> str:
     return w[i] if 0 <= i < len(w) else ""
 
 

@@ -1,41 +1,37 @@
 """Is the sentence asking for an action at all? Never act on "don't" (issue #20).
 
 A command names an action and asks for it. Four kinds of sentence name an action and do not ask:
-
 - ``prohibition``: "don't open the fridge", "stop following me", "no need to bring the towel";
 - ``report``: "i already closed the window", "the kids are opening the fridge";
 - ``question`` (about an action): "did you close the window", "who moved my keys";
 - ``mention``: habits, abilities, words, wishes: "carrying boxes is hard work", "my friend 's robot
   can open doors", "the word bring has five letters", "i wish someone would cook".
 
-``classify(words)`` reads the normalized words (robocmd.normalize: lower case, no punctuation,
-Penn clitics split: "do n't", "let 's") and answers ``SpeechAct(kind, cue)``; kind "request"
-means: not one of the four, let the method decide (greetings and questions to the robot go on to
-the methods, which have their own gates). ``CommandParser`` calls it on every method's input.
+``classify(words)`` reads the normalized words (robocmd.normalize: lower case, no punctuation, Penn clitics
+split: "do n't", "let 's") and answers ``SpeechAct(kind, cue)``; kind "request" means: not one of the four, let
+the method decide (greetings and questions to the robot go on to the methods, which have their own gates).
+``CommandParser`` calls it on every method's input.
 
 The order of the tests is the design:
-1. a prohibition anywhere wins, whatever else the sentence asks ("leave it, don't touch the
-   glass"): a robot told not to act must not act;
+1. a prohibition anywhere wins, whatever else the sentence asks ("leave it, don't touch the glass"): a robot
+   told not to act must not act;
 2. a story or a word talked about ("in the video the robot brings a cup", "grab is a word");
-3. a request cue keeps the sentence a command even beside a report or a need: "can / could /
-   would you", "why do n't you", "you should", "i need you to", "please", "let 's", or an action
-   verb in the imperative where a clause opens ("i 'm hungry go to the kitchen");
-4. a description of the surroundings ("there are ...", "this is ...", "you are in ...") is a
-   HuRIC command (Being_located, Being_in_category): passed on;
-5. then a question, a report, a mention, each from the shape of its verb: an auxiliary first
-   ("did you ..."), a subject with a past tense, a perfect or a progressive ("i closed", "he has
-   taken", "mom is cooking"), a habit, an ability, an infinitive or a gerund subject.
-The cues are linguistic (verb forms from robocmd.verb_forms, closed word classes), so that
-commands stay commands: every HuRIC train and dev command is a "request" here
-(scripts/check_speech_acts.py prints the figures).
+3. a request cue keeps the sentence a command even beside a report or a need: "can / could / would you",
+   "why do n't you", "you should", "i need you to", "please", "let 's", or an action verb in the imperative
+   where a clause opens ("i 'm hungry go to the kitchen");
+4. a description of the surroundings ("there are ...", "this is ...", "you are in ...") is a HuRIC command
+   (Being_located, Being_in_category): passed on;
+5. then a question, a report, a mention, each from the shape of its verb (robocmd.clause_shape): an auxiliary
+   first ("did you ..."), a subject with a past tense, a perfect or a progressive ("i closed", "he has taken",
+   "mom is cooking"), a habit, an ability, an infinitive or a gerund subject.
+The cues are linguistic (verb forms, closed word classes), so that commands stay commands: every HuRIC train
+and dev command is a "request" here (scripts/check_speech_acts.py prints the figures).
 
 Example:
     >>> classify("do n't open the fridge".split())
     SpeechAct(kind='prohibition', cue="do n't")
-    >>> classify("stop the tap".split()).kind, classify("robot why do n't you go around".split()).kind
-    ('request', 'request')
-    >>> classify("who moved my keys".split()).kind
-    'question'
+    >>> classify("stop the tap".split()).kind, classify("who moved my keys".split()).kind
+    ('request', 'question')
 """
 
 from __future__ import annotations
@@ -43,39 +39,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from robocmd.clause_shape import (
-    CLOSED,
-    before_adverbs,
-    chain_start,
-    clear_subject,
-    expand,
-    is_gerund,
-    opening,
-    plural_noun,
-    span,
-    subject_kind,
-    verbish,
-    word_at,
+    CLOSED, OBJECT_START, at, before_adverbs, chain_start, clear_subject, expand, is_gerund, opening, plural_noun,
+    span, subject_kind, verbish,
 )
 from robocmd.verb_forms import ACTION_VERBS, AMBIGUOUS_PAST, ING, PAST_ONLY, THIRD_PERSON
 from robocmd.word_classes import (
-    AUXILIARIES,
-    BE,
-    CLAUSE_WORDS,
-    COORDINATORS,
-    DETERMINERS,
-    FAMILY,
-    FILLERS,
-    HABIT_ADVERBS,
-    HAVE,
-    MODALS,
-    NEGATIONS,
-    OBJECT_PRONOUNS,
-    PARTICLES,
-    PREPOSITIONS,
-    RELATIVES,
-    SUBJECT_PRONOUNS,
-    TIME_CUES,
-    WH_WORDS,
+    AUXILIARIES, BE, CLAUSE_WORDS, COORDINATORS, DETERMINERS, FAMILY, FILLERS, HABIT_ADVERBS, HAVE, MODALS, NEGATIONS,
+    OBJECT_PRONOUNS, PREPOSITIONS, RELATIVES, SUBJECT_PRONOUNS, TIME_CUES, WH_WORDS,
 )
 
 KINDS = ("request", "prohibition", "report", "question", "mention")
@@ -87,9 +57,6 @@ class SpeechAct:
     cue: str = ""   # the words that decided it ("" for a request with no cue)
 
 
-# Words a verb's object or complement starts with: "bring ME", "go TO", "turn ON", "grab THE".
-_OBJECT_START = DETERMINERS | OBJECT_PRONOUNS | PREPOSITIONS | PARTICLES | frozenset(
-    "this that these those everything something anything one".split())
 # Verbs that take a bare infinitive after their object: "let us put", "saw the cat go".
 _CAUSATIVE = frozenset("let lets make makes made help helps helped see saw sees watch watched hear heard".split())
 # Stories, shows and games: what happens in them is told, not asked ("in the video the robot brings a cup").
@@ -115,7 +82,6 @@ _ADJECTIVE_VERBS = frozenset("open close clean dry empty".split())
 _NICE = frozenset("nice great good lovely cool helpful wonderful fantastic better perfect".split())
 
 
-
 # --- 1. prohibitions ---------------------------------------------------------------------------
 
 def _clause_start(w: list[str], k: int, first: int) -> bool:
@@ -131,32 +97,32 @@ def prohibition(w: list[str]) -> str | None:
     """
     first = opening(w)
     for k, word in enumerate(w):
-        nxt, nxt2 = word_at(w, k + 1), word_at(w, k + 2)
+        nxt, nxt2 = at(w, k + 1), at(w, k + 2)
         if word == "do" and nxt in NEGATIONS:
-            before = word_at(w, k - 1)
+            before = at(w, k - 1)
             if before == "why":
                 continue  # "why do n't you go around": HuRIC 3123, a request
-            if nxt2 == "you" and word_at(w, k + 3) in ("think", "know", "want", "like", "remember", "see", "mind"):
+            if nxt2 == "you" and at(w, k + 3) in ("think", "know", "want", "like", "remember", "see", "mind"):
                 continue  # "do n't you think ..."
-            if nxt2 == "forget" or (nxt2 in ("hesitate", "fail") and word_at(w, k + 3) == "to"):
+            if nxt2 == "forget" or (nxt2 in ("hesitate", "fail") and at(w, k + 3) == "to"):
                 continue  # "do n't forget to close the window", "do n't forget the pen" ask for the action
             if (before in SUBJECT_PRONOUNS and before != "it") or before in ("you", "if") or before in RELATIVES:
                 # ("leave it , do n't touch the glass": "it" ends the clause before)
                 # "i do n't know" is not a prohibition; "you do n't need to check" and "we do n't need you to" are
                 if nxt2 in ("need", "have") and before in ("you", "we"):
-                    return span(w, k - 1, 5 if word_at(w, k + 3) in ("to", "you") else 4)
+                    return span(w, k - 1, 5 if at(w, k + 3) in ("to", "you") else 4)
                 continue
             return span(w, k, 2)
         if word == "never" and _clause_start(w, k, first) and nxt not in ("mind", "forget"):
             return "never"
         if word in ("must", "should", "may", "can", "ca", "shall") and nxt in NEGATIONS and \
-                (word_at(w, k - 1) == "you" or (word in ("must", "should") and _clause_start(w, k, first))):
-            return span(w, k - 1 if word_at(w, k - 1) == "you" else k, 3 if word_at(w, k - 1) == "you" else 2)
+                (at(w, k - 1) == "you" or (word in ("must", "should") and _clause_start(w, k, first))):
+            return span(w, k - 1 if at(w, k - 1) == "you" else k, 3 if at(w, k - 1) == "you" else 2)
         if word == "not" and nxt == "allowed" and nxt2 == "to":
             return "not allowed to"
-        if word == "not" and nxt == "to" and (word_at(w, k - 1) in _SAYING or word_at(w, k - 2) in _SAYING
-                                              or word_at(w, k - 1) == "try"):
-            return span(w, k - 2 if word_at(w, k - 2) in _SAYING else k - 1, 4 if word_at(w, k - 2) in _SAYING else 3)
+        if word == "not" and nxt == "to" and (at(w, k - 1) in _SAYING or at(w, k - 2) in _SAYING
+                                              or at(w, k - 1) == "try"):
+            return span(w, k - 2 if at(w, k - 2) in _SAYING else k - 1, 4 if at(w, k - 2) in _SAYING else 3)
         if word == "no" and nxt in ("need", "more") and (nxt == "need" or is_gerund(nxt2)):
             return span(w, k, 2)
         if word == "under" and nxt == "no" and nxt2 == "circumstances":
@@ -165,7 +131,7 @@ def prohibition(w: list[str]) -> str | None:
             return span(w, k, 3)
         if word in ("stop", "quit", "avoid") and is_gerund(nxt) and _clause_start(w, k, first):
             return span(w, k, 2)
-        if word == "not" and nxt in _OBJECT_START and nxt != "now" and (k == first or word_at(w, k - 1) == "no"):
+        if word == "not" and nxt in OBJECT_START and nxt != "now" and (k == first or at(w, k - 1) == "no"):
             return span(w, k, 2)  # "no , not the red mug": a correction that calls the action off
     return None
 
@@ -179,7 +145,7 @@ def story_or_word(w: list[str]) -> str | None:
              story_or_word("grab is an informal word".split()) == "grab is"
     """
     first = opening(w)
-    a, b, c = word_at(w, first), word_at(w, first + 1), word_at(w, first + 2)
+    a, b, c = at(w, first), at(w, first + 1), at(w, first + 2)
     if a in ("in", "on") and (b in _FRAME_NOUNS or (b in DETERMINERS and c in _FRAME_NOUNS)):
         return span(w, first, 2 if b in _FRAME_NOUNS else 3)
     if a in ACTION_VERBS and b in _AFTER_VERB_AS_WORD:
@@ -189,7 +155,7 @@ def story_or_word(w: list[str]) -> str | None:
     for k, word in enumerate(w):
         if word in _WORD_TALK:
             return word
-        if word in ("say", "says", "said") and word_at(w, k + 1) in ACTION_VERBS and word_at(w, k + 2) not in _OBJECT_START:
+        if word in ("say", "says", "said") and at(w, k + 1) in ACTION_VERBS and at(w, k + 2) not in OBJECT_START:
             return span(w, k, 2)  # "my brother says bring instead of take"
     return None
 
@@ -205,14 +171,14 @@ def _imperative(w: list[str], j: int, first: int, doubts: bool, asked: bool) -> 
     without "and" does not leave either ("did you see the cat go out"). After a report a run-on
     clause is a command: "i dropped my fork bring me a new one".
     """
-    if w[j] not in _REQUEST_VERBS or word_at(w, j + 1) in _AFTER_VERB_AS_WORD or word_at(w, j + 1) in MODALS:
+    if w[j] not in _REQUEST_VERBS or at(w, j + 1) in _AFTER_VERB_AS_WORD or at(w, j + 1) in MODALS:
         return False
     if j == first:
         return True
     before = w[j - 1]
     if j == first + 1 and subject_kind(w, first) == "name":
         return True  # "michael carry me the phone", "tom put the keys ..."
-    if (before in CLAUSE_WORDS or before in FILLERS) and word_at(w, j - 2) not in DETERMINERS:
+    if (before in CLAUSE_WORDS or before in FILLERS) and at(w, j - 2) not in DETERMINERS:
         return not (doubts and before in COORDINATORS)  # ("did THE ROBOT clean": a noun, not an address)
     # a run-on clause ("i 'm hungry go to the kitchen"): after an open-class word, an object follows
     if asked or before in CLOSED or before in SUBJECT_PRONOUNS or before in OBJECT_PRONOUNS or before == "you" \
@@ -220,11 +186,11 @@ def _imperative(w: list[str], j: int, first: int, doubts: bool, asked: bool) -> 
         return False
     if any(w[k] in _CAUSATIVE for k in range(max(0, j - 3), j)):
         return False  # "let us put", "saw the cat go"
-    if w[j] in _ADJECTIVE_VERBS and word_at(w, j + 1) not in DETERMINERS | OBJECT_PRONOUNS:
+    if w[j] in _ADJECTIVE_VERBS and at(w, j + 1) not in DETERMINERS | OBJECT_PRONOUNS:
         return False  # "leave the window open by mistake": an adjective; "a mess clean it up": a verb
     if not any(verbish(x) for x in w[first:j]):
         return False  # only a noun phrase before: its subject ("the robot put my book on the shelf")
-    return word_at(w, j + 1) in _OBJECT_START or j + 1 == len(w)
+    return at(w, j + 1) in OBJECT_START or j + 1 == len(w)
 
 
 def request(w: list[str], doubt_from: int | None = None, asked: bool = False) -> str | None:
@@ -237,7 +203,7 @@ def request(w: list[str], doubt_from: int | None = None, asked: bool = False) ->
     """
     first = opening(w)
     for k, word in enumerate(w):
-        nxt = word_at(w, k + 1)
+        nxt = at(w, k + 1)
         if word in ("can", "could", "would", "will", "may", "might", "wo", "ca", "shall") and nxt == "you":
             return span(w, k, 2)
         if word == "why" and span(w, k + 1, 3) == "do n't you":
@@ -246,15 +212,15 @@ def request(w: list[str], doubt_from: int | None = None, asked: bool = False) ->
             return "why not"
         if word == "you" and (nxt in ("should", "must") or span(w, k + 1, 2) in ("need to", "have to", "'d better")):
             return span(w, k, 2)
-        if word in ("need", "want", "like", "love") and nxt == "you" and word_at(w, k + 2) in ("to", "in", "here"):
+        if word in ("need", "want", "like", "love") and nxt == "you" and at(w, k + 2) in ("to", "in", "here"):
             return span(w, k, 3)  # "i need you to bring ...", "i 'd like you to", "i need you in the bathroom"
         if word == "please":
             return "please"
-        if word in ("forget", "remember") and nxt == "to" and (word_at(w, k - 1) in NEGATIONS or _clause_start(w, k, first)):
-            return span(w, k - 1, 3) if word_at(w, k - 1) in NEGATIONS else span(w, k, 2)  # "do n't forget to close it"
+        if word in ("forget", "remember") and nxt == "to" and (at(w, k - 1) in NEGATIONS or _clause_start(w, k, first)):
+            return span(w, k - 1, 3) if at(w, k - 1) in NEGATIONS else span(w, k, 2)  # "do n't forget to close it"
         if word == "let" and nxt in ("'s", "us", "me"):
             return span(w, k, 2)
-        if word == "if" and nxt == "you" and word_at(w, k - 1) in _NICE:
+        if word == "if" and nxt == "you" and at(w, k - 1) in _NICE:
             return span(w, k - 1, 3)  # "it would be great if you brought ..."
     for j in range(len(w)):
         if _imperative(w, j, first, doubt_from is not None and doubt_from < j, asked):
@@ -270,9 +236,9 @@ def scene(w: list[str]) -> str | None:
     Example: scene("this is a bed room where we can find a bed".split()) == "this is"
     """
     first = opening(w)
-    a, b = word_at(w, first), word_at(w, first + 1)
+    a, b = at(w, first), at(w, first + 1)
     if (a == "there" and b in ("is", "are", "'s", "was", "were")) or (a in ("this", "here") and b in ("is", "'s")) \
-            or (a == "these" and b == "are") or (a == "you" and b in ("are", "'re") and word_at(w, first + 2) in PREPOSITIONS) \
+            or (a == "these" and b == "are") or (a == "you" and b in ("are", "'re") and at(w, first + 2) in PREPOSITIONS) \
             or (a == "in" and b == "this"):
         return span(w, first, 2)
     return None
@@ -287,9 +253,9 @@ def question(w: list[str]) -> str | None:
              question("why do n't you go around".split()) is None
     """
     first = opening(w)
-    a, b = word_at(w, first), word_at(w, first + 1)
+    a, b = at(w, first), at(w, first + 1)
     if a in ("did", "have", "has", "had", "was", "were"):
-        after = word_at(w, first + 2) if b in NEGATIONS else b
+        after = at(w, first + 2) if b in NEGATIONS else b
         if after and after not in ("a", "an", "some", "any", "to", "no"):
             return span(w, first, 2 if b in NEGATIONS else 1)
     if a in ("is", "are", "am") and any(is_gerund(x) for x in w[first + 2:first + 5]):
@@ -300,7 +266,7 @@ def question(w: list[str]) -> str | None:
         if b in PAST_ONLY or b in AMBIGUOUS_PAST:
             return span(w, first, 2)  # "who moved my keys", "who put the towel on the bed"
         for k in range(first + 1, min(first + 5, len(w))):
-            if w[k] in ("did", "have", "has", "had", "was", "were") or (w[k] == "'s" and word_at(w, k + 1) == "been"):
+            if w[k] in ("did", "have", "has", "had", "was", "were") or (w[k] == "'s" and at(w, k + 1) == "been"):
                 return span(w, first, k - first + 1) if k - first < 3 else f"{a} ... {w[k]}"
             if w[k] in ("is", "are") and any(x in ING for x in w[k + 1:k + 4]):
                 return f"{a} ... {w[k]}"
@@ -317,28 +283,28 @@ def report(w: list[str]) -> tuple[str, int] | None:
     for j, word in enumerate(w):
         k = before_adverbs(w, j)
         subject = subject_kind(w, k)
-        before = word_at(w, k)
+        before = at(w, k)
         cue = span(w, k, j - k + 1) if k >= 0 else word
         if word in PAST_ONLY:
-            if before in ("was", "were") or before in HAVE or (before == "'s" and word_at(w, k - 1) != "let"):
+            if before in ("was", "were") or before in HAVE or (before == "'s" and at(w, k - 1) != "let"):
                 return cue, k  # a past passive or a perfect: "the cups were cleaned", "he 's taken"
             if subject is not None:
                 return cue, k
         elif word in AMBIGUOUS_PAST:
             if before in HAVE:
                 return cue, k
-            follows = word_at(w, j + 1) in _OBJECT_START
+            follows = at(w, j + 1) in OBJECT_START
             if follows and (clear_subject(w, k) or (subject in ("you", "name") and time_cue)):
                 return cue, k
-        if word in ING and (before in BE - {"being"}) and not (before == "'s" and word_at(w, k - 1) == "let"):
+        if word in ING and (before in BE - {"being"}) and not (before == "'s" and at(w, k - 1) == "let"):
             s = chain_start(w, k)
             if subject_kind(w, s) is not None:
                 return span(w, s, j - s + 1), s  # "mom is cooking", "the kids have been leaving"
         if word in ING and before in ("keep", "keeps", "kept") and subject_kind(w, k - 1) is not None:
             return span(w, k - 1, j - k + 2), k - 1  # "my brother keeps taking my charger"
-        if word == "used" and word_at(w, j + 1) == "to" and subject is not None:
+        if word == "used" and at(w, j + 1) == "to" and subject is not None:
             return span(w, k, j - k + 2), k
-        if word in ACTION_VERBS and before in NEGATIONS and word_at(w, k - 1) == "did" and subject_kind(w, k - 2) is not None:
+        if word in ACTION_VERBS and before in NEGATIONS and at(w, k - 1) == "did" and subject_kind(w, k - 2) is not None:
             return span(w, k - 2, j - k + 3), k - 2  # "anna did n't close the window"
     return None
 
@@ -354,23 +320,23 @@ def mention(w: list[str]) -> str | None:
         return w[first]  # a gerund subject: "carrying boxes upstairs is hard work"
     for j, word in enumerate(w):
         k = before_adverbs(w, j)
-        before = word_at(w, k)
-        nxt = word_at(w, j + 1)
+        before = at(w, k)
+        nxt = at(w, j + 1)
         if word == "wish" and subject_kind(w, k) is not None:
             return span(w, k, j - k + 1)
-        if word in _LIKING and (word_at(w, j - 1) not in _WOULD) and subject_kind(w, k) is not None and (
-                (nxt == "to" and word_at(w, j + 2) in ACTION_VERBS) or is_gerund(nxt)):
+        if word in _LIKING and (at(w, j - 1) not in _WOULD) and subject_kind(w, k) is not None and (
+                (nxt == "to" and at(w, j + 2) in ACTION_VERBS) or is_gerund(nxt)):
             return span(w, k, j - k + 2)  # "my dog loves to fetch sticks", "she loves moving furniture"
         if word == "if" and before in _NICE and nxt != "you":
             return span(w, k, 2)  # "it would be nice if the dishes cleaned themselves"
-        if word in _SAYING and word_at(w, j + 1 + (nxt in OBJECT_PRONOUNS - {"you"} or nxt == "people")) in ("to", "how"):
+        if word in _SAYING and at(w, j + 1 + (nxt in OBJECT_PRONOUNS - {"you"} or nxt == "people")) in ("to", "how"):
             return span(w, j, 3)  # "the recipe says to put ...", "the doctor told me to take a walk"
         if word in ACTION_VERBS and before in MODALS | {"can", "cannot"} | NEGATIONS:
             m = k if before not in NEGATIONS else k - 1
             modal_subject = subject_kind(w, before_adverbs(w, m))
             negated = before in NEGATIONS
-            who = word_at(w, before_adverbs(w, m))
-            if word_at(w, m) in MODALS and modal_subject is not None and modal_subject != "you" \
+            who = at(w, before_adverbs(w, m))
+            if at(w, m) in MODALS and modal_subject is not None and modal_subject != "you" \
                     and not (negated and who in ("i", "we")) and modal_subject != "name":
                 return span(w, before_adverbs(w, m), j - before_adverbs(w, m) + 1)  # "my friend 's robot can open"
         if word in HABIT_ADVERBS and clear_subject(w, j - 1):
@@ -378,13 +344,13 @@ def mention(w: list[str]) -> str | None:
         if word in THIRD_PERSON and (subject_kind(w, j - 1) == "relative" or (
                 subject_kind(w, j - 1) in ("pronoun", "np", "family") and nxt not in AUXILIARIES)):
             return span(w, j - 1, 2)  # "the hotel robot brings towels", "a robot that cooks"
-        plural_subject = subject_kind(w, j - 1) == "relative" or word_at(w, j - 1) in ("they", "we", "people") or (
+        plural_subject = subject_kind(w, j - 1) == "relative" or at(w, j - 1) in ("they", "we", "people") or (
             subject_kind(w, j - 1) in ("np", "plural") and plural_noun(w[j - 1]))
         if word in ACTION_VERBS and plural_subject and nxt not in AUXILIARIES:
             return span(w, j - 1, 2)  # "robots that move chairs", "in my country we take our shoes off"
         if word == "to" and nxt in ACTION_VERBS and before not in _NEED_BEFORE_TO and before != "you" \
-                and not (before in _LIKING and word_at(w, k - 1) in _WOULD) and not (
-                    before == "like" and word_at(w, k - 1) in ("would", "'d")):
+                and not (before in _LIKING and at(w, k - 1) in _WOULD) and not (
+                    before == "like" and at(w, k - 1) in ("would", "'d")):
             return span(w, j, 2)  # "learning to cook", "it must be hard to carry a fridge"
         if word in ING and before in ("of", "at", "about", "for") and k >= 0:
             return span(w, k, 2)  # "i 'm scared of leaving the gas on"
