@@ -75,7 +75,8 @@ def read_map_file(path: Path):
 
 def _parse(args) -> int:
     from robocmd.inputs import read_input_lines
-    from robocmd.parser import CommandParser, refused
+    from robocmd.parser import CommandParser
+    from robocmd.results import refused
 
     if not args.input and not args.text:
         print("robocmd parse: give a command, or --input FILE", file=sys.stderr)
@@ -97,7 +98,7 @@ def _parse(args) -> int:
     results = dict(zip((line.number for line in readable), parser.predict_many([line.sentence for line in readable], given)))
     rows = []
     for line in lines:  # one output row per input line, in order
-        result = results[line.number] if line.error is None else refused(None, line.error)
+        result = results[line.number] if line.error is None else refused(line.error)
         rows.append(json.dumps({"sentence": line.sentence, **line.extra, **result}, ensure_ascii=False) + "\n")
     if args.output:
         args.output.write_text("".join(rows), encoding="utf-8")

@@ -30,6 +30,7 @@ from robocmd.command_grammar import (
 from robocmd.drafts import COPY_DRAFT, DRAFT_MATCH, CopyIndex, ReplyMemory
 from robocmd.forward import warm_prefix
 from robocmd.generate import confidence, generate, min_token_confidence, sequence_confidence
+from robocmd.results import Attempt, attempt, result
 
 RECENT_REPLIES = 16   # replies kept as drafts of the command language's structure ('"}}]}' after a last value, ...)
 
@@ -90,15 +91,15 @@ def salvage(text: str) -> dict:
     return EMPTY_COMMAND
 
 
-def finish(text: str, accepted: bool, error: str | None) -> tuple[dict, dict]:
+def finish(text: str, accepted: bool, error: str | None) -> tuple[dict, Attempt]:
     """(command, attempt) for one decoded row."""
     if accepted:
         try:
-            return validate(text), {"kind": "constrained", "output": text, "error": None}
+            return validate(text), attempt("constrained", text)
         except CommandError as err:  # would be a bug in build_grammar: say so rather than hide it
-            return EMPTY_COMMAND, {"kind": "constrained", "output": text, "error": f"grammar admitted an invalid command: {err}"}
+            return EMPTY_COMMAND, attempt("constrained", text, f"grammar admitted an invalid command: {err}")
     why = error or "cut by max_new_tokens before the command was complete; kept its complete frames"
-    return salvage(text), {"kind": "constrained", "output": text, "error": why}
+    return salvage(text), attempt("constrained", text, why)
 
 
 # ---------------------------------------------------------------- the method
@@ -204,10 +205,9 @@ class ConstrainedDecoder:
             body = [t for t in g.tokens if t != self.lltok.eos_token]
             # llguidance's bytes, not tokenizer.decode: its clean-up would turn "kitchen ." into "kitchen."
             text = self.lltok.decode_bytes(body).decode("utf-8", errors="replace")
-            command, attempt = finish(text, c.accepted(r), c.errors[r])
-            attempt.update(new_tokens=g.new_tokens, finished=g.finished, forced_tokens=sum(g.forced),
-                           **_confidences(g))
-            results.append({"output": text, "command": command, "attempts": [attempt], "confidence": confidence(g)})
+            command, step = finish(text, c.accepted(r), c.errors[r])
+            step.update(new_tokens=g.new_tokens, finished=g.finished, forced_tokens=sum(g.forced), **_confidences(g))
+            results.append(result(text, command, [step], confidence(g)))
         return results
 
 

@@ -22,7 +22,7 @@ from pathlib import Path
 from robocmd.huric import gold_command
 from robocmd.jsonl import read_jsonl
 from robocmd.noncommands import CATEGORIES
-from robocmd.parser import is_failure
+from robocmd.results import is_failure
 from robocmd.metrics import (PREDICTION_FIELDS, aggregate, grounded_em, grounding_accuracy, headline as accuracy_headline,
                              score_predictions)
 from robocmd.stats import expected_calibration_error, reliability_bins

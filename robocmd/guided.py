@@ -23,13 +23,13 @@ from __future__ import annotations
 from robocmd.command import canonical_text
 from robocmd.confidence import calibrated
 from robocmd.nlu_map import MapFit
-from robocmd.parser import is_failure
+from robocmd.results import attempt, is_failure, result
 
 
-def side_confidence(result: dict, power: float) -> float:
+def side_confidence(answer: dict, power: float) -> float:
     """One side's confidence on the shared (calibrated) scale; a failed output has none: 0."""
-    confidence = calibrated(result.get("confidence"), power)
-    return 0.0 if confidence is None or is_failure(result) else confidence
+    confidence = calibrated(answer.get("confidence"), power)
+    return 0.0 if confidence is None or is_failure(answer) else confidence
 
 
 class GuidedMethod:
@@ -64,15 +64,16 @@ class GuidedMethod:
                 chose = max(fits, key=fits.get)
         winner = parse if chose == "grammar_nlu" else reply
         # each side's trace is kept under its method's name: a grammar no-parse is not a failure of guided
-        attempts = [{"kind": "grammar_nlu", "output": parse["output"], "confidence": confidences["grammar_nlu"],
-                     "error": "; ".join(a["error"] for a in parse["attempts"] if a.get("error")) or None},
+        attempts = [attempt("grammar_nlu", parse["output"],
+                            "; ".join(a["error"] for a in parse["attempts"] if a.get("error")) or None,
+                            confidence=confidences["grammar_nlu"]),
                     *reply["attempts"],
-                    {"kind": "select", "output": canonical_text(winner["command"]), "error": None, "chose": chose,
-                     "agree": agree, "confidences": confidences, **({"map_fit": fits} if fits else {})}]
+                    attempt("select", canonical_text(winner["command"]), None, chose=chose, agree=agree,
+                            confidences=confidences, **({"map_fit": fits} if fits else {}))]
         if is_failure(winner):  # both failed: the decoder's fallback stands
-            attempts.append({"kind": "fallback", "output": None, "error": "neither method gave a valid command"})
-        return {"output": winner["output"], "command": winner["command"], "attempts": attempts,
-                "confidence": max(confidences.values()) if agree else confidences[chose]}
+            attempts.append(attempt("fallback", None, "neither method gave a valid command"))
+        return result(winner["output"], winner["command"], attempts,
+                      max(confidences.values()) if agree else confidences[chose])
 
 
 def load_guided(lexicon: str = "data/lexicon.json", grammar: dict | None = None, grammar_power: float = 1.0,

@@ -39,6 +39,7 @@ from robocmd.config import BASE_MODEL_DIR
 from robocmd.forward import warm_prefix
 from robocmd.generate import Decoding, confidence, generate, min_token_confidence, sequence_confidence
 from robocmd.prompts import chat_messages, feedback_messages
+from robocmd.results import attempt, result
 
 MAX_SENTENCE_CHARS = 2000  # the parser refuses beyond 1000; this guards direct callers of predict_many
 
@@ -117,11 +118,11 @@ def load_llm(options: LLMOptions, with_adapter: bool):
 
 
 def _attempt(kind: str, round_: int, generation, error: str | None, notes=()) -> dict:
-    return {"kind": kind, "round": round_, "output": generation.text if generation else None, "error": error,
-            "notes": list(notes), "new_tokens": generation.new_tokens if generation else 0,
-            "finished": generation.finished if generation else None,
-            "p_sequence": round(sequence_confidence(generation), 6) if generation else 0.0,
-            "p_min_token": round(min_token_confidence(generation), 6) if generation else 0.0}
+    return attempt(kind, generation.text if generation else None, error, round=round_,
+                   notes=list(notes), new_tokens=generation.new_tokens if generation else 0,
+                   finished=generation.finished if generation else None,
+                   p_sequence=round(sequence_confidence(generation), 6) if generation else 0.0,
+                   p_min_token=round(min_token_confidence(generation), 6) if generation else 0.0)
 
 
 def strict_parse(reply: str) -> dict:
@@ -180,14 +181,13 @@ class LLMMethod:
             except CommandError as err:
                 command, error = None, err.feedback()
             attempts = [_attempt("prompt", 0, g, error)]
-            results.append({"output": g.text, "command": command, "attempts": attempts, "confidence": confidence(g)}
+            results.append(result(g.text, command, attempts, confidence(g))
                            if command is not None else self._fallback(attempts, "the reply is not a valid command", g.text))
         return results
 
     def _fallback(self, attempts: list[dict], reason: str | None, output: str | None = None) -> dict:
-        attempts = [*attempts, {"kind": "fallback", "round": None, "output": None, "error": reason, "notes": [],
-                                "new_tokens": 0, "finished": None}]
-        return {"output": output, "command": EMPTY_COMMAND, "attempts": attempts, "confidence": 0.0}
+        attempts = [*attempts, attempt("fallback", None, reason, round=None, notes=[], new_tokens=0, finished=None)]
+        return result(output, EMPTY_COMMAND, attempts, 0.0)
 
     def _processor_for(self, sentences: list[str]):
         if not self.options.constrained_first:
@@ -208,9 +208,9 @@ class LLMMethod:
         except Exception as err:  # noqa: BLE001 -- a missing or broken constrained decoder: say so, decode unconstrained
             processor = None
             for a in attempts:
-                a.append({"kind": "constrained", "round": 0, "output": None, "notes": [],
-                          "error": f"constrained decoding unavailable, decoding unconstrained: {type(err).__name__}: {err}",
-                          "new_tokens": 0, "finished": None})
+                a.append(attempt("constrained", None,
+                                 f"constrained decoding unavailable, decoding unconstrained: {type(err).__name__}: {err}",
+                                 round=0, notes=[], new_tokens=0, finished=None))
         todo = list(range(len(sentences)))
         for round_ in range(rounds + 1):
             if not todo:
@@ -232,22 +232,21 @@ class LLMMethod:
                 break
             still = []
             for i, g in zip(todo, generations):
-                result = canonicalize(g.text, sentences[i] if self.options.ground_values else None, self.actions)
-                error = result.error.feedback() if result.error else None
+                fixed = canonicalize(g.text, sentences[i] if self.options.ground_values else None, self.actions)
+                error = fixed.error.feedback() if fixed.error else None
                 if not g.finished and error:
                     error += f" (the reply was cut at {self.options.max_new_tokens} tokens)"
-                attempts[i].append(_attempt("prompt" if round_ == 0 else "feedback", round_, g, error, result.notes))
+                attempts[i].append(_attempt("prompt" if round_ == 0 else "feedback", round_, g, error, fixed.notes))
                 replies[i], errors[i] = g.text, error
-                if result.command is not None:
-                    commands[i], used[i] = result.command, g
+                if fixed.command is not None:
+                    commands[i], used[i] = fixed.command, g
                 else:
                     still.append(i)
             todo = still
         results = []
         for i in range(len(sentences)):
             if commands[i] is not None:
-                results.append({"output": replies[i], "command": commands[i], "attempts": attempts[i],
-                                "confidence": confidence(used[i])})
+                results.append(result(replies[i], commands[i], attempts[i], confidence(used[i])))
             else:
                 results.append(self._fallback(attempts[i], f"no valid command after {rounds} feedback round(s): "
                                               f"{errors[i]}; answered with no frames", replies[i]))

@@ -48,6 +48,7 @@ from robocmd.nlu_grammar import grammar_text, rule_names
 from robocmd.nlu_map import MapFit
 from robocmd.nlu_tagger import WordTagger, tokenize
 from robocmd.nlu_trust import QUESTION_WORDS, UNSEEN_VERB_CONFIDENCE, CommandGate, posterior_share
+from robocmd.results import attempt, result
 
 __all__ = ["GrammarNLU", "NLUParams", "load_grammar_nlu", "tokenize"]
 
@@ -183,13 +184,12 @@ class GrammarNLU:
         except CommandError as err:
             command, kind, error = EMPTY_COMMAND, "fallback", f"the parse is not a valid command: {err}"
         output = canonical_text(command)
-        attempts = [{"kind": "grammar" if kind == "fallback" else kind, "output": output, "error": error}]
+        attempts = [attempt("grammar" if kind == "fallback" else kind, output, error)]
         if kind == "fallback":  # the gate saw an action verb, so {"frames": []} here is a failure, not an answer
             verb = self.gate.action_verb(tokenize(sentence))
-            attempts.append({"kind": "fallback", "output": None,
-                             "error": f"no valid command, though the sentence has the action verb {verb!r}"})
+            attempts.append(attempt("fallback", None, f"no valid command, though the sentence has the action verb {verb!r}"))
             confidence = 0.0
-        return {"output": output, "command": command, "attempts": attempts, "confidence": round(confidence, 6)}
+        return result(output, command, attempts, round(confidence, 6))
 
     def predict_many(self, sentences, maps=None) -> list[dict]:
         """``maps``: one semantic map (or None) per sentence; robocmd.parser passes them when it has them."""

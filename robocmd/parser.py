@@ -37,7 +37,6 @@ What the parser adds to every method:
 
 from __future__ import annotations
 
-import importlib
 import inspect
 from collections.abc import Iterable
 from pathlib import Path
@@ -47,18 +46,44 @@ from robocmd.confidence import calibrated
 from robocmd.grounding.ground import ground
 from robocmd.grounding.semantic_map import MapError, SemanticMap
 from robocmd.normalize import normalize
+from robocmd.results import Result, attempt, refused, result
 from robocmd.speech_act import classify, explanation
 from robocmd.wrappers import strip_wrappers
 
-# method id -> "module:loader"; a loader takes the method's options and returns a method.
-METHODS = {
-    "grammar_nlu": "robocmd.nlu:load_grammar_nlu",
-    "constrained": "robocmd.constrained:load_constrained",
-    "zero_shot": "robocmd.llm:load_zero_shot",   # options: robocmd.llm.LLMOptions (base_model, batch_size, ...)
-    "finetuned": "robocmd.llm:load_finetuned",   # ... plus adapter
-    "hybrid": "robocmd.llm:load_hybrid",         # ... plus max_feedback_rounds, constrained_first
-    "guided": "robocmd.guided:load_guided",      # grammar_nlu + constrained: ... plus lexicon, grammar, powers
-}
+# The methods, by plain imports inside their loaders: a method's code (and torch, for the LLM ones) loads only
+# when a parser asks for it, so a grammar_nlu robot never imports torch. Each loader takes the method's options.
+def _grammar_nlu(**options):
+    from robocmd.nlu import load_grammar_nlu
+    return load_grammar_nlu(**options)
+
+
+def _constrained(**options):
+    from robocmd.constrained import load_constrained
+    return load_constrained(**options)
+
+
+def _zero_shot(**options):  # options: robocmd.llm.LLMOptions (base_model, batch_size, ...)
+    from robocmd.llm import load_zero_shot
+    return load_zero_shot(**options)
+
+
+def _finetuned(**options):  # ... plus adapter
+    from robocmd.llm import load_finetuned
+    return load_finetuned(**options)
+
+
+def _hybrid(**options):  # ... plus max_feedback_rounds, constrained_first
+    from robocmd.llm import load_hybrid
+    return load_hybrid(**options)
+
+
+def _guided(**options):  # grammar_nlu + constrained: ... plus lexicon, grammar, powers
+    from robocmd.guided import load_guided
+    return load_guided(**options)
+
+
+METHODS = {"grammar_nlu": _grammar_nlu, "constrained": _constrained, "zero_shot": _zero_shot,
+           "finetuned": _finetuned, "hybrid": _hybrid, "guided": _guided}
 
 MAX_CHARS = 1000  # HuRIC's longest command has ~150 characters; beyond this, refuse rather than guess
 
@@ -66,24 +91,14 @@ MAX_CHARS = 1000  # HuRIC's longest command has ~150 characters; beyond this, re
 def load_method(name: str, **options):
     if name not in METHODS:
         raise ValueError(f"unknown method {name!r}; choose one of {', '.join(METHODS)}")
-    module, loader = METHODS[name].split(":")
-    return getattr(importlib.import_module(module), loader)(**options)
+    return METHODS[name](**options)
 
 
-FALLBACK_KINDS = ("fallback", "guard")  # attempt kinds that mean: no valid command came out of the method
-
-
-def refused(sentence: str, reason: str, kind: str = "input") -> dict:
-    # confidence 1: the refusal follows from the input alone, not from a guess
-    return {"output": canonical_text(EMPTY_COMMAND), "command": EMPTY_COMMAND, "confidence": 1.0 if kind == "input" else 0.0,
-            "attempts": [{"kind": kind, "output": None, "error": reason}]}
-
-
-def not_asked(act) -> dict:
+def not_asked(act) -> Result:
     """The answer to a sentence that names an action without asking for it (robocmd.speech_act)."""
     kind = "prohibition" if act.kind == "prohibition" else "abstain"
-    return {"output": canonical_text(EMPTY_COMMAND), "command": EMPTY_COMMAND, "confidence": 1.0,
-            "attempts": [{"kind": kind, "output": None, "error": explanation(act)}], "speech_act": act.kind}
+    answer = result(canonical_text(EMPTY_COMMAND), EMPTY_COMMAND, [attempt(kind, None, explanation(act))], 1.0)
+    return {**answer, "speech_act": act.kind}  # type: ignore[typeddict-item]
 
 
 def uses_map(method) -> bool:
@@ -92,15 +107,6 @@ def uses_map(method) -> bool:
         return "maps" in inspect.signature(getattr(method, "predict_many", None)).parameters
     except (TypeError, ValueError):  # no signature to read (a builtin): it takes none
         return False
-
-
-def is_failure(result: dict) -> bool:
-    """Whether the method failed to produce a valid command (its ``{"frames": []}`` is a fallback).
-
-    Such outputs count as *failed* in the metrics, as in the study; an input refused on purpose
-    (empty, oversized) is an answer, not a failure.
-    """
-    return any(a.get("kind") in FALLBACK_KINDS for a in result.get("attempts") or [])
 
 
 class CommandParser:
@@ -167,16 +173,16 @@ class CommandParser:
                 try:
                     parsed_maps[i] = SemanticMap.from_json(maps[i])
                 except MapError as err:  # the robot's input is wrong: say so, never raise
-                    results[i] = refused(text, f"semantic map: {err}")
+                    results[i] = refused(f"semantic map: {err}")
                     continue
             if len(text) > 10 * self.max_chars:  # not worth normalizing: refuse on the raw length
-                results[i] = refused(text, f"command longer than {self.max_chars} characters")
+                results[i] = refused(f"command longer than {self.max_chars} characters")
                 continue
             normalized = normalize(text).text
             if not normalized:
-                results[i] = refused(text, "empty command")
+                results[i] = refused("empty command")
             elif len(normalized) > self.max_chars:
-                results[i] = refused(text, f"command longer than {self.max_chars} characters")
+                results[i] = refused(f"command longer than {self.max_chars} characters")
             elif self.speech_act and (act := classify(normalized.split())).kind != "request":
                 results[i] = {**not_asked(act), "normalized": normalized}
             else:
@@ -191,7 +197,7 @@ class CommandParser:
             except Exception as err:  # a method bug must not reach the robot as an exception
                 if self.strict:
                     raise
-                outputs = [refused(t, f"{self.method_name} failed: {type(err).__name__}: {err}", "fallback") for _, t in todo]
+                outputs = [refused(f"{self.method_name} failed: {type(err).__name__}: {err}", "fallback") for _ in todo]
             for (i, normalized), stripped, out in zip(todo, seen, outputs):
                 results[i] = {**self._checked(out), "normalized": normalized,
                               **({"stripped": stripped} if stripped != normalized else {})}
@@ -210,12 +216,12 @@ class CommandParser:
             out["raw_confidence"] = raw
         if not is_valid(out.get("command")):
             return {**out, "command": EMPTY_COMMAND, "confidence": 0.0,
-                    "attempts": [*out.get("attempts", []), {"kind": "guard", "output": out.get("output"),
-                                                            "error": "not a valid command; replaced by no frames"}]}
+                    "attempts": [*out.get("attempts", []), attempt("guard", out.get("output"),
+                                                            "not a valid command; replaced by no frames")]}
         if (self.min_confidence > 0 and out["command"]["frames"] and out["confidence"] is not None
                 and out["confidence"] < self.min_confidence):
             return {**out, "command": EMPTY_COMMAND,
-                    "attempts": [*out.get("attempts", []), {
-                        "kind": "unsure", "output": canonical_text(out["command"]),
-                        "error": f"unsure: confidence {out['confidence']:.3f} < min_confidence {self.min_confidence}"}]}
+                    "attempts": [*out.get("attempts", []), attempt(
+                        "unsure", canonical_text(out["command"]),
+                        f"unsure: confidence {out['confidence']:.3f} < min_confidence {self.min_confidence}")]}
         return out

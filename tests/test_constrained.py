@@ -22,7 +22,7 @@ from robocmd.command_grammar import build_grammar, ll_tokenizer, make_constraint
 from robocmd.constrained import ConstrainedDecoder, finish, salvage
 from robocmd.generate import CONFIDENCE
 from robocmd.llm import LLMOptions
-from robocmd.parser import is_failure
+from robocmd.results import is_failure
 
 CHAT_TEMPLATE = ("{% for m in messages %}<|im_start|>{{ m['role'] }}\n{{ m['content'] }}<|im_end|>\n{% endfor %}"
                  "{% if add_generation_prompt %}<|im_start|>assistant\n{% endif %}")

@@ -123,8 +123,9 @@ def test_every_method_has_infer_and_evaluate_stages_from_one_list():
 
 def test_the_import_walk_finds_lazy_imports_and_grammar_files(tmp_path):
     """A known answer: the parser module imports robocmd.command (which names actions.yaml) at the top, and
-    loads the methods lazily through importlib, which the walk cannot see, so a stage must list robocmd/."""
+    each method inside its loader (a lazy import), which the walk follows too."""
     found = {str(p.relative_to(ROOT)) for p in project_files(ROOT / "robocmd" / "parser.py")}
-    assert {"robocmd/parser.py", "robocmd/command.py", "grammars/actions.yaml"} <= found
+    assert {"robocmd/parser.py", "robocmd/command.py", "grammars/actions.yaml", "robocmd/nlu.py",
+            "robocmd/guided.py", "robocmd/llm.py", "robocmd/constrained.py"} <= found
     assert not covered(ROOT / "robocmd" / "nlu.py", ["robocmd/parser.py", "robocmd/command.py"])
     assert covered(ROOT / "robocmd" / "nlu.py", ["robocmd"])

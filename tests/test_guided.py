@@ -7,7 +7,7 @@ import pytest
 from robocmd.command import canonical_text
 from robocmd.guided import GuidedMethod, side_confidence
 from robocmd.llm import LLMOptions
-from robocmd.parser import is_failure
+from robocmd.results import is_failure
 
 GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
 TAKE = {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug"}}]}

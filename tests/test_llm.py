@@ -82,7 +82,7 @@ def test_hybrid_feedback_loop(replies, rounds, expected, kinds):
 @pytest.mark.parametrize("reply", ['{"frames": []}', '{"frames":[]}', 'Not a command for me: ```json\n{"frames": []}\n```'])
 def test_hybrid_keeps_an_intended_empty_command(reply):
     """The LLM's own {"frames": []} (a non-command) is an answer: no feedback round, no fallback, not failed."""
-    from robocmd.parser import is_failure
+    from robocmd.results import is_failure
 
     m = method("hybrid", {"how are you today": [reply, canonical_text(BOOK)]})
     [result] = m.predict_many(["how are you today"])

@@ -12,7 +12,7 @@ import pytest
 from robocmd.lexicon import build_lexicon
 from robocmd.nlu import GrammarNLU, NLUParams, load_grammar_nlu, tokenize
 from robocmd.nlu_trust import posterior_share
-from robocmd.parser import is_failure
+from robocmd.results import is_failure
 
 HURIC = Path(os.environ.get("HURIC_DIR") or Path(__file__).resolve().parents[2] / "shared" / "huric" / "en")
 

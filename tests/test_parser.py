@@ -6,7 +6,8 @@ import pytest
 
 import robocmd.parser as parser_module
 from robocmd.command import canonical_text
-from robocmd.parser import CommandParser, is_failure
+from robocmd.parser import CommandParser
+from robocmd.results import is_failure
 
 GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
 
