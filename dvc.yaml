@@ -21,8 +21,10 @@ stages:
     # the corpus folder is not a DVC dep: $HURIC_DIR may point elsewhere; after changing the corpus, `dvc repro -f convert`
     # each stage's deps are the modules its script imports (tests/test_dvc_wiring.py); robocmd/__init__.py loads the
     # parser only on first use, so the data and training stages do not depend on the methods
-    deps: [stages/convert.py, stages/_params.py, robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/config.py,
-           robocmd/command.py, robocmd/grounding/semantic_map.py, grammars/actions.yaml, grammars/command.lark]
+    deps: [stages/convert.py, stages/_params.py, robocmd/corpus/huric.py, robocmd/corpus/jsonl.py,
+           robocmd/__init__.py, robocmd/corpus/__init__.py, robocmd/language/__init__.py, robocmd/config.py,
+           robocmd/files.py, robocmd/language/command.py, robocmd/language/semantic_map.py, grammars/actions.yaml,
+           grammars/command.lark]
     outs:
       - data/huric.jsonl
       - metrics/details/corpus.json: {cache: false}   # corpus statistics: a committed file, not a metric
@@ -30,31 +32,38 @@ stages:
   split:  # seeded test split (the study's 66), dev from the rest; the non-command set into train/dev/test parts
     cmd: python stages/split.py
     params: [split]
-    deps: [stages/split.py, stages/_params.py, robocmd/splitting.py, robocmd/noncommands.py, robocmd/wrapping.py, robocmd/jsonl.py,
-           robocmd/__init__.py, robocmd/config.py, robocmd/normalize.py, data/huric.jsonl, "${split.noncommands}"]
+    deps: [stages/split.py, stages/_params.py, robocmd/corpus/splitting.py, robocmd/corpus/noncommands.py,
+           robocmd/corpus/wrapping.py, robocmd/corpus/jsonl.py, robocmd/__init__.py, robocmd/corpus/__init__.py,
+           robocmd/text/__init__.py, robocmd/config.py, robocmd/files.py, robocmd/text/normalize.py, data/huric.jsonl,
+           "${split.noncommands}"]
     outs: [data/split]
 
   lexicon:  # the grammar NLU's lexicon (verbs -> frames, phrase shapes -> elements), from the training split only
     cmd: python stages/lexicon.py
     params: [lexicon]
-    deps: [stages/lexicon.py, stages/_params.py, robocmd/lexicon.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/config.py,
-           robocmd/wrappers.py, robocmd/word_classes.py, robocmd/verb_forms.py, "${lexicon.train}"]
+    deps: [stages/lexicon.py, stages/_params.py, robocmd/nlu/lexicon.py, robocmd/corpus/jsonl.py, robocmd/__init__.py,
+           robocmd/corpus/__init__.py, robocmd/nlu/__init__.py, robocmd/text/__init__.py, robocmd/config.py,
+           robocmd/files.py, robocmd/text/wrappers.py, robocmd/text/word_classes.py, robocmd/text/verb_forms.py,
+           "${lexicon.train}"]
     outs: ["${lexicon.output}"]
 
   base_model:  # base.model (embedded GGUF, hub id or local dir) -> a plain safetensors model directory
     cmd: python stages/base_model.py
     params: [base.model]
-    deps: [stages/base_model.py, stages/_params.py, robocmd/models.py, robocmd/__init__.py, robocmd/config.py]
+    deps: [stages/base_model.py, stages/_params.py, robocmd/llm/models.py, robocmd/__init__.py,
+           robocmd/llm/__init__.py, robocmd/config.py, robocmd/files.py]
     outs: [models/base]
 
   train:  # LoRA SFT with TRL on train + the non-commands' train part: only the adapter is written
     cmd: python stages/train.py ${adapter}
     params: [train]
-    deps: [stages/train.py, stages/_params.py, robocmd/training.py, robocmd/prompts.py, robocmd/models.py,
-           robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/config.py, robocmd/wrappers.py,
-           robocmd/word_classes.py, robocmd/verb_forms.py, robocmd/normalize.py, robocmd/command.py,
-           robocmd/grounding/semantic_map.py, grammars/actions.yaml, grammars/command.lark,
-           data/split/train.jsonl, data/split/noncommands_train.jsonl, models/base]
+    deps: [stages/train.py, stages/_params.py, robocmd/llm/training.py, robocmd/llm/prompts.py, robocmd/llm/models.py,
+           robocmd/corpus/huric.py, robocmd/corpus/jsonl.py, robocmd/__init__.py, robocmd/corpus/__init__.py,
+           robocmd/language/__init__.py, robocmd/llm/__init__.py, robocmd/text/__init__.py, robocmd/config.py,
+           robocmd/files.py, robocmd/text/wrappers.py, robocmd/text/word_classes.py, robocmd/text/verb_forms.py,
+           robocmd/text/normalize.py, robocmd/language/command.py, robocmd/language/semantic_map.py,
+           grammars/actions.yaml, grammars/command.lark, data/split/train.jsonl, data/split/noncommands_train.jsonl,
+           models/base]
     outs:
       - "${adapter}"
       - metrics/details/train.json: {cache: false}   # time, tokens/s, peak memory: a committed file, not a metric
@@ -100,9 +109,9 @@ stages:
       - metrics/sim_valid.json: {cache: false}
       - metrics/failed.json: {cache: false}
       - metrics/em_typed.json: {cache: false}
-      - metrics/em_wrapped.json: {cache: false}          # the test split with "hey robot, ... thanks" (robocmd/wrapping.py)
+      - metrics/em_wrapped.json: {cache: false}          # the test split with "hey robot, ... thanks" (corpus/wrapping.py)
       - metrics/em_map.json: {cache: false}              # the test split parsed with each command's semantic map: frames
-      - metrics/grounding_accuracy.json: {cache: false}  # ... and its groundings against the gold atoms (robocmd/metrics.py)
+      - metrics/grounding_accuracy.json: {cache: false}  # ... and its groundings against the gold atoms (evaluation/metrics.py)
       - metrics/grounded_em.json: {cache: false}         # ... frames exact and every gold atom right
       - metrics/false_action.json: {cache: false}
       - metrics/false_action_by_category: {cache: false}  # one file per non-command category, one key per method

@@ -18,7 +18,7 @@ lexicon:
   train: data/split/train.jsonl   # the grammar NLU's lexicon is counted on the TRAINING split only
   output: data/lexicon.json
 
-train:  # LoRA SFT with TRL (robocmd/training.py: TrainConfig documents every field)
+train:  # LoRA SFT with TRL (robocmd/llm/training.py: TrainConfig documents every field)
   seed: 42                       # training order and LoRA init; independent of the split (split.seed)
   epochs: 3                      # passes over the commands; 3.5 before the speed-up (dev check: README training figures)
   learning_rate: 1.0e-3          # LoRA on a 135M model: 2e-4 .. 2e-3
@@ -60,11 +60,11 @@ infer:
     head_weight: 1.0    # weight of P(element | frame, head word); 0 = off (chosen by 5-fold CV on train)
     max_words: 60       # longer inputs -> {"frames": []} with a reason
     memo_size: 4096     # per-sentence result cache
-    map_weight: 3.0     # with the robot's map: weight of the readings' map consistency (robocmd/nlu_map.py); 0 = off.
+    map_weight: 3.0     # with the robot's map: weight of the readings' map consistency (robocmd/grounding/map_fit.py); 0 = off.
                         # 5-fold CV on train (scripts/cv_nlu.py --map): EM 0.736 at 0, 0.750 at 1, 0.761 at 3 and 4, 0.755 at 6
     confidence_power: 2.55   # calibration: confidence = raw ** power, fitted on dev commands (scripts/tune_confidence.py)
     min_confidence: 0.0964     # chosen on dev, on the calibrated scale: dev false action 0.040, false abstain 0.034
-  # The LLM methods share one set of decoding options (robocmd.llm.LLMOptions; unknown keys fail loudly).
+  # The LLM methods share one set of decoding options (robocmd.llm.methods.LLMOptions; unknown keys fail loudly).
   zero_shot:
     base_model: models/base
     batch_size: 33           # 66 test commands = 2 x 33: 4.3 commands/s (11: 3.3, 22: 4.1, 66: 4.5; 2 threads)
@@ -98,10 +98,10 @@ infer:
     dtype: bfloat16
     max_feedback_rounds: 2   # feedback re-prompts after the first reply; then {"frames": []}
     feedback_temperature: 0.0
-    constrained_first: false # true: the first reply is decoded under robocmd.constrained's grammar
+    constrained_first: false # true: the first reply is decoded under robocmd.llm.constrained's grammar
     confidence_power: 1.6
     min_confidence: 0.0
-  constrained:  # the same options and decoding loop (robocmd.generate) as the other LLM methods, plus the grammar
+  constrained:  # the same options and decoding loop (robocmd.decoding.generate) as the other LLM methods, plus the grammar
     base_model: models/base
     batch_size: 33
     max_new_tokens: 80       # the grammar bounds a command at 3 frames; a cut reply keeps its complete frames

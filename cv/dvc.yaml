@@ -10,11 +10,14 @@ stages:
       wdir: ..
       cmd: python stages/cv_train.py ${item}
       params: [cv.folds, cv.seed, cv.max_commands, train]
-      deps: [stages/cv_train.py, stages/_cv.py, stages/_params.py, robocmd/training.py, robocmd/prompts.py,
-             robocmd/models.py, robocmd/huric.py, robocmd/jsonl.py, robocmd/__init__.py, robocmd/config.py,
-             robocmd/splitting.py, robocmd/wrappers.py, robocmd/word_classes.py, robocmd/verb_forms.py,
-             robocmd/normalize.py, robocmd/command.py, robocmd/grounding/semantic_map.py, grammars/actions.yaml,
-             grammars/command.lark, data/huric.jsonl, data/split/noncommands_train.jsonl, models/base]
+      deps: [stages/cv_train.py, stages/_cv.py, stages/_params.py, robocmd/llm/training.py, robocmd/llm/prompts.py,
+             robocmd/llm/models.py, robocmd/corpus/huric.py, robocmd/corpus/jsonl.py, robocmd/__init__.py,
+             robocmd/corpus/__init__.py, robocmd/language/__init__.py, robocmd/llm/__init__.py,
+             robocmd/text/__init__.py, robocmd/config.py, robocmd/files.py, robocmd/corpus/splitting.py,
+             robocmd/text/wrappers.py, robocmd/text/word_classes.py, robocmd/text/verb_forms.py,
+             robocmd/text/normalize.py, robocmd/language/command.py, robocmd/language/semantic_map.py,
+             grammars/actions.yaml, grammars/command.lark, data/huric.jsonl, data/split/noncommands_train.jsonl,
+             models/base]
       outs: ["models/cv/${item}"]
   cv_infer:  # fold i: the lexicon from the other folds, then every method (and each map method with the map) on fold i
     foreach: ${cv.folds}

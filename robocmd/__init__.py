@@ -7,11 +7,11 @@
 
 from importlib import import_module
 
-# The package's names, loaded on first use (PEP 562), so that `import robocmd.training` does not load the
+# The package's names, loaded on first use (PEP 562), so that `import robocmd.llm.training` does not load the
 # parser and every method: the training stages' deps (dvc.yaml) are then what training runs. The import walk of
 # tests/test_dvc_wiring.py reads this table.
-EXPORTS = {"CommandParser": "robocmd.parser", "CommandError": "robocmd.command",
-           "canonical_text": "robocmd.command", "validate": "robocmd.command"}
+EXPORTS = {"CommandParser": "robocmd.parser", "CommandError": "robocmd.language.command",
+           "canonical_text": "robocmd.language.command", "validate": "robocmd.language.command"}
 __all__ = list(EXPORTS)
 
 

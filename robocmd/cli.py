@@ -18,11 +18,11 @@ import json
 import sys
 from pathlib import Path
 
-from robocmd.command import canonical_text
+from robocmd.language.command import canonical_text
 
 
 def _score(args) -> int:
-    from robocmd.evaluation import load_references, score_file
+    from robocmd.evaluation.scoring import load_references, score_file
 
     metrics, _ = score_file(args.predictions, load_references(args.reference))
     print(json.dumps(metrics, indent=2))
@@ -30,7 +30,7 @@ def _score(args) -> int:
 
 
 def _compare(args) -> int:
-    from robocmd.compare import compare_files, format_comparison
+    from robocmd.evaluation.compare import compare_files, format_comparison
 
     result = compare_files(args.a, args.b, args.reference, resamples=args.resamples, seed=args.seed, grounded=args.grounded)
     print(json.dumps(result, indent=2) if args.json else format_comparison(result))
@@ -61,7 +61,7 @@ class MapFileError(ValueError):
 
 def read_map_file(path: Path):
     """The SemanticMap of a --map file; MapFileError "map.json: entities[0]: no 'atom'" when it is not one."""
-    from robocmd.grounding.semantic_map import MapError, SemanticMap
+    from robocmd.language.semantic_map import MapError, SemanticMap
 
     try:
         text = path.read_text(encoding="utf-8")
@@ -75,8 +75,8 @@ def read_map_file(path: Path):
 
 def _parse(args) -> int:
     from robocmd.inputs import read_input_lines
+    from robocmd.language.results import refused
     from robocmd.parser import CommandParser
-    from robocmd.results import refused
 
     if not args.input and not args.text:
         print("robocmd parse: give a command, or --input FILE", file=sys.stderr)

@@ -3,15 +3,15 @@
 1. ``grammar_nlu`` parses the command (3 ms);
 2. ``constrained`` decodes it with the grammar's parse as its *draft*: where the LLM agrees with
    the parse, which is most of the time, the parse's tokens are checked in one forward pass
-   instead of one pass each (speculative decoding in robocmd.generate; the LLM's output is its
+   instead of one pass each (speculative decoding in robocmd.decoding.generate; the LLM's output is its
    greedy output, token for token, so the draft changes the speed only);
 3. the answer is the one of the two with the higher *calibrated* confidence: each method's
    confidence raised to its own ``confidence_power``, both fitted on dev
    (scripts/tune_confidence.py), so that the two are on one scale. When both agree, that is the
    answer, with the higher of the two confidences.
 4. with the robot's semantic map, grammar_nlu reads the command with it (the map chooses between its
-   readings, robocmd.nlu_map), and when the two answers differ, the one the map bears out better
-   (robocmd.nlu_map.MapFit) wins; the confidences decide only a tie.
+   readings, robocmd.grounding.map_fit), and when the two answers differ, the one the map bears out better
+   (robocmd.grounding.map_fit.MapFit) wins; the confidences decide only a tie.
 
 Designs tried on dev (the README, "guided"): stacking, the grammar's parse in the prompt of an
 adapter trained on cross-fitted parses, copied the parse on 56 of 59 dev commands and scored
@@ -20,10 +20,10 @@ below either method; this selector scored above both.
 
 from __future__ import annotations
 
-from robocmd.command import canonical_text
-from robocmd.confidence import calibrated
-from robocmd.nlu_map import MapFit
-from robocmd.results import attempt, is_failure, result
+from robocmd.grounding.map_fit import MapFit
+from robocmd.language.command import canonical_text
+from robocmd.language.confidence import calibrated
+from robocmd.language.results import attempt, is_failure, result
 
 
 def side_confidence(answer: dict, power: float) -> float:
@@ -43,7 +43,7 @@ class GuidedMethod:
 
     def predict_many(self, sentences: list[str], maps: list | None = None) -> list[dict]:
         """``maps``: one semantic map (or None) per sentence, for the grammar's side, where the map chooses
-        between readings (robocmd.nlu_map); the decoder reads the words alone, as it was trained."""
+        between readings (robocmd.grounding.map_fit); the decoder reads the words alone, as it was trained."""
         parses = self.nlu.predict_many(sentences, maps)
         drafts = [p["output"] for p in parses] if self.decoder.options.draft_hint else None
         replies = self.decoder.predict_many(sentences, drafts=drafts)
@@ -80,9 +80,9 @@ def load_guided(lexicon: str = "data/lexicon.json", grammar: dict | None = None,
                 llm_power: float = 1.0, **options) -> GuidedMethod:
     """The parser registry's entry point (params.yaml ``infer.guided``): ``lexicon`` and ``grammar`` (NLUParams
     fields) for grammar_nlu, ``grammar_power``/``llm_power`` the two methods' dev-fitted confidence powers, and
-    the rest robocmd.llm.LLMOptions for the constrained decoder (adapter, batch_size, draft_hint, ...)."""
-    from robocmd.constrained import load_constrained
-    from robocmd.nlu import load_grammar_nlu
+    the rest robocmd.llm.methods.LLMOptions for the constrained decoder (adapter, batch_size, draft_hint, ...)."""
+    from robocmd.llm.constrained import load_constrained
+    from robocmd.nlu.grammar_nlu import load_grammar_nlu
 
     return GuidedMethod(load_grammar_nlu(lexicon, **(grammar or {})), load_constrained(**options),
                         grammar_power, llm_power)

@@ -13,9 +13,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from robocmd.config import GUIDED_OPTIONS, LLM_METHODS, PARSER_OPTIONS, method_section, section
-from robocmd.llm import LLMOptions
-from robocmd.nlu import NLUParams
-from robocmd.training import TrainConfig
+from robocmd.llm.methods import LLMOptions
+from robocmd.llm.training import TrainConfig
+from robocmd.nlu.grammar_nlu import NLUParams
 
 
 def train_config(params: dict, base_model: str | Path | None = None) -> TrainConfig:

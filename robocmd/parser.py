@@ -8,23 +8,23 @@ A method is any object with ``predict_many(sentences) -> list[dict]`` returning,
 ``{"output": raw text, "command": dict, "attempts": [...], "confidence": float in [0, 1]}``.
 
 What the parser adds to every method:
-- one input normalizer (robocmd.normalize): "Turn on the TV." reaches every method as
+- one input normalizer (robocmd.text.normalize): "Turn on the TV." reaches every method as
   "turn on the tv", the surface the models were trained on; the trace keeps it as ``normalized``;
 - a valid command, always: oversized input, an exception inside the method or an invalid
   command become ``{"frames": []}`` with the reason in the trace (``strict=True``, used by the
   DVC stages, raises the method's exception instead, so that a crash is never cached as a result);
 - a calibrated confidence: the method's confidence c becomes c ** ``confidence_power`` (fitted on
-  dev by robocmd.thresholds.fit_power; 1 = as the method says), the method's own kept as ``raw_confidence``;
+  dev by robocmd.evaluation.thresholds.fit_power; 1 = as the method says), the method's own kept as ``raw_confidence``;
 - abstention when unsure: a command with frames whose confidence is below ``min_confidence``
   becomes ``{"frames": []}``, and the trace holds an attempt of kind "unsure" with what it replaced;
-- never acting on "don't" (robocmd.speech_act): before the method runs, a prohibition ("don't open
+- never acting on "don't" (robocmd.text.speech_act): before the method runs, a prohibition ("don't open
   the fridge") is answered ``{"frames": []}`` with an attempt of kind "prohibition", and a report, a
   question about an action or a mention ("i already closed the window") with one of kind "abstain";
   confidence 1, the method is not asked. ``speech_act=False`` turns the check off (measurements);
-- stability under added words (robocmd.wrappers): the politeness, address and filler words that
+- stability under added words (robocmd.text.wrappers): the politeness, address and filler words that
   HuRIC never annotates ("hey robot, ... please", "michael, ...") are stripped before the method,
   so "please bring me the book, thanks" reaches it as "bring me the book". Training
-  (robocmd.training.sft_examples) and the lexicon count (stages/lexicon.py, stages/cv_infer.py) strip
+  (robocmd.llm.training.sft_examples) and the lexicon count (stages/lexicon.py, stages/cv_infer.py) strip
   them too, so that the methods learn the surface they are given. The trace keeps the normalized
   text as ``normalized``, and what the method saw as ``stripped`` when it differs. ``wrappers=False``
   leaves them (measurements: scripts/measure_wrappers.py);
@@ -41,39 +41,40 @@ import inspect
 from collections.abc import Iterable
 from pathlib import Path
 
-from robocmd.command import EMPTY_COMMAND, canonical_text, is_valid
-from robocmd.confidence import calibrated
 from robocmd.grounding.ground import ground
-from robocmd.grounding.semantic_map import MapError, SemanticMap
-from robocmd.normalize import normalize
-from robocmd.results import Result, attempt, refused, result
-from robocmd.speech_act import classify, explanation
-from robocmd.wrappers import strip_wrappers
+from robocmd.language.command import EMPTY_COMMAND, canonical_text, is_valid
+from robocmd.language.confidence import calibrated
+from robocmd.language.results import Result, attempt, refused, result
+from robocmd.language.semantic_map import MapError, SemanticMap
+from robocmd.text.normalize import normalize
+from robocmd.text.speech_act import classify, explanation
+from robocmd.text.wrappers import strip_wrappers
+
 
 # The methods, by plain imports inside their loaders: a method's code (and torch, for the LLM ones) loads only
 # when a parser asks for it, so a grammar_nlu robot never imports torch. Each loader takes the method's options.
 def _grammar_nlu(**options):
-    from robocmd.nlu import load_grammar_nlu
+    from robocmd.nlu.grammar_nlu import load_grammar_nlu
     return load_grammar_nlu(**options)
 
 
 def _constrained(**options):
-    from robocmd.constrained import load_constrained
+    from robocmd.llm.constrained import load_constrained
     return load_constrained(**options)
 
 
-def _zero_shot(**options):  # options: robocmd.llm.LLMOptions (base_model, batch_size, ...)
-    from robocmd.llm import load_zero_shot
+def _zero_shot(**options):  # options: robocmd.llm.methods.LLMOptions (base_model, batch_size, ...)
+    from robocmd.llm.methods import load_zero_shot
     return load_zero_shot(**options)
 
 
 def _finetuned(**options):  # ... plus adapter
-    from robocmd.llm import load_finetuned
+    from robocmd.llm.methods import load_finetuned
     return load_finetuned(**options)
 
 
 def _hybrid(**options):  # ... plus max_feedback_rounds, constrained_first
-    from robocmd.llm import load_hybrid
+    from robocmd.llm.methods import load_hybrid
     return load_hybrid(**options)
 
 
@@ -95,7 +96,7 @@ def load_method(name: str, **options):
 
 
 def not_asked(act) -> Result:
-    """The answer to a sentence that names an action without asking for it (robocmd.speech_act)."""
+    """The answer to a sentence that names an action without asking for it (robocmd.text.speech_act)."""
     kind = "prohibition" if act.kind == "prohibition" else "abstain"
     answer = result(canonical_text(EMPTY_COMMAND), EMPTY_COMMAND, [attempt(kind, None, explanation(act))], 1.0)
     return {**answer, "speech_act": act.kind}  # type: ignore[typeddict-item]

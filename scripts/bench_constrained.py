@@ -4,7 +4,7 @@
     PYTHONPATH=. python scripts/bench_constrained.py --adapter models/adapters/sft --n 66 --rounds 3
 
 Three decodes of the same commands in the same batches, through the one loop of
-robocmd.generate: constrained with fast-forward of forced tokens (the method), constrained
+robocmd.decoding.generate: constrained with fast-forward of forced tokens (the method), constrained
 step by step (every token a forward pass), and unconstrained. The order rotates each round,
 so drift on a shared CPU cancels. Prints seconds, forward passes and tokens per command of
 each, and the share of time spent on masks. Grammar build target: <= 20 ms per command.
@@ -17,10 +17,10 @@ import statistics
 import time
 from pathlib import Path
 
-from robocmd.command_grammar import build_grammar, new_matcher
 from robocmd.config import BASE_MODEL_DIR
-from robocmd.constrained import load_constrained
-from robocmd.jsonl import read_jsonl
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.decoding.command_grammar import build_grammar, new_matcher
+from robocmd.llm.constrained import load_constrained
 
 MODES = ("fast_forward", "step_by_step", "unconstrained")
 

@@ -20,7 +20,7 @@ from collections import Counter
 from pathlib import Path
 
 from robocmd import config
-from robocmd.jsonl import read_jsonl
+from robocmd.corpus.jsonl import read_jsonl
 from robocmd.parser import CommandParser
 
 
@@ -35,7 +35,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--threads", type=int, default=None, help="torch intra-op threads (default: one per core)")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="any other robocmd.llm.LLMOptions field, value as YAML (e.g. dtype=float32)")
+                    help="any other robocmd.llm.methods.LLMOptions field, value as YAML (e.g. dtype=float32)")
     args = ap.parse_args(argv)
 
     sentences = [r["sentence"] for r in read_jsonl(args.input, required=("sentence",))]

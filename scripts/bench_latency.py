@@ -8,7 +8,7 @@ For each method, with its params.yaml ``infer.<method>`` options (then ``--set K
 - cold start: a fresh ``python`` subprocess, from its start to the first parsed command
   (imports, model and adapter load, grammar tokenizer, shared-prefix cache, one command; not
   the interpreter's exit); the median of ``--cold`` runs, with the parts the subprocess reports.
-  The first run of an adapter merges it and caches the merge (robocmd.models.merged_cache_dir),
+  The first run of an adapter merges it and caches the merge (robocmd.llm.models.merged_cache_dir),
   as any first start does; the runs after it load the merge;
 - latency: the model loaded once, a few warm-up commands, then ``--n`` TRAINING commands
   one at a time (``parse``), p50 and p95 of the seconds each took;
@@ -77,7 +77,7 @@ def cold_start(method: str, options: dict, sentence: str, runs: int) -> dict:
 
 
 def main(argv: list[str] | None = None) -> None:
-    from robocmd.jsonl import read_jsonl
+    from robocmd.corpus.jsonl import read_jsonl
     from robocmd.parser import CommandParser
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])

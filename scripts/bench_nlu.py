@@ -13,8 +13,8 @@ import argparse
 import statistics
 import time
 
-from robocmd.jsonl import read_jsonl
-from robocmd.nlu import load_grammar_nlu
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.nlu.grammar_nlu import load_grammar_nlu
 
 
 def main() -> None:

@@ -27,10 +27,10 @@ from trl import SFTTrainer
 
 from robocmd import config as params_config
 from robocmd.config import BASE_MODEL_DIR
-from robocmd.jsonl import read_jsonl
-from robocmd.models import configure_threads
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.llm.models import configure_threads
+from robocmd.llm.training import build_trainer, completion_loss, epoch_plan
 from robocmd.options import train_config
-from robocmd.training import build_trainer, completion_loss, epoch_plan
 
 TRAIN_FILES = ("data/split/train.jsonl", "data/split/noncommands_train.jsonl")
 

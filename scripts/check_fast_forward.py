@@ -25,11 +25,11 @@ import json
 import time
 from pathlib import Path
 
-import robocmd.generate as generate_module
+import robocmd.decoding.generate as generate_module
 from robocmd import config
-from robocmd.constrained import load_constrained
-from robocmd.jsonl import read_jsonl
-from robocmd.normalize import normalize
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.llm.constrained import load_constrained
+from robocmd.text.normalize import normalize
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -55,7 +55,7 @@ def main(argv: list[str] | None = None) -> None:
     method = load_constrained(**options)
     drafts = None
     if args.drafts:
-        from robocmd.nlu import load_grammar_nlu
+        from robocmd.nlu.grammar_nlu import load_grammar_nlu
 
         nlu = load_grammar_nlu(args.drafts)
         drafts = [nlu.predict(s)["output"] for s in sentences]

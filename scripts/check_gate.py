@@ -2,7 +2,7 @@
 
     python scripts/check_gate.py                 # after `dvc repro` (reads data/split/, never a test file)
 
-Prints, for each abstention reason of the gate (robocmd/nlu_trust.py), the HuRIC commands it turns away
+Prints, for each abstention reason of the gate (robocmd/nlu/trust.py), the HuRIC commands it turns away
 (dev with the training lexicon; each training command with a lexicon of the other 4 folds, so that its
 words are as new as a test command's) and the non-commands it catches. A reason that turns away real
 commands costs false abstentions; one that catches non-commands saves false actions.
@@ -18,10 +18,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from robocmd.jsonl import read_jsonl  # noqa: E402
-from robocmd.lexicon import build_lexicon  # noqa: E402
-from robocmd.nlu import GrammarNLU  # noqa: E402
-from robocmd.normalize import normalize  # noqa: E402
+from robocmd.corpus.jsonl import read_jsonl  # noqa: E402
+from robocmd.nlu.grammar_nlu import GrammarNLU  # noqa: E402
+from robocmd.nlu.lexicon import build_lexicon  # noqa: E402
+from robocmd.text.normalize import normalize  # noqa: E402
 
 
 def abstentions(nlu: GrammarNLU, records: list[dict]) -> dict[str, list[str]]:

@@ -4,7 +4,7 @@
     PYTHONPATH=. python scripts/check_grounding.py --split dev    # tune on train, confirm on dev; test only to report
 
 Needs data/split/<split>.jsonl (`python stages/convert.py && python stages/split.py`). Prints the
-grounding accuracy over the gold elements with a grounded head (robocmd.metrics.grounding_accuracy),
+grounding accuracy over the gold elements with a grounded head (robocmd.evaluation.metrics.grounding_accuracy),
 the same over those whose gold atom is in the command's map (the ones a map-based grounder can name:
 HuRIC grounds pronouns to atoms of their own, such as it_1484050913165), the failures per kind, and
 examples. A failure's kind is the first that applies: pronoun, me/you, not in map (the gold atom is
@@ -19,12 +19,12 @@ import sys
 from collections import Counter
 from pathlib import Path
 
-from robocmd.command import element_values
+from robocmd.corpus.huric import gold_command
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.evaluation.metrics import grounding_accuracy
 from robocmd.grounding.ground import ROBOT_WORDS, SPEAKER_WORDS, _entity_names, ground, read_mention
-from robocmd.grounding.semantic_map import SemanticMap
-from robocmd.huric import gold_command
-from robocmd.jsonl import read_jsonl
-from robocmd.metrics import grounding_accuracy
+from robocmd.language.command import element_values
+from robocmd.language.semantic_map import SemanticMap
 
 KINDS = ("pronoun", "me/you", "not in map", "same type", "multi-word", "no lexical match")
 

@@ -1,4 +1,4 @@
-"""How robocmd.speech_act sorts the split: the share of each part flagged (not "request"), per kind.
+"""How robocmd.text.speech_act sorts the split: the share of each part flagged (not "request"), per kind.
 
     PYTHONPATH=. python scripts/check_speech_acts.py                  # train and dev parts
     PYTHONPATH=. python scripts/check_speech_acts.py --misses train   # also the train non-commands of the
@@ -16,10 +16,10 @@ import argparse
 from collections import Counter
 from pathlib import Path
 
-from robocmd.jsonl import read_jsonl
-from robocmd.noncommands import CATEGORIES
-from robocmd.normalize import normalize
-from robocmd.speech_act import classify
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.corpus.noncommands import CATEGORIES
+from robocmd.text.normalize import normalize
+from robocmd.text.speech_act import classify
 
 SPLIT = Path("data/split")
 NEW_CATEGORIES = ("prohibition", "report", "question_about_action", "mention")

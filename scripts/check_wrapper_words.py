@@ -1,4 +1,4 @@
-"""Which politeness, address and filler words does HuRIC ever annotate? The corpus check behind robocmd.wrappers.
+"""Which politeness, address and filler words does HuRIC ever annotate? The corpus check behind robocmd.text.wrappers.
 
     PYTHONPATH=. python scripts/check_wrapper_words.py [data/huric.jsonl]
 
@@ -6,7 +6,7 @@ For each candidate word and the place where a wrapper would stand (leading, afte
 "can / could / would / will you", trailing), it prints how often the word stands there in the
 656 HuRIC commands and how often it is then inside a gold element span or a lexical unit (a
 frame's own word). Only a word that HuRIC never annotates in that place may be stripped there:
-``robocmd.wrappers`` strips exactly the rows with 0 in the "annotated" column.
+``robocmd.text.wrappers`` strips exactly the rows with 0 in the "annotated" column.
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ from __future__ import annotations
 import sys
 from collections import Counter
 
-from robocmd.jsonl import read_jsonl
-from robocmd.wrappers import kept, strip_record
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.text.wrappers import kept, strip_record
 
 LEADING = ("please", "robot", "hey", "hi", "hello", "ok", "okay", "so", "now", "excuse", "me", "sorry", "oh", "well")
 MODALS = ("can", "could", "would", "will", "may")
@@ -74,7 +74,7 @@ def main(path: str) -> None:
     print(f"{'place':22s} {'word':10s} {'there':>6s} {'annotated':>9s}   {'anywhere':>8s} {'annotated':>9s}")
     for (place, word), n in sorted(seen.items()):
         print(f"{place:22s} {word:10s} {n:6d} {inside[place, word]:9d}   {anywhere[word]:8d} {anywhere_inside[word]:9d}")
-    # what robocmd.wrappers strips, word by word, and whether any of it is annotated (strip_record refuses then)
+    # what robocmd.text.wrappers strips, word by word, and whether any of it is annotated (strip_record refuses then)
     stripped: Counter = Counter()
     refused = []
     for record in records:
@@ -86,7 +86,7 @@ def main(path: str) -> None:
         except ValueError as err:
             refused.append(str(err))
     changed = sum(1 for r in records if len(kept(r["sentence"].split())) < len(r["sentence"].split()))
-    print(f"\nrobocmd.wrappers strips words from {changed} commands: "
+    print(f"\nrobocmd.text.wrappers strips words from {changed} commands: "
           + ", ".join(f"{w} {n}" for w, n in stripped.most_common()))
     print(f"annotated words it would strip: {len(refused)}")
     for line in refused:

@@ -18,7 +18,7 @@ import json
 from pathlib import Path
 
 from robocmd import config
-from robocmd.jsonl import read_jsonl
+from robocmd.corpus.jsonl import read_jsonl
 from robocmd.parser import CommandParser
 
 

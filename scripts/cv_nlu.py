@@ -4,7 +4,7 @@
     PYTHONPATH=. python scripts/cv_nlu.py --map --param map_weight=2   # with each command's semantic map
 Each fold counts a lexicon on the other folds and scores the held-out one (EM, similarity,
 failed), so a setting is judged on commands its lexicon never saw. ``--map``: each held-out command
-is parsed with its record's map (robocmd.nlu_map rescoring). Never reads the test split.
+is parsed with its record's map (robocmd.grounding.map_fit rescoring). Never reads the test split.
 """
 
 from __future__ import annotations
@@ -13,10 +13,10 @@ import argparse
 import random
 
 from robocmd.config import apply_overrides
-from robocmd.jsonl import read_jsonl
-from robocmd.lexicon import build_lexicon
-from robocmd.metrics import aggregate, score_predictions
-from robocmd.nlu import GrammarNLU, NLUParams
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.evaluation.metrics import aggregate, score_predictions
+from robocmd.nlu.grammar_nlu import GrammarNLU, NLUParams
+from robocmd.nlu.lexicon import build_lexicon
 
 
 def main() -> None:

@@ -13,8 +13,8 @@ import argparse
 import random
 import statistics
 
-from robocmd.jsonl import read_jsonl
-from robocmd.stats import expected_calibration_error
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.evaluation.stats import expected_calibration_error
 
 
 def main() -> None:

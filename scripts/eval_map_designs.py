@@ -6,7 +6,7 @@ The decoder's answers do not depend on the map (it reads the words alone; the ma
 parse, which is the decoder's draft: speed, not output), so they are read from the pipeline's guided dev
 predictions, and only grammar_nlu is rerun, with each command's map. The designs:
 - "confidence": the calibrated confidences decide, as without a map (grammar_nlu's parse now with the map);
-- "map fit" (shipped): when the two answers differ, the one the map bears out better (robocmd.nlu_map.MapFit)
+- "map fit" (shipped): when the two answers differ, the one the map bears out better (robocmd.grounding.map_fit.MapFit)
   wins, and the confidences decide a tie.
 Reads data/split/dev.jsonl, data/lexicon.json and data/predictions/guided/dev.jsonl; never the test split.
 """
@@ -20,12 +20,12 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from robocmd import config  # noqa: E402
-from robocmd.command import EMPTY_COMMAND, validate  # noqa: E402
-from robocmd.grounding.semantic_map import SemanticMap  # noqa: E402
+from robocmd.corpus.jsonl import read_jsonl  # noqa: E402
+from robocmd.evaluation.metrics import exact_match  # noqa: E402
 from robocmd.guided import GuidedMethod  # noqa: E402
-from robocmd.jsonl import read_jsonl  # noqa: E402
-from robocmd.metrics import exact_match  # noqa: E402
-from robocmd.nlu import load_grammar_nlu  # noqa: E402
+from robocmd.language.command import EMPTY_COMMAND, validate  # noqa: E402
+from robocmd.language.semantic_map import SemanticMap  # noqa: E402
+from robocmd.nlu.grammar_nlu import load_grammar_nlu  # noqa: E402
 
 
 def frames(command: dict | None) -> dict | None:

@@ -13,9 +13,9 @@ import json
 import time
 
 from robocmd.config import apply_overrides
-from robocmd.jsonl import read_jsonl
-from robocmd.metrics import aggregate, score_predictions
-from robocmd.nlu import load_grammar_nlu
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.evaluation.metrics import aggregate, score_predictions
+from robocmd.nlu.grammar_nlu import load_grammar_nlu
 
 
 def main() -> None:
@@ -23,7 +23,7 @@ def main() -> None:
     ap.add_argument("--lexicon", default="data/lexicon.json")
     ap.add_argument("--input", default="data/split/dev.jsonl", help="dev for tuning; the test split only reports")
     ap.add_argument("--out", default=None, help="write per-command predictions and scores (JSONL)")
-    ap.add_argument("--map", action="store_true", help="parse each command with its record's map (robocmd.nlu_map)")
+    ap.add_argument("--map", action="store_true", help="parse each command with its record's map (robocmd.grounding.map_fit)")
     ap.add_argument("--param", action="append", default=[], help="NAME=VALUE (an NLU param, YAML value: robocmd.config)")
     args = ap.parse_args()
     params = apply_overrides({}, args.param, strict=False, source="--param")

@@ -1,9 +1,9 @@
-"""Should CommandParser strip wrappers (robocmd.wrappers)? grammar_nlu's dev EM with and without, on wrapped input.
+"""Should CommandParser strip wrappers (robocmd.text.wrappers)? grammar_nlu's dev EM with and without, on wrapped input.
 
     PYTHONPATH=. python scripts/measure_wrappers.py
 
 Dev commands (data/split/dev.jsonl) three ways: as they are, with "please " before, and wrapped as
-the em_wrapped variant wraps the test split (robocmd.wrapping, seed split.seed). Each is parsed by
+the em_wrapped variant wraps the test split (robocmd.corpus.wrapping, seed split.seed). Each is parsed by
 grammar_nlu (params.yaml infer.grammar_nlu) three ways: no stripping; stripping at inference with the
 lexicon counted on the training split as it is; stripping at inference with the lexicon counted on
 the stripped training split (what the pipeline does when the parser strips). Exact match against the gold.
@@ -16,13 +16,13 @@ from pathlib import Path
 
 import yaml
 
-from robocmd.jsonl import read_jsonl
-from robocmd.lexicon import build_lexicon, save_lexicon
-from robocmd.metrics import exact_match
-from robocmd.normalize import normalize
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.corpus.wrapping import wrapped
+from robocmd.evaluation.metrics import exact_match
+from robocmd.nlu.lexicon import build_lexicon, save_lexicon
 from robocmd.parser import CommandParser
-from robocmd.wrappers import strip_record, strip_wrappers
-from robocmd.wrapping import wrapped
+from robocmd.text.normalize import normalize
+from robocmd.text.wrappers import strip_record, strip_wrappers
 
 
 def main() -> None:

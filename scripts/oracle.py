@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import statistics
 
-from robocmd.jsonl import read_jsonl
+from robocmd.corpus.jsonl import read_jsonl
 
 
 def main() -> None:

@@ -2,7 +2,7 @@
 
 The weights are random (the architecture comes from tests/fixtures/llama3_8b_config.json),
 so no gated download is needed: memory depends on the shapes, not on the values. The run
-goes through robocmd.training.build_trainer with the params profile, exactly as the train
+goes through robocmd.llm.training.build_trainer with the params profile, exactly as the train
 stage would, on the real training commands.
 
     PYTHONPATH=. python scripts/qlora_8b_check.py --params params/llama3-8b.yaml --steps 4
@@ -49,8 +49,8 @@ def main() -> None:
 
     from transformers import AutoTokenizer, LlamaConfig, LlamaForCausalLM
 
-    from robocmd.jsonl import read_jsonl
-    from robocmd.training import TrainConfig, build_trainer
+    from robocmd.corpus.jsonl import read_jsonl
+    from robocmd.llm.training import TrainConfig, build_trainer
 
     cfg = {k: v for k, v in json.loads(args.config.read_text()).items() if not k.startswith("_")}
     section = config.section(config.load(args.base, profile=args.params), "train")

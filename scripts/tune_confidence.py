@@ -1,4 +1,4 @@
-"""Choose each method's confidence_power and min_confidence on the dev parts (robocmd/thresholds.py), after `dvc repro`.
+"""Choose each method's confidence_power and min_confidence on the dev parts (robocmd/evaluation/thresholds.py), after `dvc repro`.
 
     python scripts/tune_confidence.py                 # every method with dev predictions
     python scripts/tune_confidence.py hybrid --all    # one method, every candidate threshold
@@ -18,8 +18,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from robocmd.jsonl import read_jsonl  # noqa: E402
-from robocmd.thresholds import calibrate, choose_threshold  # noqa: E402
+from robocmd.corpus.jsonl import read_jsonl  # noqa: E402
+from robocmd.evaluation.thresholds import calibrate, choose_threshold  # noqa: E402
 
 
 def main() -> int:

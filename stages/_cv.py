@@ -1,6 +1,6 @@
 """The cross-validation's folds (cv/dvc.yaml): params.yaml's cv section and the commands of each fold.
 
-The folds partition the corpus (robocmd.splitting.k_folds, seed cv.seed, k = len(cv.folds)). Shared by
+The folds partition the corpus (robocmd.corpus.splitting.k_folds, seed cv.seed, k = len(cv.folds)). Shared by
 cv_train, cv_infer and cv_report; it imports no method, so that the adapters' training depends on training alone.
 """
 
@@ -10,8 +10,8 @@ from dataclasses import dataclass, field
 
 from _params import ROOT, load_params
 
-from robocmd.jsonl import read_jsonl
-from robocmd.splitting import k_folds, shuffled_ids
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.corpus.splitting import k_folds, shuffled_ids
 
 
 @dataclass

@@ -6,7 +6,7 @@ import sys
 
 from _params import BASE_MODEL, section
 
-from robocmd.models import ModelSourceError, materialize_base_model
+from robocmd.llm.models import ModelSourceError, materialize_base_model
 
 OUT = BASE_MODEL
 

@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 from _params import ROOT, load_params
 
-from robocmd.command import CommandError
-from robocmd.huric import HuricError, corpus_counts, gold_command, read_corpus, resolve_corpus_dir
-from robocmd.jsonl import write_json, write_jsonl
+from robocmd.corpus.huric import HuricError, corpus_counts, gold_command, read_corpus, resolve_corpus_dir
+from robocmd.corpus.jsonl import write_json, write_jsonl
+from robocmd.language.command import CommandError
 
 
 @dataclass

@@ -15,12 +15,12 @@ import time
 from _cv import cv_params, fold_records
 from _params import ROOT, section
 
-from robocmd.evaluation import prediction_row
-from robocmd.jsonl import write_json, write_jsonl
-from robocmd.lexicon import build_lexicon, save_lexicon
-from robocmd.metrics import score_predictions
+from robocmd.corpus.jsonl import write_json, write_jsonl
+from robocmd.evaluation.metrics import score_predictions
+from robocmd.evaluation.scoring import prediction_row
+from robocmd.nlu.lexicon import build_lexicon, save_lexicon
 from robocmd.parser import CommandParser
-from robocmd.wrappers import strip_record
+from robocmd.text.wrappers import strip_record
 
 NEEDS_ADAPTER = {"finetuned", "hybrid", "constrained", "guided"}
 NEEDS_LEXICON = {"grammar_nlu", "guided"}

@@ -5,9 +5,9 @@ For every method (and each with-map run) over the pooled out-of-fold commands (e
   interval over the pooled per-command scores;
 - calibration: the ECE of the confidences as the method ran (params.yaml's powers, fitted on the main dev
   split), and the *cross-fitted* ECE: each fold's power fitted on the other folds only
-  (robocmd.thresholds.cross_fitted_powers), so that every confidence is out of sample; both with a bootstrap
+  (robocmd.evaluation.thresholds.cross_fitted_powers), so that every confidence is out of sample; both with a bootstrap
   interval. A failed output, which has no confidence, counts as confidence 0;
-- "comparisons": every pair, paired on the pooled commands (robocmd.compare.compare_scores: EM difference,
+- "comparisons": every pair, paired on the pooled commands (robocmd.evaluation.compare.compare_scores: EM difference,
   its interval, McNemar p, wins), and "ranking": the methods by mean CV exact match.
 Also data/cv_pooled/<method>.jsonl (the pooled predictions, for `robocmd compare A B --reference
 data/huric.jsonl`) and plots/cv_reliability.{csv,png} (the cross-fitted confidences).
@@ -20,12 +20,12 @@ from itertools import combinations
 from _cv import cv_params
 from _params import ROOT, section
 
-from robocmd.compare import compare_scores
-from robocmd.confidence import calibrated
-from robocmd.jsonl import read_jsonl, write_json, write_jsonl
-from robocmd.plots import write_reliability
-from robocmd.stats import bootstrap_interval, expected_calibration_error
-from robocmd.thresholds import cross_fitted_powers, raw_confidence
+from robocmd.corpus.jsonl import read_jsonl, write_json, write_jsonl
+from robocmd.evaluation.compare import compare_scores
+from robocmd.evaluation.plots import write_reliability
+from robocmd.evaluation.stats import bootstrap_interval, expected_calibration_error
+from robocmd.evaluation.thresholds import cross_fitted_powers, raw_confidence
+from robocmd.language.confidence import calibrated
 
 FIGURES = {"exact_match": lambda s: float(s["exact"]), "json_similarity": lambda s: s["similarity"],
            "failed_rate": lambda s: float(not s["success"])}

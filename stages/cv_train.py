@@ -14,8 +14,8 @@ import time
 from _cv import cv_params, fold_records
 from _params import BASE_MODEL, ROOT, section
 
-from robocmd.jsonl import read_jsonl, write_json
-from robocmd.training import TrainConfig, train
+from robocmd.corpus.jsonl import read_jsonl, write_json
+from robocmd.llm.training import TrainConfig, train
 
 
 def main(fold: int) -> None:

@@ -1,5 +1,5 @@
 """DVC stage `evaluate@<method>`: data/predictions/<method>/ -> metrics/details/<method>.json and
-data/scores/<method>/<set>.jsonl (per-command scores). Every figure: robocmd/evaluation.py."""
+data/scores/<method>/<set>.jsonl (per-command scores). Every figure: robocmd/evaluation/scoring.py."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ from dataclasses import dataclass
 
 from _params import ROOT, load_params
 
-from robocmd.evaluation import evaluate_method
-from robocmd.jsonl import write_json, write_jsonl
+from robocmd.corpus.jsonl import write_json, write_jsonl
+from robocmd.evaluation.scoring import evaluate_method
 
 
 @dataclass

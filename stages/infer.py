@@ -18,8 +18,8 @@ from pathlib import Path
 from _params import PARAMS, ROOT
 
 from robocmd import config
-from robocmd.jsonl import read_jsonl, write_jsonl
-from robocmd.evaluation import prediction_row
+from robocmd.corpus.jsonl import read_jsonl, write_jsonl
+from robocmd.evaluation.scoring import prediction_row
 from robocmd.parser import CommandParser
 
 # set name -> the split file it reads. test, typed, wrapped, test_map and noncommands report; dev and dev_noncommands tune.

@@ -1,7 +1,7 @@
 """DVC stage `lexicon`: the grammar NLU's lexicon, counted on the training split only.
 
 Reads lexicon.train (data/split/train.jsonl), writes lexicon.output (data/lexicon.json). The records are
-counted without their wrapper words (robocmd.wrappers.strip_record), the surface CommandParser gives the method.
+counted without their wrapper words (robocmd.text.wrappers.strip_record), the surface CommandParser gives the method.
 """
 
 from __future__ import annotations
@@ -11,9 +11,9 @@ from pathlib import Path
 
 from _params import ROOT, load_params
 
-from robocmd.jsonl import read_jsonl
-from robocmd.lexicon import build_lexicon, save_lexicon
-from robocmd.wrappers import strip_record
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.nlu.lexicon import build_lexicon, save_lexicon
+from robocmd.text.wrappers import strip_record
 
 
 @dataclass(frozen=True)

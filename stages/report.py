@@ -15,9 +15,9 @@ import json
 import yaml
 from _params import ROOT
 
-from robocmd.evaluation import headline
-from robocmd.jsonl import read_jsonl, write_json
-from robocmd.plots import write_plots
+from robocmd.corpus.jsonl import read_jsonl, write_json
+from robocmd.evaluation.plots import write_plots
+from robocmd.evaluation.scoring import headline
 
 
 def methods() -> list[str]:

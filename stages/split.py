@@ -3,8 +3,8 @@
 - test.jsonl: the seeded 10 % test split (seed 42: the same 66 commands as the study's protocol);
   it reports and is never tuned on.
 - train.jsonl / dev.jsonl: the rest, with a seeded dev part (about 10 %) for every tuning decision.
-- test_typed.jsonl: the test commands as a person types them (robocmd.normalize.as_typed), same gold.
-- test_wrapped.jsonl: the test commands with politeness and address words added (robocmd.wrapping,
+- test_typed.jsonl: the test commands as a person types them (robocmd.text.normalize.as_typed), same gold.
+- test_wrapped.jsonl: the test commands with politeness and address words added (robocmd.corpus.wrapping,
   seeded by split.seed and each id), same gold.
 - noncommands_{train,dev,test}.jsonl: the non-command set, split by category; its train part joins
   training with the target {"frames": []}.
@@ -16,11 +16,11 @@ from dataclasses import dataclass
 
 from _params import ROOT, load_params
 
-from robocmd.jsonl import read_jsonl, write_jsonl
-from robocmd.noncommands import CATEGORIES, read_noncommands, split_noncommands
-from robocmd.normalize import as_typed
-from robocmd.splitting import shuffled_ids, train_test_split
-from robocmd.wrapping import wrapped
+from robocmd.corpus.jsonl import read_jsonl, write_jsonl
+from robocmd.corpus.noncommands import CATEGORIES, read_noncommands, split_noncommands
+from robocmd.corpus.splitting import shuffled_ids, train_test_split
+from robocmd.corpus.wrapping import wrapped
+from robocmd.text.normalize import as_typed
 
 
 @dataclass

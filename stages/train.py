@@ -13,15 +13,16 @@ from pathlib import Path
 
 from _params import BASE_MODEL, ROOT, section
 
-from robocmd.jsonl import read_jsonl, write_json
-from robocmd.training import TrainConfig, train
+from robocmd.corpus.jsonl import read_jsonl, write_json
+from robocmd.llm.training import TrainConfig, train
 
 TRAIN_FILES = ("data/split/train.jsonl", "data/split/noncommands_train.jsonl")
 
 
 def dvclive_callbacks() -> list:
-    from dvclive import Live
     from transformers.integrations import DVCLiveCallback
+
+    from dvclive import Live
 
     try:  # dvcyaml=None: dvc.yaml declares these plots itself; DVCLive must not edit it
         return [DVCLiveCallback(live=Live(dir=str(ROOT / "dvclive"), dvcyaml=None, save_dvc_exp=False))]

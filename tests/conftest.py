@@ -165,7 +165,7 @@ class Echo:
         return [sentence for call in self.calls for sentence in call]
 
     def predict_many(self, sentences):
-        from robocmd.command import canonical_text
+        from robocmd.language.command import canonical_text
 
         self.calls.append(list(sentences))
         return [{"output": canonical_text(GO), "command": GO, "attempts": [], "confidence": 1.0} for _ in sentences]

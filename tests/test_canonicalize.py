@@ -8,8 +8,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robocmd.canonicalize import canonicalize, close_truncated, extract_json, ground
-from robocmd.command import canonical_text, is_valid, load_action_list
+from robocmd.language.canonicalize import canonicalize, close_truncated, extract_json, ground
+from robocmd.language.command import canonical_text, is_valid, load_action_list
 
 BOOK = {"frames": [{"frame": "Bringing", "elements": {"Theme": "the book", "Goal": "to the kitchen"}}]}
 SENTENCE = "bring the book to the kitchen"
@@ -147,7 +147,7 @@ def test_idempotent_on_the_test_split_gold():
     """canon(canon(x)) == canon(x): a canonical command's text canonicalizes to itself."""
     from pathlib import Path
 
-    from robocmd.jsonl import read_jsonl
+    from robocmd.corpus.jsonl import read_jsonl
 
     path = Path(__file__).resolve().parent.parent / "data/split/test.jsonl"
     if not path.exists():

@@ -3,7 +3,7 @@ from pathlib import Path
 
 import pytest
 
-from robocmd.command import (
+from robocmd.language.command import (
     GRAMMARS_DIR,
     CommandError,
     canonical,

@@ -5,7 +5,7 @@ import json
 import pytest
 
 from robocmd.cli import main
-from robocmd.compare import compare_scores, conclusion, pair_scores, verdict
+from robocmd.evaluation.compare import compare_scores, conclusion, pair_scores, verdict
 
 
 def bring(theme, goal=None):

@@ -65,10 +65,10 @@ def test_a_profile_with_an_unknown_key_fails_naming_it_and_the_file(tmp_path):
 def test_every_profile_builds_every_config_object(profile):
     """Each profile under params/ applies to params.yaml, and every typed option is constructed from the result
     (CUDA-only settings such as quantize_4bit are constructed here, not run)."""
-    from robocmd.llm import LLMOptions
-    from robocmd.nlu import NLUParams
+    from robocmd.llm.methods import LLMOptions
+    from robocmd.llm.training import TrainConfig, lora_config
+    from robocmd.nlu.grammar_nlu import NLUParams
     from robocmd.options import typed_options
-    from robocmd.training import TrainConfig, lora_config
 
     params = config.load(PARAMS, profile=profile)
     for key, value in config.flatten(yaml.safe_load(profile.read_text())):

@@ -17,12 +17,12 @@ from hypothesis import strategies as st
 
 llguidance = pytest.importorskip("llguidance")
 
-from robocmd.command import canonical_text, element_values, is_valid, validate
-from robocmd.command_grammar import build_grammar, ll_tokenizer, make_constraint, new_matcher, words
-from robocmd.constrained import ConstrainedDecoder, finish, salvage
-from robocmd.generate import CONFIDENCE
-from robocmd.llm import LLMOptions
-from robocmd.results import is_failure
+from robocmd.decoding.command_grammar import build_grammar, ll_tokenizer, make_constraint, new_matcher, words
+from robocmd.decoding.generate import CONFIDENCE
+from robocmd.language.command import canonical_text, element_values, is_valid, validate
+from robocmd.language.results import is_failure
+from robocmd.llm.constrained import ConstrainedDecoder, finish, salvage
+from robocmd.llm.methods import LLMOptions
 
 CHAT_TEMPLATE = ("{% for m in messages %}<|im_start|>{{ m['role'] }}\n{{ m['content'] }}<|im_end|>\n{% endfor %}"
                  "{% if add_generation_prompt %}<|im_start|>assistant\n{% endif %}")
@@ -337,7 +337,7 @@ def test_forced_text_drafts_the_quote_the_model_takes(tokenizer):
 
 
 def test_copies_are_the_command_words_as_a_value_tokenizes(tokenizer, tiny_model):
-    from robocmd.drafts import CopyIndex
+    from robocmd.decoding.drafts import CopyIndex
 
     decoder = ConstrainedDecoder(tiny_model, tokenizer, options())
     copies = decoder._copies('put the "red" box')
@@ -379,8 +379,8 @@ def test_ll_tokenizer_is_llguidances_view_of_the_tokenizer(tokenizer):
 
 
 def test_a_value_start_drafts_the_words_after_the_previous_value(tokenizer, tiny_model):
-    from robocmd.command_grammar import words
-    from robocmd.constrained import CommandCopies
+    from robocmd.decoding.command_grammar import words
+    from robocmd.llm.constrained import CommandCopies
 
     sentence = "take the box from the table to the kitchen"
     decoder = ConstrainedDecoder(tiny_model, tokenizer, options())

@@ -77,8 +77,10 @@ def project_files(script: Path) -> set[Path]:
                 found = _module_path(name)
                 if found and found not in seen:
                     todo.append(found)
-                if name.startswith("robocmd.") and (init := ROOT / "robocmd" / "__init__.py").is_file():
-                    todo.append(init)  # importing robocmd.x runs robocmd/__init__.py first
+                parts = name.split(".")
+                for k in range(1, len(parts)) if parts[0] == "robocmd" else ():
+                    if (init := ROOT.joinpath(*parts[:k], "__init__.py")).is_file():
+                        todo.append(init)  # importing robocmd.x.y runs robocmd/__init__.py and robocmd/x/__init__.py first
     return seen
 
 
@@ -122,10 +124,11 @@ def test_every_method_has_infer_and_evaluate_stages_from_one_list():
 
 
 def test_the_import_walk_finds_lazy_imports_and_grammar_files(tmp_path):
-    """A known answer: the parser module imports robocmd.command (which names actions.yaml) at the top, and
+    """A known answer: the parser module imports robocmd.language.command (which names actions.yaml) at the top, and
     each method inside its loader (a lazy import), which the walk follows too."""
     found = {str(p.relative_to(ROOT)) for p in project_files(ROOT / "robocmd" / "parser.py")}
-    assert {"robocmd/parser.py", "robocmd/command.py", "grammars/actions.yaml", "robocmd/nlu.py",
-            "robocmd/guided.py", "robocmd/llm.py", "robocmd/constrained.py"} <= found
-    assert not covered(ROOT / "robocmd" / "nlu.py", ["robocmd/parser.py", "robocmd/command.py"])
-    assert covered(ROOT / "robocmd" / "nlu.py", ["robocmd"])
+    assert {"robocmd/parser.py", "robocmd/language/command.py", "grammars/actions.yaml", "robocmd/nlu/grammar_nlu.py",
+            "robocmd/guided.py", "robocmd/llm/methods.py", "robocmd/llm/constrained.py"} <= found
+    nlu = ROOT / "robocmd" / "nlu" / "grammar_nlu.py"
+    assert not covered(nlu, ["robocmd/parser.py", "robocmd/language/command.py"])
+    assert covered(nlu, ["robocmd"]) and covered(nlu, ["robocmd/nlu"])

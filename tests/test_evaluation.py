@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from robocmd.evaluation import evaluate_method, headline
+from robocmd.evaluation.scoring import evaluate_method, headline
 
 GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
 TAKE = {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug"}}]}
@@ -70,7 +70,7 @@ def test_map_figures(folders):
 
 
 def test_grounded_reference_reads_the_annotated_atoms():
-    from robocmd.evaluation import grounded_reference
+    from robocmd.evaluation.scoring import grounded_reference
     record = {"id": "9", "command": GO, "frames": [{"frame": "Motion", "elements": [
         {"type": "Goal", "text": "to the kitchen", "atom": "kitchen_1"}]}]}
     assert grounded_reference(record) == {**GO, "groundings": [{"Goal": "kitchen_1"}]}

@@ -10,12 +10,12 @@ import pytest
 import torch
 from fixtures.tiny_llama import build_tiny_model_dir
 
-from robocmd import drafts
-from robocmd import forward as fwd
-from robocmd import generate as gen
-from robocmd.generate import Decoding, Generation, generate, min_token_confidence, render, sequence_confidence
-from robocmd.models import load_model
-from robocmd.prompts import chat_messages
+from robocmd.decoding import drafts
+from robocmd.decoding import forward as fwd
+from robocmd.decoding import generate as gen
+from robocmd.decoding.generate import Decoding, Generation, generate, min_token_confidence, render, sequence_confidence
+from robocmd.llm.models import load_model
+from robocmd.llm.prompts import chat_messages
 
 ROOT = Path(__file__).resolve().parent.parent
 SENTENCES = ["bring the book to the kitchen", "go", "take the mug and go to the bedroom please", "hello",
@@ -119,7 +119,7 @@ def test_repetition_penalty_matches_transformers():
 
 
 def _both_ways(model, tokenizer, sentences, max_new_tokens):
-    from robocmd.command_grammar import make_constraint
+    from robocmd.decoding.command_grammar import make_constraint
 
     made = []
 
@@ -214,7 +214,7 @@ def test_a_wrong_draft_is_corrected_and_the_reply_is_unchanged(tiny):
 
 def test_drafts_under_the_grammar_constraint_change_nothing(tiny):
     pytest.importorskip("llguidance")
-    from robocmd.command_grammar import make_constraint
+    from robocmd.decoding.command_grammar import make_constraint
 
     model, tokenizer = tiny
     decoding = Decoding(max_new_tokens=40)

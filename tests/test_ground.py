@@ -2,7 +2,7 @@ import pytest
 
 from robocmd.grounding.ground import ground, read_mention
 from robocmd.grounding.relations import distance, fit_near_threshold, is_far, is_near
-from robocmd.grounding.semantic_map import MapError, SemanticMap
+from robocmd.language.semantic_map import MapError, SemanticMap
 
 
 def entity(atom, kind, refs, xyz=(0, 0, 0)):

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from robocmd.command import canonical_text
 from robocmd.guided import GuidedMethod, side_confidence
-from robocmd.llm import LLMOptions
-from robocmd.results import is_failure
+from robocmd.language.command import canonical_text
+from robocmd.language.results import is_failure
+from robocmd.llm.methods import LLMOptions
 
 GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
 TAKE = {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug"}}]}

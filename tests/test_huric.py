@@ -1,7 +1,7 @@
 import pytest
 from conftest import SHARED_HURIC, entity_xml, hrc, semantic_map_xml, write_corpus
 
-from robocmd.huric import HuricError, corpus_counts, gold_command, read_corpus, resolve_corpus_dir
+from robocmd.corpus.huric import HuricError, corpus_counts, gold_command, read_corpus, resolve_corpus_dir
 
 
 def test_reads_every_command_with_subsets(corpus_dir):

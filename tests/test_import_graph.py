@@ -1,4 +1,5 @@
-"""The package's import graph has no cycle: every module can be read, and loaded, after the ones it imports.
+"""The package's import graph has no cycle and no upward import: every module can be read, and loaded, after
+the ones it imports, and each layer of the architecture (LAYERS) imports only the layers below it.
 
 The graph is read from the code (ast): every ``import robocmd.x`` and ``from robocmd(.x) import y``, at module
 level or inside a function (a lazy import is still a dependency), and ``from robocmd import X`` of a name that
@@ -12,6 +13,21 @@ import ast
 from conftest import ROOT
 
 PACKAGE = ROOT / "robocmd"
+
+# The architecture, bottom up: a module may import its own layer and the layers below, never one above. A layer
+# is a subpackage (or a top-level module); the README's Layout section draws the same picture.
+LAYERS = [
+    {"robocmd.config", "robocmd.files", "robocmd.text"},   # paths and params; atomic writes; words before any method
+    {"robocmd.language"},                      # the command language, the map it names, a method's answer
+    {"robocmd.corpus"},                        # HuRIC, splits, non-commands, JSONL
+    {"robocmd.grounding", "robocmd.evaluation"},   # atoms in the map; scoring predictions
+    {"robocmd.nlu"},                           # grammar_nlu
+    {"robocmd.decoding"},                      # the decoding loop the LLM methods share
+    {"robocmd.llm"},                           # models, training, prompts, the LLM methods
+    {"robocmd.guided", "robocmd.options"},     # grammar_nlu + constrained; typed options of every part
+    {"robocmd.parser"},                        # the facade robots call
+    {"robocmd.cli", "robocmd.inputs"},         # the command line
+]
 
 
 def module_name(path) -> str:
@@ -77,5 +93,24 @@ def test_the_cycle_finder_finds_a_known_cycle():
 
 def test_the_package_has_no_import_cycle():
     graph = import_graph()
-    assert "robocmd.constrained" in graph["robocmd.guided"]  # the walk sees lazy imports: the check is not vacuous
+    assert "robocmd.llm.constrained" in graph["robocmd.guided"]  # the walk sees lazy imports: the check is not vacuous
     assert cycles(graph) == []
+
+
+def layer(module: str) -> int:
+    found = [i for i, names in enumerate(LAYERS) for n in names if module == n or module.startswith(n + ".")]
+    assert found, f"{module} is in no layer of LAYERS: place it there (and in the README's Layout)"
+    return found[0]
+
+
+def upward(graph: dict[str, set[str]]) -> list[str]:
+    return sorted(f"{a} -> {b}" for a, deps in graph.items() if a != "robocmd" for b in deps if layer(b) > layer(a))
+
+
+def test_the_upward_finder_finds_a_known_upward_import():
+    assert upward({"robocmd.text.normalize": {"robocmd.parser"}, "robocmd.parser": {"robocmd.text.normalize"}}) \
+        == ["robocmd.text.normalize -> robocmd.parser"]
+
+
+def test_no_module_imports_a_layer_above_its_own():
+    assert upward(import_graph()) == []

@@ -1,6 +1,7 @@
 import pytest
 
-from robocmd.jsonl import atomic_write, read_jsonl, write_jsonl
+from robocmd.corpus.jsonl import read_jsonl, write_jsonl
+from robocmd.files import atomic_write
 
 
 def test_round_trip(tmp_path):

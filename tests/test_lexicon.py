@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from robocmd.lexicon import build_lexicon, head_word, load_lexicon, prepositions_view, save_lexicon, signature
+from robocmd.nlu.lexicon import build_lexicon, head_word, load_lexicon, prepositions_view, save_lexicon, signature
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -11,9 +11,9 @@ from pathlib import Path
 import pytest
 import torch
 
-from robocmd.command import EMPTY_COMMAND, canonical_text, is_valid
-from robocmd.generate import Decoding, Generation, generate
-from robocmd.llm import LLMMethod, LLMOptions
+from robocmd.decoding.generate import Decoding, Generation, generate
+from robocmd.language.command import EMPTY_COMMAND, canonical_text, is_valid
+from robocmd.llm.methods import LLMMethod, LLMOptions
 from robocmd.parser import CommandParser
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -82,7 +82,7 @@ def test_hybrid_feedback_loop(replies, rounds, expected, kinds):
 @pytest.mark.parametrize("reply", ['{"frames": []}', '{"frames":[]}', 'Not a command for me: ```json\n{"frames": []}\n```'])
 def test_hybrid_keeps_an_intended_empty_command(reply):
     """The LLM's own {"frames": []} (a non-command) is an answer: no feedback round, no fallback, not failed."""
-    from robocmd.results import is_failure
+    from robocmd.language.results import is_failure
 
     m = method("hybrid", {"how are you today": [reply, canonical_text(BOOK)]})
     [result] = m.predict_many(["how are you today"])
@@ -95,7 +95,7 @@ def test_confidence_is_that_of_the_reply_finally_used():
     the confidence is the second reply's; a fallback has confidence 0."""
     import math
 
-    from robocmd.generate import CONFIDENCE
+    from robocmd.decoding.generate import CONFIDENCE
 
     replies = iter([Generation(PROSE, 1, True, (5,), (math.log(0.9),), (False,)),
                     Generation(canonical_text(BOOK), 2, True, (6, 7), (math.log(0.6),) * 2, (False, False))])
@@ -166,12 +166,12 @@ def test_generation_failure_becomes_a_reason_not_an_exception():
 
 def test_constrained_first_asks_robocmd_command_grammar(monkeypatch):
     asked = []
-    fake = types.ModuleType("robocmd.command_grammar")
+    fake = types.ModuleType("robocmd.decoding.command_grammar")
     fake.make_constraint = lambda tokenizer, sentences: asked.append(sentences) or "constraint"
-    monkeypatch.setitem(sys.modules, "robocmd.command_grammar", fake)
-    import robocmd
+    monkeypatch.setitem(sys.modules, "robocmd.decoding.command_grammar", fake)
+    import robocmd.decoding
 
-    monkeypatch.setattr(robocmd, "command_grammar", fake, raising=False)
+    monkeypatch.setattr(robocmd.decoding, "command_grammar", fake, raising=False)
     got = []
 
     def generator(conversations, constraint_for_batch=None, desc=""):
@@ -226,8 +226,8 @@ def test_real_run_of_each_method(tiny, name):
 
 
 def test_shared_prefix_cache_gives_the_same_tokens(tiny):
-    from robocmd.models import load_model
-    from robocmd.prompts import chat_messages
+    from robocmd.llm.models import load_model
+    from robocmd.llm.prompts import chat_messages
 
     model, tokenizer = load_model(tiny[0])
     conversations = [chat_messages(s) for s in ["go", "bring the book to the kitchen", "find the remote please"]]
@@ -239,8 +239,8 @@ def test_shared_prefix_cache_gives_the_same_tokens(tiny):
 
 
 def test_constraint_for_batch_sees_each_batch(tiny):
-    from robocmd.models import load_model
-    from robocmd.prompts import chat_messages
+    from robocmd.llm.models import load_model
+    from robocmd.llm.prompts import chat_messages
 
     model, tokenizer = load_model(tiny[0])
     batches = []

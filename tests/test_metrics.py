@@ -2,7 +2,7 @@
 
 import pytest
 
-from robocmd.metrics import (
+from robocmd.evaluation.metrics import (
     aggregate,
     exact_match,
     grounded_em,

@@ -10,8 +10,8 @@ import pytest
 import torch
 from fixtures.tiny_llama import build_tiny_model_dir
 
-from robocmd import models
-from robocmd.models import ModelSourceError, configure_threads, load_model, materialize_base_model
+from robocmd.llm import models
+from robocmd.llm.models import ModelSourceError, configure_threads, load_model, materialize_base_model
 
 TEXTS = ["go to the kitchen", "bring the book to the table", '{"frames":[{"frame":"Motion"}]}']
 

@@ -9,10 +9,10 @@ from pathlib import Path
 
 import pytest
 
-from robocmd.lexicon import build_lexicon
-from robocmd.nlu import GrammarNLU, NLUParams, load_grammar_nlu, tokenize
-from robocmd.nlu_trust import posterior_share
-from robocmd.results import is_failure
+from robocmd.language.results import is_failure
+from robocmd.nlu.grammar_nlu import GrammarNLU, NLUParams, load_grammar_nlu, tokenize
+from robocmd.nlu.lexicon import build_lexicon
+from robocmd.nlu.trust import posterior_share
 
 HURIC = Path(os.environ.get("HURIC_DIR") or Path(__file__).resolve().parents[2] / "shared" / "huric" / "en")
 
@@ -165,7 +165,7 @@ def test_tokenize():
 
 
 def test_load_grammar_nlu(tmp_path):
-    from robocmd.lexicon import save_lexicon
+    from robocmd.nlu.lexicon import save_lexicon
     save_lexicon(build_lexicon(TRAIN), tmp_path / "lexicon.json")
     nlu = load_grammar_nlu(tmp_path / "lexicon.json", beam=8)
     assert nlu.params.beam == 8
@@ -177,7 +177,7 @@ def test_load_grammar_nlu(tmp_path):
 @pytest.mark.skipif(not HURIC.is_dir(), reason="HuRIC corpus not present")
 @pytest.mark.filterwarnings("ignore::UserWarning")  # the reader's notes on HuRIC's own annotation slips
 def test_real_corpus_smoke():
-    from robocmd.huric import read_corpus
+    from robocmd.corpus.huric import read_corpus
     records = read_corpus(HURIC)[:60]
     nlu = GrammarNLU(build_lexicon(records))
     results = nlu.predict_many(r["sentence"] for r in records[:10])
@@ -257,7 +257,7 @@ def test_memo_returns_copies(nlu):
 
 
 def test_command_parser_passes_lexicon_and_params(tmp_path):
-    from robocmd.lexicon import save_lexicon
+    from robocmd.nlu.lexicon import save_lexicon
     from robocmd.parser import CommandParser
     save_lexicon(build_lexicon(TRAIN), tmp_path / "lexicon.json")
     parser = CommandParser("grammar_nlu", lexicon=str(tmp_path / "lexicon.json"), beam=16, alpha=0.5)

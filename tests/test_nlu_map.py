@@ -6,11 +6,11 @@ import pytest
 from test_nlu import rec
 
 import robocmd.parser as parser_module
-from robocmd.command import canonical_text
-from robocmd.lexicon import build_lexicon
-from robocmd.nlu import GrammarNLU, NLUParams
-from robocmd.nlu_map import MapFit, inner_phrases, is_room
-from robocmd.grounding.semantic_map import SemanticMap
+from robocmd.grounding.map_fit import MapFit, inner_phrases, is_room
+from robocmd.language.command import canonical_text
+from robocmd.language.semantic_map import SemanticMap
+from robocmd.nlu.grammar_nlu import GrammarNLU, NLUParams
+from robocmd.nlu.lexicon import build_lexicon
 from robocmd.parser import CommandParser, uses_map
 
 

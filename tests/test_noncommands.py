@@ -7,9 +7,9 @@ from pathlib import Path
 import pytest
 from conftest import ROOT, SHARED_HURIC
 
-from robocmd.huric import read_corpus
-from robocmd.noncommands import CATEGORIES, read_noncommands, split_noncommands
-from robocmd.normalize import normalize
+from robocmd.corpus.huric import read_corpus
+from robocmd.corpus.noncommands import CATEGORIES, read_noncommands, split_noncommands
+from robocmd.text.normalize import normalize
 
 NONCOMMANDS = ROOT / "data" / "noncommands" / "noncommands.tsv"
 CORPUS = Path(os.environ.get("HURIC_DIR") or SHARED_HURIC)

@@ -7,8 +7,8 @@ from conftest import SHARED_HURIC
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robocmd.huric import read_corpus
-from robocmd.normalize import Normalized, as_typed, normalize
+from robocmd.corpus.huric import read_corpus
+from robocmd.text.normalize import Normalized, as_typed, normalize
 
 CORPUS = Path(os.environ.get("HURIC_DIR") or SHARED_HURIC)
 needs_corpus = pytest.mark.skipif(not CORPUS.is_dir(), reason=f"the HuRIC corpus is not at {CORPUS}; set HURIC_DIR")

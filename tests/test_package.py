@@ -22,7 +22,7 @@ from pathlib import Path
 import pytest
 from test_nlu import rec
 
-from robocmd.lexicon import build_lexicon, save_lexicon
+from robocmd.nlu.lexicon import build_lexicon, save_lexicon
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -78,8 +78,8 @@ def test_installed_package_reads_its_own_data(installed, outside):
     """robocmd comes from the venv, not the checkout, and its action list and grammars load from there."""
     code = textwrap.dedent(f"""
         import json, pathlib, robocmd
-        from robocmd.command import load_action_list, validate
-        from robocmd.nlu import load_grammar_nlu
+        from robocmd.language.command import load_action_list, validate
+        from robocmd.nlu.grammar_nlu import load_grammar_nlu
         here = pathlib.Path(robocmd.__file__).resolve()
         assert not here.is_relative_to({str(ROOT)!r}), here
         actions = load_action_list()

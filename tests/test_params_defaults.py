@@ -21,28 +21,28 @@ PARAMS = config.load(ROOT / "params.yaml")
 
 
 def test_train_section_builds_the_trainconfig_defaults():
-    from robocmd.training import TrainConfig
+    from robocmd.llm.training import TrainConfig
 
     assert dataclasses.asdict(train_config(PARAMS)) == dataclasses.asdict(TrainConfig())
 
 
 @pytest.mark.parametrize("method", config.LLM_METHODS)
 def test_llm_sections_build_the_llmoptions_defaults(method):
-    from robocmd.llm import LLMOptions
+    from robocmd.llm.methods import LLMOptions
 
     assert llm_options(PARAMS, method) == LLMOptions()
 
 
 @pytest.mark.parametrize("method", ["grammar_nlu", "guided"])
 def test_grammar_settings_build_the_nluparams_defaults(method):
-    from robocmd.nlu import NLUParams
+    from robocmd.nlu.grammar_nlu import NLUParams
 
     assert nlu_params(PARAMS, method) == NLUParams()
 
 
 def test_a_changed_value_is_seen():
     """The equality above can fail: one changed value gives another object."""
-    from robocmd.llm import LLMOptions
+    from robocmd.llm.methods import LLMOptions
 
     changed = config.load(ROOT / "params.yaml", overrides=["infer.constrained.max_new_tokens=81"])
     assert llm_options(changed, "constrained") != LLMOptions()

@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 import robocmd.parser as parser_module
-from robocmd.command import canonical_text
+from robocmd.language.command import canonical_text
+from robocmd.language.results import is_failure
 from robocmd.parser import CommandParser
-from robocmd.results import is_failure
 
 GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
 
@@ -101,7 +101,7 @@ def nlu_parser(tmp_path_factory):
     """grammar_nlu on a lexicon of tests/test_nlu.py's hand-written training commands."""
     from test_nlu import TRAIN
 
-    from robocmd.lexicon import build_lexicon, save_lexicon
+    from robocmd.nlu.lexicon import build_lexicon, save_lexicon
     path = tmp_path_factory.mktemp("lexicon") / "lexicon.json"
     save_lexicon(build_lexicon(TRAIN), path)
     return CommandParser("grammar_nlu", lexicon=str(path))
@@ -110,7 +110,7 @@ def nlu_parser(tmp_path_factory):
 def test_a_map_adds_groundings_and_leaves_the_frames(nlu_parser):
     import json
 
-    from robocmd.grounding.semantic_map import SemanticMap
+    from robocmd.language.semantic_map import SemanticMap
     plain = nlu_parser.parse("grab the mug and walk to the hall")
     assert plain == {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug"}},
                                 {"frame": "Motion", "elements": {"Goal": "to the hall"}}]}

@@ -2,7 +2,7 @@
 
 import pytest
 
-from robocmd.plots import (
+from robocmd.evaluation.plots import (
     outcome_counts,
     reliability_rows,
     write_outcomes,

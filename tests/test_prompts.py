@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from robocmd.command import canonical_text
-from robocmd.prompts import SYSTEM_PROMPT, chat_messages, feedback_messages, target_text
-from robocmd.training import sft_examples
+from robocmd.language.command import canonical_text
+from robocmd.llm.prompts import SYSTEM_PROMPT, chat_messages, feedback_messages, target_text
+from robocmd.llm.training import sft_examples
 
 RECORD = {"sentence": "bring the book  to the kitchen", "frames": [{"frame": "Bringing", "elements": [
     {"type": "Theme", "text": "the book"}, {"type": "Goal", "text": "to the kitchen"}]}]}

@@ -4,9 +4,9 @@ import json
 import pytest
 from conftest import entity_xml, hrc, semantic_map_xml, write_corpus
 
-from robocmd.command import GRAMMARS_DIR
-from robocmd.grounding.semantic_map import Coordinates, MapError, SemanticMap
-from robocmd.huric import read_corpus
+from robocmd.corpus.huric import read_corpus
+from robocmd.language.command import GRAMMARS_DIR
+from robocmd.language.semantic_map import Coordinates, MapError, SemanticMap
 
 SCHEMA = json.loads((GRAMMARS_DIR / "semantic_map.schema.json").read_text(encoding="utf-8"))
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 from conftest import ROOT
 
-import robocmd.drafts as drafts
-from robocmd import constrained
+import robocmd.decoding.drafts as drafts
+from robocmd.llm import constrained
 from robocmd.parser import CommandParser
 
 pytest.importorskip("llguidance")
@@ -31,7 +31,7 @@ def consulted(monkeypatch):
         monkeypatch.setattr(cls, "continuation", counting("copies", cls.continuation))
     monkeypatch.setattr(constrained.GrammarConstraint, "forced_text",
                         counting("forced_text", constrained.GrammarConstraint.forced_text))
-    from robocmd.nlu import GrammarNLU
+    from robocmd.nlu.grammar_nlu import GrammarNLU
 
     monkeypatch.setattr(GrammarNLU, "predict_many", counting("draft_parse", GrammarNLU.predict_many))
     return counts

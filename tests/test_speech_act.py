@@ -1,11 +1,11 @@
-"""robocmd.speech_act: hand-made sentences on both sides of the line, and HuRIC's own commands that sit near it."""
+"""robocmd.text.speech_act: hand-made sentences on both sides of the line, and HuRIC's own commands that sit near it."""
 
 from __future__ import annotations
 
 import pytest
 
-from robocmd.normalize import normalize
-from robocmd.speech_act import SpeechAct, classify, explanation
+from robocmd.text.normalize import normalize
+from robocmd.text.speech_act import SpeechAct, classify, explanation
 
 
 def act(text: str) -> SpeechAct:

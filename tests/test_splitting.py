@@ -1,6 +1,6 @@
 import pytest
 
-from robocmd.splitting import k_folds, train_test_split
+from robocmd.corpus.splitting import k_folds, train_test_split
 
 RECORDS = [{"id": str(i)} for i in range(656)]
 
@@ -47,7 +47,7 @@ def test_the_study_comparable_test_split_never_moves():
 
     from conftest import SHARED_HURIC
 
-    from robocmd.huric import read_corpus, resolve_corpus_dir
+    from robocmd.corpus.huric import read_corpus, resolve_corpus_dir
 
     folder = os.environ.get("HURIC_DIR") or str(SHARED_HURIC)
     if not os.path.isdir(folder):

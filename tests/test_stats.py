@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from robocmd.stats import (
+from robocmd.evaluation.stats import (
     bootstrap_interval,
     expected_calibration_error,
     mcnemar_exact,

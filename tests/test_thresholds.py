@@ -1,12 +1,14 @@
-"""min_confidence is chosen on dev by replaying thresholds (robocmd.thresholds), with hand-derived answers."""
+"""min_confidence is chosen on dev by replaying thresholds (robocmd.evaluation.thresholds), with hand-derived answers."""
 
 from __future__ import annotations
 
 import pytest
 
-from robocmd.command import canonical_text
-from robocmd.confidence import calibrated as calibrated_confidence
-from robocmd.thresholds import calibrate, choose_threshold, cross_fitted_powers, fit_power, original_command, replay
+from robocmd.evaluation.thresholds import (
+    calibrate, choose_threshold, cross_fitted_powers, fit_power, original_command, replay,
+)
+from robocmd.language.command import canonical_text
+from robocmd.language.confidence import calibrated as calibrated_confidence
 
 GO = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}
 TAKE = {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug"}}]}

@@ -7,13 +7,13 @@ from pathlib import Path
 
 import pytest
 import torch
+from fixtures.tiny_llama import build_tiny_model_dir
 from trl import SFTTrainer
 
-from fixtures.tiny_llama import build_tiny_model_dir
-from robocmd.models import load_model
-from robocmd.prompts import chat_messages, target_text
-from robocmd.huric import gold_command
-from robocmd.training import TrainConfig, build_trainer, completion_loss, epoch_plan, train
+from robocmd.corpus.huric import gold_command
+from robocmd.llm.models import load_model
+from robocmd.llm.prompts import chat_messages, target_text
+from robocmd.llm.training import TrainConfig, build_trainer, completion_loss, epoch_plan, train
 
 
 def record(sentence, frame, element, text):

@@ -1,4 +1,4 @@
-"""robocmd.wrappers (strip the words HuRIC never annotates) and robocmd.wrapping (the em_wrapped variant)."""
+"""robocmd.text.wrappers (strip the words HuRIC never annotates) and robocmd.corpus.wrapping (the em_wrapped variant)."""
 
 from __future__ import annotations
 
@@ -7,10 +7,10 @@ import random
 import pytest
 from conftest import ROOT
 
-from robocmd.jsonl import read_jsonl
-from robocmd.normalize import normalize
-from robocmd.wrappers import strip_record, strip_wrappers
-from robocmd.wrapping import ADDRESSES, wrap, wrapped
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.corpus.wrapping import ADDRESSES, wrap, wrapped
+from robocmd.text.normalize import normalize
+from robocmd.text.wrappers import strip_record, strip_wrappers
 
 
 def stripped(text: str) -> str:
@@ -99,7 +99,7 @@ def test_wrapped_is_seeded_per_id():
 
 
 def test_training_prompts_are_stripped_like_inference_input():
-    from robocmd.training import sft_examples
+    from robocmd.llm.training import sft_examples
 
     example = sft_examples([{"sentence": "Robot, go to the kitchen, please!", "frames": []}])[0]
     assert example["prompt"][-1]["content"] == "go to the kitchen"

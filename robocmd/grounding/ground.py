@@ -30,9 +30,9 @@ import re
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from robocmd.command import element_values
 from robocmd.grounding.relations import NEAR_DISTANCE, distance
-from robocmd.grounding.semantic_map import Entity, SemanticMap
+from robocmd.language.command import element_values
+from robocmd.language.semantic_map import Entity, SemanticMap
 
 # Words that end a head phrase; a run of them may also open a value ("in front of the tv").
 PREPOSITIONS = frozenset([

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 
-from robocmd.grounding.semantic_map import Entity
+from robocmd.language.semantic_map import Entity
 
 NEAR_DISTANCE = 1.5  # map units; fitted on train (module docstring); sensible range 1 .. 3
 

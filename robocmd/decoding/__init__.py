@@ -1,0 +1,1 @@
+"""The decoding loop every LLM method shares: forward passes, drafts, the command grammar's constraint."""

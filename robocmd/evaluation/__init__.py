@@ -1,0 +1,1 @@
+"""Scoring predictions: metrics, intervals, comparisons, calibration thresholds, plots."""

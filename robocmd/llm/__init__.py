@@ -1,0 +1,1 @@
+"""The LLM side: loading models, training adapters, prompts, and the LLM methods."""

@@ -1,0 +1,135 @@
+"""The grammar NLU's grammar: the hand-written grammars/nlu.lark plus frame templates generated
+from the lexicon (robocmd/nlu/lexicon.py, counted on the training split).
+
+Generated per frame F of the lexicon: its verbs as one terminal (VERB_F) and per element the
+signatures training saw (a noun phrase, the prepositions that open it as one terminal, single
+words), assembled into ``frame__F: head__F slots__F?``. grammars/nlu.lark's header lists the
+rule shapes. The rule names are made here only (``rule_names``), so the forest reader maps a
+rule back to its frame or element with the same spelling.
+
+Example:
+    text = grammar_text(lexicon, load_action_list())   # Lark text: nlu.lark + generated rules
+    "frame: frame__bringing | ..." in text
+"""
+
+from __future__ import annotations
+
+import json
+import re
+
+from robocmd.language.command import GRAMMARS_DIR, ActionList
+from robocmd.nlu.lexicon import PREPOSITIONS, PRONOUNS
+
+# Keywords of grammars/nlu.lark that may also be nouns ("the left of", "the top"), always in NOUN.
+NOUN_KEYWORDS = ["left", "right", "front", "top", "back", "side", "close"]
+# A state word implies its opposite (training saw "switch the fan off" but not "... on").
+ANTONYMS = {"on": "off", "off": "on"}
+
+
+def _lit(word: str) -> str:
+    return json.dumps(word)
+
+
+def _key(name: str) -> str:
+    return name.lower()
+
+
+def rule_names(actions: ActionList) -> tuple[dict[str, str], dict[str, str]]:
+    """The generated rule names -> what they stand for: (frame rules -> frame, element rules -> element).
+
+    Example: rule_names(actions)[0]["frame__bringing"] == "Bringing";
+             rule_names(actions)[1]["el__bringing__goal"] == "Goal"
+    """
+    frames = {f"frame__{_key(f)}": f for f in actions.element_rules}
+    elements = {f"el__{_key(f)}__{_key(e)}": e for f, es in actions.element_rules.items() for e in es}
+    return frames, elements
+
+
+def grammar_text(lexicon: dict, actions: ActionList, min_verb_count: int = 1, min_slot_count: int = 1) -> str:
+    """The whole grammar: grammars/nlu.lark (package data), then the rules generated from the lexicon."""
+    return (GRAMMARS_DIR / "nlu.lark").read_text(encoding="utf-8") + "\n" + lexicon_rules(
+        lexicon, actions, min_verb_count, min_slot_count)
+
+
+def lexicon_rules(lexicon: dict, actions: ActionList, min_verb_count: int = 1, min_slot_count: int = 1) -> str:
+    """The generated part of the grammar: frame templates, verbs and slots (Lark text).
+
+    ``min_verb_count``: a verb evokes a frame when training saw it this often; ``min_slot_count``:
+    an element signature becomes a slot when seen this often.
+    """
+    frames = [f for f in sorted(lexicon["frames"]) if f in actions.element_rules]
+    keywords: set[str] = set()
+    lines, frame_alts = [], []
+    for frame in frames:
+        verbs = sorted(v for v, c in lexicon["verbs"].items() if c.get(frame, 0) >= min_verb_count)
+        if not verbs:
+            continue
+        f = _key(frame)
+        keywords.update(w for v in verbs for w in v.split())
+        single = [v for v in verbs if len(v.split()) == 1]
+        alts = [" ".join(_lit(w) for w in v.split()) for v in verbs if len(v.split()) > 1]
+        if single:
+            lines.append(f"VERB_{f.upper()}: " + " | ".join(_lit(v) for v in single))
+            alts.insert(0, f"VERB_{f.upper()}")
+        lines.append(f"verb__{f}: " + " | ".join(alts))
+        slot_rules, pre_rules = [], []
+        for element, sigs in sorted(lexicon["slots"].get(frame, {}).items()):
+            if element not in actions.element_rules[frame]:
+                continue
+            alts, pre, el_preps = [], False, []
+            for sig, n in sorted(sigs.items()):
+                if n < min_slot_count:
+                    continue
+                base = sig.split("+")[0]
+                if base == "pre:np":
+                    pre = True
+                    continue
+                if base == "np":
+                    alt = "np"
+                elif base.startswith("pp:"):
+                    prep = base[3:]
+                    if re.fullmatch(r"[a-z]+", prep) and prep not in el_preps:
+                        el_preps.append(prep)
+                    continue
+                else:  # w:WORD; an operational state seen as "on" also allows "off", and back
+                    word = base[2:]
+                    for w in [word] + ([ANTONYMS[word]] if word in ANTONYMS else []):
+                        keywords.add(w)
+                        if _lit(w) not in alts:
+                            alts.append(_lit(w))
+                    continue
+                if alt not in alts:
+                    alts.append(alt)
+            if el_preps:  # one terminal for the prepositions that open this element
+                term = f"PREP_{f.upper()}__{_key(element).upper()}"
+                lines.append(f"{term}: " + " | ".join(_lit(p) for p in el_preps))
+                lines.append(f"pp__{f}__{_key(element)}: {term} ptail? np")
+                alts.append(f"pp__{f}__{_key(element)}")
+                keywords.update(el_preps)
+            rule = f"el__{f}__{_key(element)}"
+            if alts:
+                lines.append(f"{rule}: " + " | ".join(alts))
+                slot_rules.append(rule)
+            if pre:  # an element before the verb is always a noun phrase ("the bed is ...")
+                lines.append(f"pre{rule}: np")
+                pre_rules.append(f"pre{rule}")
+        # frame__F: head__F slots__F?  (head: [pre__F] verb__F; slots: a left-recursive list, so
+        # Earley predicts two items per frame at a clause start, not one per optional combination)
+        head = f"verb__{f}"
+        if pre_rules:
+            lines.append(f"pre__{f}: " + " | ".join(pre_rules))
+            lines.append(f"head__{f}: verb__{f} | pre__{f} verb__{f}")
+            head = f"head__{f}"
+        if slot_rules:
+            lines.append(f"slot__{f}: " + " | ".join(slot_rules + ["gap"]))
+            lines.append(f"slots__{f}: slot__{f} | slots__{f} slot__{f}")
+            lines.append(f"frame__{f}: {head} | {head} slots__{f}")
+        else:
+            lines.append(f"frame__{f}: {head}")
+        frame_alts.append(f"frame__{f}")
+    closed = PREPOSITIONS | PRONOUNS | {"and", "or", "the", "a", "an", "is", "are", "left", "right", "front", "top",
+                                         "back", "side", "close"}
+    nouns = sorted(w for w in keywords if w in lexicon["span_words"] and w not in closed and re.fullmatch(r"[a-z]+", w))
+    lines.append("NOUN: " + " | ".join(_lit(w) for w in NOUN_KEYWORDS + [w for w in nouns if w not in NOUN_KEYWORDS]))
+    lines.append("frame: " + (" | ".join(frame_alts) if frame_alts else '"frame__never__"'))
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,166 @@
+"""The grammar NLU's lexicon, counted from the TRAINING split only.
+
+What it records, all as plain counts so that ``data/lexicon.json`` can be read by eye:
+
+- ``verbs``: lexical-unit text -> {frame: count}   ("take" -> {"Taking": 44, "Bringing": 39})
+- ``frames``: frame -> count
+- ``slots``: frame -> element -> {signature: count}; a *signature* is how a span looks
+  (``signature``): "pp:to" (opened by "to"), "np", "np+on" (a noun phrase with the inner
+  preposition "on"; "np+on+2" with two or more), "w:on" (one closed-class word), "pre:np"
+  (a noun phrase before the verb).
+  The grammar turns each signature into a slot of the frame's template (which prepositions
+  open which element), and the parser scores a reading with these counts.
+- ``element_sets``: frame -> {"Goal|Theme": count}, the elements a frame carries together.
+- ``addressee``: frame -> {element: count} for "you" before the verb ("can you take ...").
+- ``span_words``: the words seen inside element spans (a verb seen there may also be a noun).
+- ``heads``: frame -> head word (``head_word``) -> {element: count}: which element a phrase
+  with this head filled ("to me" -> Beneficiary, "to the kitchen" -> Goal).
+
+Example:
+    >>> lex = build_lexicon([{"id": "1", "tokens": [], "frames": [{"frame": "Motion",
+    ...     "lexical_unit": {"tokens": [1], "text": "go"},
+    ...     "elements": [{"type": "Goal", "tokens": [2, 3, 4], "text": "to the kitchen"}]}]}])
+    >>> lex["verbs"], lex["slots"]["Motion"]["Goal"]
+    ({'go': {'Motion': 1}}, {'pp:to': 1})
+"""
+
+from __future__ import annotations
+
+import json
+from collections import Counter, defaultdict
+from pathlib import Path
+
+from robocmd.files import atomic_write
+
+LEXICON_VERSION = 3  # 2: signatures name the inner preposition (np+on); 3: heads
+
+# Closed classes shared by the lexicon signatures and grammars/nlu.lark (keep the two in step).
+PREPOSITIONS = frozenset(
+    "to into onto in inside on at near from for with towards toward next by through along across "
+    "around over under below above behind beside besides between via past out off up down within "
+    "outside of".split())
+PRONOUNS = frozenset("me you it them him her us this that these those one some".split())
+PARTICLES = frozenset(
+    "on off up down out in away back around here there left right forward forwards backward backwards "
+    "straight slowly quickly fast carefully closely fully everywhere close".split())
+
+
+def signature(words: list[str], before_verb: bool = False) -> str:
+    """How a span looks, independent of part-of-speech tags (the parser has none).
+
+    Example: signature(["to", "the", "kitchen"]) == "pp:to";
+             signature(["the", "book", "on", "the", "table"]) == "np+on"; signature(["on"]) == "w:on"
+    """
+    words = [w.lower() for w in words]
+    if not words:
+        return "np"
+    if before_verb:
+        return "pre:np"
+    first = words[0]
+    if len(words) == 1 and (first in PRONOUNS or first in PARTICLES):
+        return f"w:{first}"
+    inner = [w for w in words[1:] if w in PREPOSITIONS and w != "of"]
+    # the first inner preposition by name ("np+to"), so that training tells which phrases a
+    # noun phrase of this element takes inside it; "+2" marks two or more
+    tail = (f"+{inner[0]}" + ("+2" if len(inner) > 1 else "")) if inner else ""
+    if first in PREPOSITIONS and len(words) > 1:
+        return f"pp:{first}" + tail
+    return "np" + tail
+
+
+_NP_END = PREPOSITIONS | {"that", "which", "who", "where", "and", "or", "'s"}
+
+
+def head_word(words: list[str]) -> str:
+    """The head of a span, without part-of-speech tags: the last word of its first noun phrase
+    (after an opening preposition, before an inner one).
+
+    Example: head_word(["to", "the", "kitchen"]) == "kitchen";
+             head_word(["the", "box", "on", "the", "left"]) == "box"; head_word(["on"]) == "on"
+    """
+    words = [w.lower() for w in words]
+    if len(words) > 1 and words[0] in PREPOSITIONS:
+        words = words[1:]
+    head = words[0] if words else ""
+    for w in words[1:]:
+        if w in _NP_END:
+            break
+        head = w
+    return head
+
+
+def build_lexicon(records: list[dict]) -> dict:
+    """Count verbs, element signatures and element sets over training records (pure)."""
+    verbs: dict[str, Counter] = defaultdict(Counter)
+    frames: Counter = Counter()
+    slots: dict[str, dict[str, Counter]] = defaultdict(lambda: defaultdict(Counter))
+    sets: dict[str, Counter] = defaultdict(Counter)
+    addressee: dict[str, Counter] = defaultdict(Counter)
+    span_words: Counter = Counter()
+    heads: dict[str, dict[str, Counter]] = defaultdict(lambda: defaultdict(Counter))
+    for record in records:
+        surface = {t["id"]: t["surface"] for t in record.get("tokens", [])}
+        for frame in record["frames"]:
+            name = frame["frame"]
+            lu = frame["lexical_unit"]
+            verbs[" ".join(lu["text"].lower().split())][name] += 1
+            frames[name] += 1
+            lu_first = lu["tokens"][0] if lu["tokens"] else 0
+            names = []
+            for element in frame["elements"]:
+                words = [surface.get(i, "") for i in element["tokens"]] if surface else element["text"].split()
+                words = [w.lower() for w in words if w] or element["text"].lower().split()
+                before = bool(element["tokens"]) and element["tokens"][-1] < lu_first
+                if before and words == ["you"]:
+                    addressee[name][element["type"]] += 1
+                    continue
+                slots[name][element["type"]][signature(words, before)] += 1
+                heads[name][head_word(words)][element["type"]] += 1
+                names.append(element["type"])
+                span_words.update(words)
+            sets[name]["|".join(sorted(names))] += 1
+    return {
+        "version": LEXICON_VERSION,
+        "records": len(records),
+        "verbs": {v: dict(sorted(c.items())) for v, c in sorted(verbs.items())},
+        "frames": dict(sorted(frames.items())),
+        "slots": {f: {e: dict(sorted(c.items())) for e, c in sorted(es.items())} for f, es in sorted(slots.items())},
+        "element_sets": {f: dict(sorted(c.items())) for f, c in sorted(sets.items())},
+        "addressee": {f: dict(sorted(c.items())) for f, c in sorted(addressee.items())},
+        "span_words": dict(sorted(span_words.items())),
+        "heads": {f: {h: dict(sorted(c.items())) for h, c in sorted(hs.items())} for f, hs in sorted(heads.items())},
+    }
+
+
+def prepositions_view(lexicon: dict) -> dict:
+    """Which preposition opens which element (frame.element -> count), for reading the lexicon."""
+    out: dict[str, dict[str, int]] = defaultdict(dict)
+    for frame, elements in lexicon["slots"].items():
+        for element, sigs in elements.items():
+            for sig, n in sigs.items():
+                if sig.startswith("pp:"):
+                    prep = sig[3:].split("+")[0]
+                    key = f"{frame}.{element}"
+                    out[prep][key] = out[prep].get(key, 0) + n
+    return {p: dict(sorted(v.items())) for p, v in sorted(out.items())}
+
+
+def save_lexicon(lexicon: dict, path: str | Path) -> None:
+    with atomic_write(path) as handle:
+        json.dump({**lexicon, "prepositions": prepositions_view(lexicon)}, handle, indent=1, ensure_ascii=False)
+        handle.write("\n")
+
+
+def load_lexicon(path: str | Path) -> dict:
+    path = Path(path)
+    try:
+        lexicon = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        where = f" (in {Path.cwd()})" if not path.is_absolute() else ""
+        raise FileNotFoundError(f"{path}{where}: no lexicon; run `dvc repro lexicon` in the robocmd checkout, "
+                                "or pass the lexicon's path (lexicon=PATH, `robocmd parse --lexicon PATH`)") from None
+    except json.JSONDecodeError as err:
+        raise ValueError(f"{path}: not JSON ({err.msg}); delete it and rerun `dvc repro lexicon`") from None
+    if lexicon.get("version") != LEXICON_VERSION:
+        raise ValueError(f"{path}: lexicon version {lexicon.get('version')}, expected {LEXICON_VERSION}; rerun `dvc repro lexicon`")
+    return lexicon

@@ -1,0 +1,97 @@
+"""Sentence -> words -> tagged tokens, the grammar NLU's lexer.
+
+The Earley parser does not lex: ``tokenize`` splits a sentence as HuRIC does, and
+``WordTagger`` turns the words into tokens that each carry the *set* of grammar terminals
+they match (robocmd/nlu/earley.py teaches the scanner to read a set). Base noun phrases
+become one token each, so Earley runs over phrases, not words.
+
+Example:
+    tagger = WordTagger(parser.terminals)
+    [t.value for t in tagger.tokens(tokenize("carry the red mug to the porch"))]
+    -> ["carry", "the red mug", "to", "the porch"]
+"""
+
+from __future__ import annotations
+
+import re
+
+from lark import Token
+
+_PUNCT = re.compile(r"[.!?;:\"()\[\]{}]+")
+
+
+def tokenize(sentence: str) -> list[str]:
+    """Lower-cased words as HuRIC splits them: commas kept as words, "'s" and "'d" split off.
+
+    Example: tokenize("Take Vittorio's phone, please!") == ["take", "vittorio", "'s", "phone", ",", "please"]
+    """
+    text = _PUNCT.sub(" ", sentence.lower())
+    text = re.sub(r"(\w)('s|'d|'ll|'re|'m|'ve|n't)\b", r"\1 \2", text)
+    text = text.replace(",", " , ")
+    return text.split()
+
+
+_OPEN = frozenset({"WORD", "NOUN"})  # the tags of an open-class word
+
+
+class WordTagger:
+    """Words -> tokens for the Earley parser, each carrying a set of the grammar's terminals.
+
+    A word carries every terminal whose pattern matches the whole word; WORD (the open class)
+    goes only to a word no other terminal matches, as Lark's basic lexer would retype a
+    keyword, and a WORD word also carries NOUN. Then each maximal run DET* NUMBER? NOUN? WORD*
+    with a head (NUMBER or a noun) becomes one NP token, a base noun phrase; a keyword noun
+    may head a run only after a determiner or number ("the can"), and a word that is DET and
+    PRON, like "her", opens a run only when a noun follows it directly. A one-word NP keeps its
+    word's own terminals. Tags are memoized per word; they depend on the grammar only.
+    """
+
+    def __init__(self, terminals):
+        self.patterns = [(t.name, re.compile(t.pattern.to_regexp())) for t in terminals
+                         if t.name not in ("WORD", "NP", "ANY")]
+        self.cache: dict[str, frozenset] = {}
+
+    def tags(self, word: str) -> frozenset:
+        tags = self.cache.get(word)
+        if tags is None:
+            tags = frozenset(n for n, rx in self.patterns if rx.fullmatch(word)) or frozenset({"WORD"})
+            if tags == {"WORD"}:
+                tags = frozenset({"WORD", "NOUN"})
+            self.cache[word] = tags
+        return tags
+
+    def chunks(self, words: list[str]) -> list[tuple[int, int]]:
+        """The (start, end) word spans of the tokens: NP runs and single words, in order."""
+        tags = [self.tags(w) for w in words]
+        out, i, n = [], 0, len(words)
+        while i < n:
+            j = i
+            while j < n and "DET" in tags[j] and not (j + 1 < n and "PRON" in tags[j] and "DET" in tags[j + 1]):
+                j += 1
+            k = j
+            if k < n and "NUMBER" in tags[k]:
+                k += 1
+            if k < n and "NOUN" in tags[k] and (k > i or tags[k] == _OPEN):  # "the left", "the can"
+                k += 1
+            while k < n and tags[k] == _OPEN:
+                k += 1
+            if k > j:  # a head: NUMBER and/or NOUNs after the determiners
+                out.append((i, k))
+                i = k
+            else:
+                out.append((i, i + 1))
+                i += 1
+        return out
+
+    def tokens(self, words: list[str]) -> list[Token]:
+        tokens = []
+        for s, e in self.chunks(words):
+            head = self.tags(words[s])
+            if e - s > 1:
+                kind = frozenset({"NP"})
+            elif head & {"NOUN", "NUMBER"}:
+                kind = head | {"NP"}
+            else:
+                kind = head
+            tokens.append(Token(kind | {"ANY"}, " ".join(words[s:e]), start_pos=s, end_pos=e))
+        return tokens

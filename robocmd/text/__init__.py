@@ -1,0 +1,1 @@
+"""Words before any method: normalizing, word classes and verb forms, speech acts, added words."""
