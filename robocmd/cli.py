@@ -107,7 +107,8 @@ def _parse(args) -> int:
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
+    """The command line's parser (tests/test_readme_commands.py parses the README's lines with it)."""
     ap = argparse.ArgumentParser(prog="robocmd", description="Robot command understanding on HuRIC.")
     sub = ap.add_subparsers(dest="command", required=True)
 
@@ -154,8 +155,11 @@ def main(argv: list[str] | None = None) -> int:
     parse.add_argument("--confidence-power", type=float,
                        help="calibration: confidence = raw ** power (default: infer.<method>.confidence_power)")
     parse.set_defaults(run=_parse)
+    return ap
 
-    args = ap.parse_args(argv)
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     try:
         return args.run(args)
     except (OSError, ValueError) as err:

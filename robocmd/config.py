@@ -212,7 +212,8 @@ def exp_args(profile: str | Path, params: str | Path = PARAMS_FILE) -> list[str]
     return [arg for item in overrides for arg in ("-S", item)]
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser():
+    """``python -m robocmd.config``'s parser (tests/test_readme_commands.py parses the README's lines with it)."""
     import argparse
 
     ap = argparse.ArgumentParser(prog="python -m robocmd.config", description="params files, profiles, overrides")
@@ -226,7 +227,11 @@ def main(argv: list[str] | None = None) -> int:
     show = sub.add_parser("show", help="print the params a profile and overrides give, as YAML")
     show.add_argument("profile", type=Path, nargs="?")
     show.add_argument("overrides", nargs="*", metavar="KEY=VALUE")
-    args = ap.parse_args(argv)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     try:
         if args.command == "show":
             profile = args.profile
