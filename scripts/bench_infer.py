@@ -1,8 +1,8 @@
 """Benchmark batched LLM inference: commands per second, and feedback rounds per command.
 
-    PYTHONPATH=. python scripts/bench_infer.py --method finetuned --adapter models/adapters/huric
-    PYTHONPATH=. python scripts/bench_infer.py --method hybrid --adapter models/adapters/huric --batch-sizes 32
-    PYTHONPATH=. python scripts/bench_infer.py --method finetuned --adapter A --set dtype=float32 --set share_prefix=false
+    python scripts/bench_infer.py --method finetuned --adapter models/adapters/huric
+    python scripts/bench_infer.py --method hybrid --adapter models/adapters/huric --batch-sizes 32
+    python scripts/bench_infer.py --method finetuned --adapter A --set dtype=float32 --set share_prefix=false
 
 Each configuration loads the model once, warms up on a few commands, then times
 ``predict_many`` over the test split (repeated up to ``--commands``), ``--repeats`` times;

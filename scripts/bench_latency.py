@@ -1,8 +1,8 @@
 """Benchmark what a robot waits for: cold start, one-command latency, batched throughput; constrained and finetuned.
 
-    PYTHONPATH=. python scripts/bench_latency.py --adapter models/adapters/smollm2-lora
-    PYTHONPATH=. python scripts/bench_latency.py --methods constrained,constrained+lexicon,guided --input data/split/dev.jsonl
-    PYTHONPATH=. python scripts/bench_latency.py --adapter A --methods constrained --n 50 --set merge_adapter=false
+    python scripts/bench_latency.py --adapter models/adapters/smollm2-lora
+    python scripts/bench_latency.py --methods constrained,constrained+lexicon,guided --input data/split/dev.jsonl
+    python scripts/bench_latency.py --adapter A --methods constrained --n 50 --set merge_adapter=false
 
 For each method, with its params.yaml ``infer.<method>`` options (then ``--set KEY=VALUE``):
 - cold start: a fresh ``python`` subprocess, from its start to the first parsed command

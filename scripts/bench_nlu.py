@@ -1,6 +1,6 @@
 """Throughput of the grammar NLU on one core (figures printed, never asserted).
 
-    PYTHONPATH=. python scripts/bench_nlu.py --lexicon data/lexicon.json --input data/split/test.jsonl --repeat 3
+    python scripts/bench_nlu.py --lexicon data/lexicon.json --input data/split/test.jsonl --repeat 3
 Pin to one core with `taskset -c 0` for the figure the issue asks for. The per-sentence memo
 is off unless --memo (a repeated sentence would otherwise be a dictionary lookup), so every
 command of every repeat is parsed; the figure is the best of the repeats (the least disturbed

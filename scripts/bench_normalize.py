@@ -1,6 +1,6 @@
 """Benchmark robocmd.text.normalize: microseconds per call on the HuRIC sentences, and on their typed variant.
 
-    PYTHONPATH=. HURIC_DIR=../shared/huric/en python scripts/bench_normalize.py
+    HURIC_DIR=../shared/huric/en python scripts/bench_normalize.py
 """
 
 from __future__ import annotations

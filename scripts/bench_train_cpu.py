@@ -8,8 +8,8 @@ robocmd's completion loss (``--loss``: the LM head on reply positions only), fp3
 forward + backward + optimizer step is timed, the loss of each step printed (the loss paths must agree).
 Timings on a shared machine are noisy: compare the ratios, and rerun.
 
-    PYTHONPATH=. python scripts/bench_train_cpu.py --steps 4 --layout padded free --loss trl ours
-    PYTHONPATH=. python scripts/bench_train_cpu.py --steps 4 --threads 1 2 --precision fp32 bf16
+    python scripts/bench_train_cpu.py --steps 4 --layout padded free --loss trl ours
+    python scripts/bench_train_cpu.py --steps 4 --threads 1 2 --precision fp32 bf16
 """
 
 from __future__ import annotations

@@ -1,9 +1,9 @@
 """Check that the decoder's shortcuts change nothing: constrained decoding with and without them, on every command.
 
-    PYTHONPATH=. python scripts/check_fast_forward.py --adapter models/adapters/smollm2-lora
-    PYTHONPATH=. python scripts/check_fast_forward.py --input data/split/train.jsonl --n 66 --set dtype=float32
-    PYTHONPATH=. python scripts/check_fast_forward.py --adapter A --drafts data/lexicon.json --batch-size 1
-    PYTHONPATH=. python scripts/check_fast_forward.py --set speculative=false      # fast-forward alone
+    python scripts/check_fast_forward.py --adapter models/adapters/smollm2-lora
+    python scripts/check_fast_forward.py --input data/split/train.jsonl --n 66 --set dtype=float32
+    python scripts/check_fast_forward.py --adapter A --drafts data/lexicon.json --batch-size 1
+    python scripts/check_fast_forward.py --set speculative=false      # fast-forward alone
 
 The shortcuts: fast-forward (a token the grammar forces is appended without a forward pass) and
 speculative drafts (the text the grammar forces, the command's words inside a value, the last replies, and with

@@ -11,17 +11,15 @@ commands costs false abstentions; one that catches non-commands saves false acti
 from __future__ import annotations
 
 import random
-import sys
 from collections import defaultdict
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
-from robocmd.corpus.jsonl import read_jsonl  # noqa: E402
-from robocmd.nlu.grammar_nlu import GrammarNLU  # noqa: E402
-from robocmd.nlu.lexicon import build_lexicon  # noqa: E402
-from robocmd.text.normalize import normalize  # noqa: E402
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.nlu.grammar_nlu import GrammarNLU
+from robocmd.nlu.lexicon import build_lexicon
+from robocmd.text.normalize import normalize
 
 
 def abstentions(nlu: GrammarNLU, records: list[dict]) -> dict[str, list[str]]:

@@ -1,7 +1,7 @@
 """The grounder alone, on GOLD frames (gold spans): how often it names the gold atom, and why not.
 
-    PYTHONPATH=. python scripts/check_grounding.py                # data/split/train.jsonl
-    PYTHONPATH=. python scripts/check_grounding.py --split dev    # tune on train, confirm on dev; test only to report
+    python scripts/check_grounding.py                # data/split/train.jsonl
+    python scripts/check_grounding.py --split dev    # tune on train, confirm on dev; test only to report
 
 Needs data/split/<split>.jsonl (`python stages/convert.py && python stages/split.py`). Prints the
 grounding accuracy over the gold elements with a grounded head (robocmd.evaluation.metrics.grounding_accuracy),

@@ -1,9 +1,9 @@
 """How robocmd.text.speech_act sorts the split: the share of each part flagged (not "request"), per kind.
 
-    PYTHONPATH=. python scripts/check_speech_acts.py                  # train and dev parts
-    PYTHONPATH=. python scripts/check_speech_acts.py --misses train   # also the train non-commands of the
+    python scripts/check_speech_acts.py                  # train and dev parts
+    python scripts/check_speech_acts.py --misses train   # also the train non-commands of the
                                                                       # four new categories it lets through
-    PYTHONPATH=. python scripts/check_speech_acts.py --test           # the test parts (once, at the end)
+    python scripts/check_speech_acts.py --test           # the test parts (once, at the end)
 
 Commands must all be "request" (every flagged command is printed: each one is a command the robot
 would refuse); each non-command category's line says how many of its sentences were flagged and as

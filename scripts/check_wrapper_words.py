@@ -1,6 +1,6 @@
 """Which politeness, address and filler words does HuRIC ever annotate? The corpus check behind robocmd.text.wrappers.
 
-    PYTHONPATH=. python scripts/check_wrapper_words.py [data/huric.jsonl]
+    python scripts/check_wrapper_words.py [data/huric.jsonl]
 
 For each candidate word and the place where a wrapper would stand (leading, after a leading
 "can / could / would / will you", trailing), it prints how often the word stands there in the

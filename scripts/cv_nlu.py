@@ -1,7 +1,7 @@
 """k-fold cross-validation of the grammar NLU inside the TRAINING split (for tuning nlu params).
 
-    PYTHONPATH=. python scripts/cv_nlu.py --folds 5 --param alpha=0.25
-    PYTHONPATH=. python scripts/cv_nlu.py --map --param map_weight=2   # with each command's semantic map
+    python scripts/cv_nlu.py --folds 5 --param alpha=0.25
+    python scripts/cv_nlu.py --map --param map_weight=2   # with each command's semantic map
 Each fold counts a lexicon on the other folds and scores the held-out one (EM, similarity,
 failed), so a setting is judged on commands its lexicon never saw. ``--map``: each held-out command
 is parsed with its record's map (robocmd.grounding.map_fit rescoring). Never reads the test split.

@@ -1,6 +1,6 @@
 """Expected peak GPU memory of a LoRA / QLoRA training run, from a model config and the train params.
 
-    PYTHONPATH=. python scripts/estimate_vram.py --config tests/fixtures/llama3_8b_config.json \
+    python scripts/estimate_vram.py --config tests/fixtures/llama3_8b_config.json \
         --params params/llama3-8b.yaml
 
 Counted (bytes): base weights (4-bit NF4 + double-quantization constants for the linear

@@ -17,15 +17,14 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
-from robocmd import config  # noqa: E402
-from robocmd.corpus.jsonl import read_jsonl  # noqa: E402
-from robocmd.evaluation.metrics import exact_match  # noqa: E402
-from robocmd.guided import GuidedMethod  # noqa: E402
-from robocmd.language.command import EMPTY_COMMAND, validate  # noqa: E402
-from robocmd.language.semantic_map import SemanticMap  # noqa: E402
-from robocmd.nlu.grammar_nlu import load_grammar_nlu  # noqa: E402
+from robocmd import config
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.evaluation.metrics import exact_match
+from robocmd.guided import GuidedMethod
+from robocmd.language.command import EMPTY_COMMAND, validate
+from robocmd.language.semantic_map import SemanticMap
+from robocmd.nlu.grammar_nlu import load_grammar_nlu
 
 
 def frames(command: dict | None) -> dict | None:

@@ -1,7 +1,7 @@
 """Accuracy of the grammar NLU on a split (EM, JSON similarity, failed) and a dump of the misses.
 
-    PYTHONPATH=. python scripts/eval_nlu.py --input data/split/train.jsonl --out /tmp/nlu/train.jsonl
-    PYTHONPATH=. python scripts/eval_nlu.py --map          # dev, each command parsed with its record's semantic map
+    python scripts/eval_nlu.py --input data/split/train.jsonl --out /tmp/nlu/train.jsonl
+    python scripts/eval_nlu.py --map          # dev, each command parsed with its record's semantic map
 The lexicon is data/lexicon.json (counted on the training split); score the test split for
 reporting only, tune on the training split.
 """

@@ -1,6 +1,6 @@
 """Should CommandParser strip wrappers (robocmd.text.wrappers)? grammar_nlu's dev EM with and without, on wrapped input.
 
-    PYTHONPATH=. python scripts/measure_wrappers.py
+    python scripts/measure_wrappers.py
 
 Dev commands (data/split/dev.jsonl) three ways: as they are, with "please " before, and wrapped as
 the em_wrapped variant wraps the test split (robocmd.corpus.wrapping, seed split.seed). Each is parsed by

@@ -5,8 +5,8 @@ so no gated download is needed: memory depends on the shapes, not on the values.
 goes through robocmd.llm.training.build_trainer with the params profile, exactly as the train
 stage would, on the real training commands.
 
-    PYTHONPATH=. python scripts/qlora_8b_check.py --params params/llama3-8b.yaml --steps 4
-    PYTHONPATH=. python scripts/estimate_vram.py --params params/llama3-8b.yaml   # the estimate beside it
+    python scripts/qlora_8b_check.py --params params/llama3-8b.yaml --steps 4
+    python scripts/estimate_vram.py --params params/llama3-8b.yaml   # the estimate beside it
 
 Needs CUDA and bitsandbytes (`pip install bitsandbytes`), ~20 GB of disk and ~20 GB of RAM
 for the temporary bf16 model the 4-bit one is loaded from.
@@ -22,8 +22,6 @@ import tempfile
 from pathlib import Path
 
 import torch
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 
 def main() -> None:

@@ -16,10 +16,9 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 
-from robocmd.corpus.jsonl import read_jsonl  # noqa: E402
-from robocmd.evaluation.thresholds import calibrate, choose_threshold  # noqa: E402
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.evaluation.thresholds import calibrate, choose_threshold
 
 
 def main() -> int:

@@ -109,7 +109,7 @@ def params_key_exists(key: str) -> bool:
 @cache
 def script_help(script: str) -> str:
     done = subprocess.run([sys.executable, script, "--help"], cwd=ROOT, capture_output=True, text=True, timeout=300,
-                          env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+                          env={"PATH": "/usr/bin:/bin"})  # scripts import the installed (editable) package
     assert done.returncode == 0, f"{script} --help failed: {done.stderr[-500:]}"
     return done.stdout
 
