@@ -1,7 +1,7 @@
 """Benchmark the constrained decoder: grammar build per command; decode time with and without the grammar.
 
     python scripts/bench_constrained.py                                   # base model, 16 commands
-    python scripts/bench_constrained.py --adapter models/adapters/sft --n 66 --rounds 3
+    python scripts/bench_constrained.py --adapter models/adapters/smollm2-lora --n 66 --rounds 3
 
 Three decodes of the same commands in the same batches, through the one loop of
 robocmd.decoding.generate: constrained with fast-forward of forced tokens (the method), constrained

@@ -1,7 +1,7 @@
 """Benchmark batched LLM inference: commands per second, and feedback rounds per command.
 
-    python scripts/bench_infer.py --method finetuned --adapter models/adapters/huric
-    python scripts/bench_infer.py --method hybrid --adapter models/adapters/huric --batch-sizes 32
+    python scripts/bench_infer.py --method finetuned --adapter models/adapters/smollm2-lora
+    python scripts/bench_infer.py --method hybrid --adapter models/adapters/smollm2-lora --batch-sizes 32
     python scripts/bench_infer.py --method finetuned --adapter A --set dtype=float32 --set share_prefix=false
 
 Each configuration loads the model once, warms up on a few commands, then times

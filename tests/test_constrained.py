@@ -18,7 +18,6 @@ from hypothesis import strategies as st
 llguidance = pytest.importorskip("llguidance")
 
 from robocmd.decoding.command_grammar import build_grammar, ll_tokenizer, make_constraint, new_matcher, words
-from robocmd.decoding.generate import CONFIDENCE
 from robocmd.language.command import canonical_text, element_values, is_valid, validate
 from robocmd.language.results import is_failure
 from robocmd.llm.constrained import ConstrainedDecoder, finish, salvage
@@ -243,7 +242,7 @@ def test_random_weights_still_give_valid_commands(tokenizer, tiny_model):
         assert is_valid(result["command"]), result
         assert_values_are_spans(result["command"], sentence)
         attempt = result["attempts"][0]
-        chosen = attempt["p_min_token" if CONFIDENCE == "min_token" else "p_sequence"]
+        chosen = attempt["p_min_token"]
         assert 0 <= result["confidence"] <= 1 and result["confidence"] == pytest.approx(chosen, abs=1e-6)
         if attempt["error"] is None:  # complete: the output is the command, already canonical
             assert result["output"] == canonical_text(result["command"])

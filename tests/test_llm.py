@@ -13,7 +13,7 @@ import torch
 
 from robocmd.decoding.generate import Decoding, Generation, generate
 from robocmd.language.command import EMPTY_COMMAND, canonical_text, is_valid
-from robocmd.llm.methods import LLMMethod, LLMOptions
+from robocmd.llm.methods import HybridMethod, LLMMethod, LLMOptions
 from robocmd.parser import CommandParser
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -95,18 +95,16 @@ def test_confidence_is_that_of_the_reply_finally_used():
     the confidence is the second reply's; a fallback has confidence 0."""
     import math
 
-    from robocmd.decoding.generate import CONFIDENCE
-
     replies = iter([Generation(PROSE, 1, True, (5,), (math.log(0.9),), (False,)),
                     Generation(canonical_text(BOOK), 2, True, (6, 7), (math.log(0.6),) * 2, (False, False))])
 
     def generator(conversations, constraint_for_batch=None, desc=""):
         return [next(replies) for _ in conversations]
 
-    m = LLMMethod("hybrid", None, None, LLMOptions.of("hybrid", {"max_feedback_rounds": 1}), generator=generator)
+    m = HybridMethod("hybrid", None, None, LLMOptions.of("hybrid", {"max_feedback_rounds": 1}), generator=generator)
     [result] = m.predict_many([SENTENCE])
     assert result["command"] == BOOK
-    assert result["confidence"] == pytest.approx(0.6 if CONFIDENCE == "min_token" else 0.36)
+    assert result["confidence"] == pytest.approx(0.6)  # the least probable token, not the product 0.36
     [failed] = method("finetuned", {SENTENCE: [PROSE]}).predict_many([SENTENCE])
     assert failed["confidence"] == 0.0
 
@@ -129,7 +127,7 @@ def test_feedback_prompt_carries_reply_error_and_frames():
         seen.append(conversations)
         return [Generation(PROSE, 10, True) for _ in conversations]
 
-    m = LLMMethod("hybrid", None, None, LLMOptions.of("hybrid", {"max_feedback_rounds": 1}), generator=generator)
+    m = HybridMethod("hybrid", None, None, LLMOptions.of("hybrid", {"max_feedback_rounds": 1}), generator=generator)
     m.predict_many([SENTENCE])
     feedback = seen[1][0]
     assert [t["role"] for t in feedback] == ["system", "user", "assistant", "user"]
@@ -178,7 +176,7 @@ def test_constrained_first_asks_robocmd_command_grammar(monkeypatch):
         got.append(constraint_for_batch([1, 0]) if constraint_for_batch else None)
         return [Generation(canonical_text(BOOK), 10, True) for _ in conversations]
 
-    m = LLMMethod("hybrid", None, "tok", LLMOptions.of("hybrid", {"constrained_first": True}), generator=generator)
+    m = HybridMethod("hybrid", None, "tok", LLMOptions.of("hybrid", {"constrained_first": True}), generator=generator)
     m.predict_many([SENTENCE, "now " + SENTENCE])
     assert got == ["constraint"] and asked == [["now " + SENTENCE, SENTENCE]]  # one ask, for round 0 only
 

@@ -103,15 +103,10 @@ def min_token_confidence(g: Generation) -> float:
     return math.exp(min(free)) if free else 1.0
 
 
-# The confidence every LLM method reports (see confidence()): "min_token" or "sequence".
-CONFIDENCE = "min_token"
-
-
 def confidence(g: Generation | None) -> float:
-    """The confidence of a reply in [0, 1], by the definition in ``CONFIDENCE``; 0 for no reply."""
-    if g is None:
-        return 0.0
-    return min_token_confidence(g) if CONFIDENCE == "min_token" else sequence_confidence(g)
+    """The confidence every LLM method reports, in [0, 1]: the least probable free token of the reply
+    (``min_token_confidence``; ``sequence_confidence`` is kept beside it in each attempt); 0 for no reply."""
+    return 0.0 if g is None else min_token_confidence(g)
 
 
 class Constraint(Protocol):

@@ -21,7 +21,7 @@ Every attempt is kept, in order, in the result's ``attempts``:
 
 Run from Python, the CLI or DVC (the same CommandParser):
 
-    robocmd parse --method hybrid --adapter models/adapters/huric "bring the book to the kitchen"
+    robocmd parse --method hybrid --adapter models/adapters/smollm2-lora "bring the book to the kitchen"
     PYTHONPATH=. python stages/infer.py hybrid      # options from params.yaml infer.hybrid
 """
 
@@ -135,7 +135,8 @@ def strict_parse(reply: str) -> dict:
 
 
 class LLMMethod:
-    """A loaded model and tokenizer plus one of the three ways of using its replies."""
+    """zero_shot and finetuned: a loaded model (with or without the adapter) asked once; its reply is parsed
+    strictly, nothing more. ``HybridMethod`` adds the canonicalizer and feedback rounds."""
 
     def __init__(self, name: str, model, tokenizer, options: LLMOptions, generator=None):
         self.name, self.model, self.tokenizer, self.options = name, model, tokenizer, options
@@ -165,11 +166,12 @@ class LLMMethod:
         finally:
             self.stats["generate_seconds"] += time.perf_counter() - start
 
-    def predict_many(self, sentences: list[str]) -> list[dict]:
-        sentences = [" ".join(str(s).split())[:MAX_SENTENCE_CHARS] for s in sentences]
+    def _prepared(self, sentences: list[str]) -> list[str]:
         self.stats["commands"] += len(sentences)
-        if self.name == "hybrid":
-            return self._hybrid(sentences)
+        return [" ".join(str(s).split())[:MAX_SENTENCE_CHARS] for s in sentences]
+
+    def predict_many(self, sentences: list[str]) -> list[dict]:
+        sentences = self._prepared(sentences)
         generations, failure = self._run([chat_messages(s) for s in sentences], desc=self.name)
         results = []
         for g in generations:
@@ -189,16 +191,21 @@ class LLMMethod:
         attempts = [*attempts, attempt("fallback", None, reason, round=None, notes=[], new_tokens=0, finished=None)]
         return result(output, EMPTY_COMMAND, attempts, 0.0)
 
+
+class HybridMethod(LLMMethod):
+    """hybrid, the study's: the reply goes through the canonicalizer and validator; an invalid one is asked again
+    with the validator's feedback (``max_feedback_rounds``), then answered with no frames."""
+
     def _processor_for(self, sentences: list[str]):
         if not self.options.constrained_first:
             return None
-        from robocmd.decoding import (
-            command_grammar,  # lazily: llguidance loads only when hybrid decodes constrained first
-        )
+        # lazily: llguidance loads only when hybrid decodes constrained first
+        from robocmd.decoding import command_grammar
 
         return lambda idx: command_grammar.make_constraint(self.tokenizer, [sentences[i] for i in idx])
 
-    def _hybrid(self, sentences: list[str]) -> list[dict]:
+    def predict_many(self, sentences: list[str]) -> list[dict]:
+        sentences = self._prepared(sentences)
         rounds = self.options.max_feedback_rounds
         attempts: list[list[dict]] = [[] for _ in sentences]
         commands: list[dict | None] = [None] * len(sentences)
@@ -255,12 +262,12 @@ class LLMMethod:
         return results
 
 
-def _load(method: str, with_adapter: bool, options: dict) -> LLMMethod:
+def _load(method: str, with_adapter: bool, options: dict, kind: type[LLMMethod] = LLMMethod) -> LLMMethod:
     opts = LLMOptions.of(method, options)
     if not with_adapter and opts.adapter:
         raise ValueError("zero_shot uses the base model only; remove its adapter option")
     model, tokenizer = load_llm(opts, with_adapter)
-    return LLMMethod(method, model, tokenizer, opts)
+    return kind(method, model, tokenizer, opts)
 
 
 def load_zero_shot(**options) -> LLMMethod:
@@ -271,8 +278,8 @@ def load_finetuned(**options) -> LLMMethod:
     return _load("finetuned", True, options)
 
 
-def load_hybrid(**options) -> LLMMethod:
-    return _load("hybrid", True, options)
+def load_hybrid(**options) -> HybridMethod:
+    return _load("hybrid", True, options, HybridMethod)
 
 
-__all__ = ["LLMMethod", "LLMOptions", "load_finetuned", "load_hybrid", "load_zero_shot", "strict_parse"]
+__all__ = ["HybridMethod", "LLMMethod", "LLMOptions", "load_finetuned", "load_hybrid", "load_zero_shot", "strict_parse"]
