@@ -1,8 +1,8 @@
 """Benchmark batched LLM inference: commands per second, and feedback rounds per command.
 
-    PYTHONPATH=. python scripts/bench_infer.py --method finetuned --adapter models/adapters/huric
-    PYTHONPATH=. python scripts/bench_infer.py --method hybrid --adapter models/adapters/huric --batch-sizes 32
-    PYTHONPATH=. python scripts/bench_infer.py --method finetuned --adapter A --set dtype=float32 --set share_prefix=false
+    python scripts/bench_infer.py --method finetuned --adapter models/adapters/smollm2-lora
+    python scripts/bench_infer.py --method hybrid --adapter models/adapters/smollm2-lora --batch-sizes 32
+    python scripts/bench_infer.py --method finetuned --adapter A --set dtype=float32 --set share_prefix=false
 
 Each configuration loads the model once, warms up on a few commands, then times
 ``predict_many`` over the test split (repeated up to ``--commands``), ``--repeats`` times;
@@ -20,7 +20,7 @@ from collections import Counter
 from pathlib import Path
 
 from robocmd import config
-from robocmd.jsonl import read_jsonl
+from robocmd.corpus.jsonl import read_jsonl
 from robocmd.parser import CommandParser
 
 
@@ -35,7 +35,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--threads", type=int, default=None, help="torch intra-op threads (default: one per core)")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="any other robocmd.llm.LLMOptions field, value as YAML (e.g. dtype=float32)")
+                    help="any other robocmd.llm.methods.LLMOptions field, value as YAML (e.g. dtype=float32)")
     args = ap.parse_args(argv)
 
     sentences = [r["sentence"] for r in read_jsonl(args.input, required=("sentence",))]

@@ -8,8 +8,8 @@ robocmd's completion loss (``--loss``: the LM head on reply positions only), fp3
 forward + backward + optimizer step is timed, the loss of each step printed (the loss paths must agree).
 Timings on a shared machine are noisy: compare the ratios, and rerun.
 
-    PYTHONPATH=. python scripts/bench_train_cpu.py --steps 4 --layout padded free --loss trl ours
-    PYTHONPATH=. python scripts/bench_train_cpu.py --steps 4 --threads 1 2 --precision fp32 bf16
+    python scripts/bench_train_cpu.py --steps 4 --layout padded free --loss trl ours
+    python scripts/bench_train_cpu.py --steps 4 --threads 1 2 --precision fp32 bf16
 """
 
 from __future__ import annotations
@@ -27,10 +27,10 @@ from trl import SFTTrainer
 
 from robocmd import config as params_config
 from robocmd.config import BASE_MODEL_DIR
-from robocmd.jsonl import read_jsonl
-from robocmd.models import configure_threads
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.llm.models import configure_threads
+from robocmd.llm.training import build_trainer, completion_loss, epoch_plan
 from robocmd.options import train_config
-from robocmd.training import build_trainer, completion_loss, epoch_plan
 
 TRAIN_FILES = ("data/split/train.jsonl", "data/split/noncommands_train.jsonl")
 

@@ -1,9 +1,9 @@
 """Check that the decoder's shortcuts change nothing: constrained decoding with and without them, on every command.
 
-    PYTHONPATH=. python scripts/check_fast_forward.py --adapter models/adapters/smollm2-lora
-    PYTHONPATH=. python scripts/check_fast_forward.py --input data/split/train.jsonl --n 66 --set dtype=float32
-    PYTHONPATH=. python scripts/check_fast_forward.py --adapter A --drafts data/lexicon.json --batch-size 1
-    PYTHONPATH=. python scripts/check_fast_forward.py --set speculative=false      # fast-forward alone
+    python scripts/check_fast_forward.py --adapter models/adapters/smollm2-lora
+    python scripts/check_fast_forward.py --input data/split/train.jsonl --n 66 --set dtype=float32
+    python scripts/check_fast_forward.py --adapter A --drafts data/lexicon.json --batch-size 1
+    python scripts/check_fast_forward.py --set speculative=false      # fast-forward alone
 
 The shortcuts: fast-forward (a token the grammar forces is appended without a forward pass) and
 speculative drafts (the text the grammar forces, the command's words inside a value, the last replies, and with
@@ -25,11 +25,11 @@ import json
 import time
 from pathlib import Path
 
-import robocmd.generate as generate_module
+import robocmd.decoding.generate as generate_module
 from robocmd import config
-from robocmd.constrained import load_constrained
-from robocmd.jsonl import read_jsonl
-from robocmd.normalize import normalize
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.llm.constrained import load_constrained
+from robocmd.text.normalize import normalize
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -55,7 +55,7 @@ def main(argv: list[str] | None = None) -> None:
     method = load_constrained(**options)
     drafts = None
     if args.drafts:
-        from robocmd.nlu import load_grammar_nlu
+        from robocmd.nlu.grammar_nlu import load_grammar_nlu
 
         nlu = load_grammar_nlu(args.drafts)
         drafts = [nlu.predict(s)["output"] for s in sentences]

@@ -17,12 +17,11 @@ from hypothesis import strategies as st
 
 llguidance = pytest.importorskip("llguidance")
 
-from robocmd.command import canonical_text, element_values, is_valid, validate
-from robocmd.command_grammar import build_grammar, ll_tokenizer, make_constraint, new_matcher, words
-from robocmd.constrained import ConstrainedDecoder, finish, salvage
-from robocmd.generate import CONFIDENCE
-from robocmd.llm import LLMOptions
-from robocmd.results import is_failure
+from robocmd.decoding.command_grammar import build_grammar, ll_tokenizer, make_constraint, new_matcher, words
+from robocmd.language.command import canonical_text, element_values, is_valid, validate
+from robocmd.language.results import is_failure
+from robocmd.llm.constrained import ConstrainedDecoder, finish, salvage
+from robocmd.llm.methods import LLMOptions
 
 CHAT_TEMPLATE = ("{% for m in messages %}<|im_start|>{{ m['role'] }}\n{{ m['content'] }}<|im_end|>\n{% endfor %}"
                  "{% if add_generation_prompt %}<|im_start|>assistant\n{% endif %}")
@@ -243,7 +242,7 @@ def test_random_weights_still_give_valid_commands(tokenizer, tiny_model):
         assert is_valid(result["command"]), result
         assert_values_are_spans(result["command"], sentence)
         attempt = result["attempts"][0]
-        chosen = attempt["p_min_token" if CONFIDENCE == "min_token" else "p_sequence"]
+        chosen = attempt["p_min_token"]
         assert 0 <= result["confidence"] <= 1 and result["confidence"] == pytest.approx(chosen, abs=1e-6)
         if attempt["error"] is None:  # complete: the output is the command, already canonical
             assert result["output"] == canonical_text(result["command"])
@@ -337,7 +336,7 @@ def test_forced_text_drafts_the_quote_the_model_takes(tokenizer):
 
 
 def test_copies_are_the_command_words_as_a_value_tokenizes(tokenizer, tiny_model):
-    from robocmd.drafts import CopyIndex
+    from robocmd.decoding.drafts import CopyIndex
 
     decoder = ConstrainedDecoder(tiny_model, tokenizer, options())
     copies = decoder._copies('put the "red" box')
@@ -379,8 +378,8 @@ def test_ll_tokenizer_is_llguidances_view_of_the_tokenizer(tokenizer):
 
 
 def test_a_value_start_drafts_the_words_after_the_previous_value(tokenizer, tiny_model):
-    from robocmd.command_grammar import words
-    from robocmd.constrained import CommandCopies
+    from robocmd.decoding.command_grammar import words
+    from robocmd.llm.constrained import CommandCopies
 
     sentence = "take the box from the table to the kitchen"
     decoder = ConstrainedDecoder(tiny_model, tokenizer, options())
