@@ -43,7 +43,8 @@ class Scripted:
 
 
 def method(name: str, script: dict, **options) -> LLMMethod:
-    return LLMMethod(name, None, None, LLMOptions.of(name, options), generator=Scripted(script))
+    kind = HybridMethod if name == "hybrid" else LLMMethod
+    return kind(name, None, None, LLMOptions.of(name, options), generator=Scripted(script))
 
 
 PROSE = "Sure, I will bring the book to the kitchen."
