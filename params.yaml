@@ -62,8 +62,8 @@ infer:
     memo_size: 4096     # per-sentence result cache
     map_weight: 3.0     # with the robot's map: weight of the readings' map consistency (robocmd/grounding/map_fit.py); 0 = off.
                         # 5-fold CV on train (scripts/cv_nlu.py --map): EM 0.736 at 0, 0.750 at 1, 0.761 at 3 and 4, 0.755 at 6
-    confidence_power: 2.55   # calibration: confidence = raw ** power, fitted on dev commands (scripts/tune_confidence.py)
-    min_confidence: 0.0964     # chosen on dev, on the calibrated scale: dev false action 0.040, false abstain 0.034
+    confidence_power: 2.65   # calibration: confidence = raw ** power, fitted on dev commands (scripts/tune_confidence.py)
+    min_confidence: 0.1069     # chosen on dev, on the calibrated scale: dev false action 0.000, false abstain 0.034
   # The LLM methods share one set of decoding options (robocmd.llm.methods.LLMOptions; unknown keys fail loudly).
   zero_shot:
     base_model: models/base
@@ -85,7 +85,7 @@ infer:
     repetition_penalty: 1.0
     threads: null
     dtype: bfloat16
-    confidence_power: 1.8
+    confidence_power: 1.65
     min_confidence: 0.0
   hybrid:
     base_model: models/base
@@ -99,7 +99,7 @@ infer:
     max_feedback_rounds: 2   # feedback re-prompts after the first reply; then {"frames": []}
     feedback_temperature: 0.0
     constrained_first: false # true: the first reply is decoded under robocmd.llm.constrained's grammar
-    confidence_power: 1.6
+    confidence_power: 1.5
     min_confidence: 0.0
   constrained:  # the same options and decoding loop (robocmd.decoding.generate) as the other LLM methods, plus the grammar
     base_model: models/base
@@ -113,14 +113,14 @@ infer:
     speculative: true        # drafts the model checks in one pass (forced text, the command's words, the last replies):
                              # the same greedy output in fewer passes. A robot may add draft_lexicon: data/lexicon.json
                              # (grammar_nlu's parse as a draft too: the README's Speed); this stage loads one artefact
-    confidence_power: 2.15
+    confidence_power: 2.0
     min_confidence: 0.0
   guided:  # grammar_nlu + constrained (robocmd/guided.py): the grammar's parse is the decoder's draft, the surer answer wins
     # grammar_nlu's side: infer.grammar_nlu's settings (tests/test_params_defaults.py keeps them equal); the lexicon and
     # the adapter are passed by dvc.yaml (stage infer_guided)
     grammar: {alpha: 0.5, min_verb_count: 1, min_slot_count: 1, beam: 24, head_weight: 1.0, max_words: 60, memo_size: 4096, map_weight: 3.0}
-    grammar_power: 2.55    # = infer.grammar_nlu.confidence_power: the two confidences are compared calibrated
-    llm_power: 2.15        # = infer.constrained.confidence_power
+    grammar_power: 2.65    # = infer.grammar_nlu.confidence_power: the two confidences are compared calibrated
+    llm_power: 2.0         # = infer.constrained.confidence_power
     base_model: models/base
     batch_size: 33
     max_new_tokens: 80
@@ -131,7 +131,7 @@ infer:
     dtype: bfloat16
     speculative: true
     draft_hint: true       # the grammar's parse as the decoder's draft (speculative decoding: same output, fewer passes)
-    confidence_power: 1.7  # the selected (per-side calibrated) confidence is still over-confident on dev: fitted there
+    confidence_power: 1.9  # the selected (per-side calibrated) confidence is still over-confident on dev: fitted there
     min_confidence: 0.0
 
 evaluate:

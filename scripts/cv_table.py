@@ -5,7 +5,9 @@
 1. per method, by mean CV exact match: EM with its pooled 95 % interval, the per-fold values, JSON similarity,
    and the ECE as run and cross-fitted (each with its interval);
 2. the paired comparisons of every method against the first of the ranking: EM difference (other - first) with
-   its paired-bootstrap interval, McNemar p, and the commands each side wins.
+   its paired-bootstrap interval, McNemar p, and the commands each side wins;
+3. every pair at once: the EM difference row - column, in points, marked * where the pair is told apart
+   (interval without 0 and McNemar p < 0.05).
 """
 
 from __future__ import annotations
@@ -41,6 +43,18 @@ def main() -> int:
                    "B better": f"`{c['b']}` better"}[c["conclusion"]]
         print(f"| `{other}` | {sign * c['diff']:+.3f} [{low:+.3f}, {high:+.3f}] | {c['mcnemar_p']:.3g} "
               f"| {wins_best} : {wins_other} | {verdict} |")
+    pairs = {(c["a"], c["b"]): c for c in cv["comparisons"]}
+    print("\n| row - column (points) | " + " | ".join(f"`{n}`" for n in ranking) + " |\n|---|" + "---|" * len(ranking))
+    for row in ranking:
+        cells = []
+        for col in ranking:
+            c, sign = (pairs.get((col, row)), 1) if (col, row) in pairs else (pairs.get((row, col)), -1)
+            if c is None:
+                cells.append("")
+                continue
+            mark = "*" if c["conclusion"] != "not distinguishable" else ""
+            cells.append(f"{100 * sign * c['diff']:+.1f}{mark}")
+        print(f"| `{row}` | " + " | ".join(cells) + " |")
     return 0
 
 
