@@ -131,7 +131,7 @@ infer:
     dtype: bfloat16
     speculative: true
     draft_hint: true       # the grammar's parse as the decoder's draft (speculative decoding: same output, fewer passes)
-    confidence_power: 1.9  # the selected (per-side calibrated) confidence is still over-confident on dev: fitted there
+    confidence_power: 0.8  # of guided's own confidence (robocmd/guided.py: the sides' mean, or half the winner's), fitted on dev
     min_confidence: 0.0
 
 evaluate:

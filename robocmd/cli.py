@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 
 from robocmd.language.command import canonical_text
+from robocmd.parser import DEFAULT_METHOD, METHODS
 
 
 def _score(args) -> int:
@@ -133,7 +134,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     parse = sub.add_parser("parse", help="parse commands into the command language")
     parse.add_argument("text", nargs="*", help="the command (words may be given unquoted)")
-    parse.add_argument("--method", default="grammar_nlu")
+    parse.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS),
+                       help=f"the method (default {DEFAULT_METHOD}: the most exact in the cross-validation)")
     parse.add_argument("--input", type=Path, help="a file, one command per line (.jsonl: one {\"sentence\": ...} "
                                                "object per line); writes one JSON line per input line")
     parse.add_argument("--map", type=Path, help="the robot's semantic map (JSON, grammars/semantic_map.schema.json): "

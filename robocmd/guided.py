@@ -72,8 +72,11 @@ class GuidedMethod:
                             confidences=confidences, **({"map_fit": fits} if fits else {}))]
         if is_failure(winner):  # both failed: the decoder's fallback stands
             attempts.append(attempt("fallback", None, "neither method gave a valid command"))
-        return result(winner["output"], winner["command"], attempts,
-                      max(confidences.values()) if agree else confidences[chose])
+        # the answer's confidence: when the two sides agree, their mean; when they differ, half the winner's. On the
+        # 5-fold CV the winner of a disagreement is right about half the time (0.51, against 0.92 for an agreement),
+        # and this rule took the pooled cross-fitted ECE from 0.075 to 0.022 (README, "Calibration of guided")
+        confidence = (confidences["grammar_nlu"] + confidences["constrained"]) / 2 if agree else confidences[chose] / 2
+        return result(winner["output"], winner["command"], attempts, confidence)
 
 
 def load_guided(lexicon: str = "data/lexicon.json", grammar: dict | None = None, grammar_power: float = 1.0,
@@ -83,6 +86,10 @@ def load_guided(lexicon: str = "data/lexicon.json", grammar: dict | None = None,
     the rest robocmd.llm.methods.LLMOptions for the constrained decoder (adapter, batch_size, draft_hint, ...)."""
     from robocmd.llm.constrained import load_constrained
     from robocmd.nlu.grammar_nlu import load_grammar_nlu
+
+    if not options.get("adapter"):  # without it the decoder would be the bare base model, far less exact
+        raise ValueError("guided needs the constrained decoder's LoRA adapter: pass adapter=DIR (the pipeline's: "
+                         "models/adapters/smollm2-lora), or use CommandParser.from_params('guided', 'params.yaml')")
 
     return GuidedMethod(load_grammar_nlu(lexicon, **(grammar or {})), load_constrained(**options),
                         grammar_power, llm_power)

@@ -86,6 +86,11 @@ def _guided(**options):  # grammar_nlu + constrained: ... plus lexicon, grammar,
 METHODS = {"grammar_nlu": _grammar_nlu, "constrained": _constrained, "zero_shot": _zero_shot,
            "finetuned": _finetuned, "hybrid": _hybrid, "guided": _guided}
 
+# The method a robot runs unless it names another: guided, the most exact in the 5-fold CV of every method over
+# all 656 commands (EM 0.788, 0.809 with the map; better than each other method, McNemar p < 0.005: README,
+# "Which method to run").
+DEFAULT_METHOD = "guided"
+
 MAX_CHARS = 1000  # HuRIC's longest command has ~150 characters; beyond this, refuse rather than guess
 
 
@@ -121,7 +126,7 @@ class CommandParser:
     input to the method. ``wrappers``: strip the wrapper words before the method (module docstring).
     """
 
-    def __init__(self, method: str = "grammar_nlu", max_chars: int = MAX_CHARS, min_confidence: float = 0.0,
+    def __init__(self, method: str = DEFAULT_METHOD, max_chars: int = MAX_CHARS, min_confidence: float = 0.0,
                  strict: bool = False, confidence_power: float = 1.0, speech_act: bool = True, wrappers: bool = True,
                  **options):
         if not 0.0 <= min_confidence <= 1.0:
@@ -138,7 +143,7 @@ class CommandParser:
         self.method = load_method(method, **options)
 
     @classmethod
-    def from_params(cls, method: str = "grammar_nlu", params: str | Path = "params.yaml", overrides: Iterable[str] = (),
+    def from_params(cls, method: str = DEFAULT_METHOD, params: str | Path = "params.yaml", overrides: Iterable[str] = (),
                     **options) -> CommandParser:
         """The parser with the settings a params file's ``infer.<method>`` holds (what the pipeline measured,
         calibration included) and the pipeline's artefacts (``lexicon.output``, models/adapters/smollm2-lora),

@@ -50,7 +50,7 @@ def _same(rows: list[dict], results: list[dict]) -> None:
 @needs_data
 def test_cli_reads_params_yaml_of_the_current_directory(capsys, monkeypatch, tmp_path):
     monkeypatch.chdir(ROOT)
-    rows, err = _cli_rows(capsys, ["parse", "--input", str(_one_line(tmp_path, UNSURE))])
+    rows, err = _cli_rows(capsys, ["parse", "--method", "grammar_nlu", "--input", str(_one_line(tmp_path, UNSURE))])
     assert "settings from params.yaml (infer.grammar_nlu)" in err
     assert rows[0]["command"] == {"frames": []} and rows[0]["attempts"][-1]["kind"] == "unsure"
 
@@ -59,7 +59,7 @@ def test_cli_reads_params_yaml_of_the_current_directory(capsys, monkeypatch, tmp
 @pytest.mark.parametrize("flags", [["--min-confidence", "0"], ["--set", "min_confidence=0"]])
 def test_explicit_flags_override_one_key(capsys, monkeypatch, tmp_path, flags):
     monkeypatch.chdir(ROOT)
-    rows, _ = _cli_rows(capsys, ["parse", *flags, "--input", str(_one_line(tmp_path, UNSURE))])
+    rows, _ = _cli_rows(capsys, ["parse", "--method", "grammar_nlu", *flags, "--input", str(_one_line(tmp_path, UNSURE))])
     assert rows[0]["command"]["frames"] and rows[0]["attempts"][-1]["kind"] != "unsure"
     assert rows[0]["confidence"] < config.load()["infer"]["grammar_nlu"]["min_confidence"]  # still calibrated
 
@@ -67,7 +67,8 @@ def test_explicit_flags_override_one_key(capsys, monkeypatch, tmp_path, flags):
 @needs_data
 def test_without_a_params_file_the_cli_says_so_and_uses_the_library_defaults(capsys, monkeypatch, tmp_path):
     monkeypatch.chdir(tmp_path)
-    rows, err = _cli_rows(capsys, ["parse", "--lexicon", str(LEXICON), "--input", str(_one_line(tmp_path, UNSURE))])
+    rows, err = _cli_rows(capsys, ["parse", "--method", "grammar_nlu", "--lexicon", str(LEXICON),
+                                      "--input", str(_one_line(tmp_path, UNSURE))])
     assert "no params file: library defaults" in err
     assert rows[0]["command"]["frames"] and "raw_confidence" not in rows[0]  # power 1, no threshold
 
@@ -76,7 +77,7 @@ def test_without_a_params_file_the_cli_says_so_and_uses_the_library_defaults(cap
 def test_grammar_nlu_cli_api_and_stage_agree_on_dev(capsys, monkeypatch, tmp_path):
     params = ROOT / "params.yaml"
     monkeypatch.chdir(tmp_path)  # the artefacts are found relative to the params file, not the current directory
-    rows, err = _cli_rows(capsys, ["parse", "--params", str(params), "--input", str(DEV)])
+    rows, err = _cli_rows(capsys, ["parse", "--method", "grammar_nlu", "--params", str(params), "--input", str(DEV)])
     assert f"settings from {params}" in err
     records = [json.loads(line) for line in DEV.read_text(encoding="utf-8").splitlines()]
     assert [r["id"] for r in rows] == [r["id"] for r in records]  # a .jsonl input's ids pass through

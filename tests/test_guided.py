@@ -39,17 +39,19 @@ def run(grammar, llm, grammar_power=2.0, llm_power=1.0):
 
 
 def test_the_surer_answer_wins_on_the_calibrated_scale():
-    """grammar 0.9 ** 2 = 0.81 against constrained 0.7: the grammar; grammar 0.8 ** 2 = 0.64 against 0.7: the LLM."""
+    """grammar 0.9 ** 2 = 0.81 against constrained 0.7: the grammar; grammar 0.8 ** 2 = 0.64 against 0.7: the LLM.
+    A disagreement halves the winner's confidence: 0.81 / 2, 0.7 / 2."""
     out, _ = run(result(GO, 0.9), result(TAKE, 0.7, "constrained"))
-    assert out["command"] == GO and out["confidence"] == pytest.approx(0.81)
+    assert out["command"] == GO and out["confidence"] == pytest.approx(0.405)
     assert out["attempts"][-1]["chose"] == "grammar_nlu" and not out["attempts"][-1]["agree"]
     out, _ = run(result(GO, 0.8), result(TAKE, 0.7, "constrained"))
-    assert out["command"] == TAKE and out["confidence"] == pytest.approx(0.7)
+    assert out["command"] == TAKE and out["confidence"] == pytest.approx(0.35)
 
 
-def test_agreement_keeps_the_higher_confidence():
+def test_agreement_gives_the_mean_of_the_two_confidences():
+    """grammar 0.5 ** 2 = 0.25 and constrained 0.6 agree: (0.25 + 0.6) / 2."""
     out, _ = run(result(GO, 0.5), result(GO, 0.6, "constrained"))
-    assert out["command"] == GO and out["confidence"] == pytest.approx(0.6) and out["attempts"][-1]["agree"]
+    assert out["command"] == GO and out["confidence"] == pytest.approx(0.425) and out["attempts"][-1]["agree"]
 
 
 def test_the_grammar_parse_is_the_decoders_draft():
@@ -92,7 +94,7 @@ def test_with_a_map_the_reading_the_map_bears_out_wins_and_confidence_breaks_tie
 
     with_map, without = guided([HOUSE]), guided(None)
     assert with_map["command"] == whole and with_map["attempts"][-1]["map_fit"] == {"grammar_nlu": 1, "constrained": -1}
-    assert with_map["confidence"] == pytest.approx(0.5)  # the chosen answer's own confidence
+    assert with_map["confidence"] == pytest.approx(0.25)  # the chosen answer's own, halved: the two disagreed
     assert without["command"] == split and "map_fit" not in without["attempts"][-1]
     # a map that names nothing of the command gives no evidence: the confidences decide
     elsewhere = {"entities": [e for e in HOUSE["entities"] if e["atom"] == "couch_1"]}

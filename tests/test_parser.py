@@ -181,3 +181,13 @@ def test_commands_beside_the_speech_acts_still_reach_the_method(monkeypatch):
     off = Echo()
     make(monkeypatch, off, speech_act=False).predict_many(["don't open the fridge"])
     assert off.seen == ["do n't open the fridge"]
+
+
+def test_the_default_method_is_guided_and_it_asks_for_its_adapter(tmp_path):
+    """The CV's most exact method is the default (README, "Which method to run"); without the decoder's adapter
+    it says what to pass rather than decode with the bare base model."""
+    from robocmd.parser import DEFAULT_METHOD
+
+    assert DEFAULT_METHOD == "guided" and CommandParser.__init__.__defaults__[0] == "guided"
+    with pytest.raises(ValueError, match="adapter"):
+        CommandParser(lexicon=str(tmp_path / "lexicon.json"))
