@@ -41,7 +41,8 @@ def main() -> int:
         wins_best, wins_other = (c["wins_a"], c["wins_b"]) if c["a"] == best else (c["wins_b"], c["wins_a"])
         verdict = {"not distinguishable": "not distinguishable", "A better": f"`{c['a']}` better",
                    "B better": f"`{c['b']}` better"}[c["conclusion"]]
-        print(f"| `{other}` | {sign * c['diff']:+.3f} [{low:+.3f}, {high:+.3f}] | {c['mcnemar_p']:.3g} "
+        p = f"{c['mcnemar_p']:.3g}" if c["mcnemar_p"] >= 0.001 else "< 0.001"
+        print(f"| `{other}` | {sign * c['diff']:+.3f} [{low:+.3f}, {high:+.3f}] | {p} "
               f"| {wins_best} : {wins_other} | {verdict} |")
     pairs = {(c["a"], c["b"]): c for c in cv["comparisons"]}
     print("\n| row - column (points) | " + " | ".join(f"`{n}`" for n in ranking) + " |\n|---|" + "---|" * len(ranking))

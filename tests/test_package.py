@@ -105,11 +105,14 @@ def test_installed_cli_parses(installed, outside):
 
 
 def test_installed_cli_without_lexicon_says_the_fix(installed, outside):
-    """No data/lexicon.json in the current directory: the error names that path and both fixes."""
-    result = _run([installed / "robocmd", "parse", "go to the kitchen"], cwd=outside)
+    """No data/lexicon.json in the current directory: the error names that path and both fixes; the default
+    method (guided) without an adapter names what to pass."""
+    result = _run([installed / "robocmd", "parse", "--method", "grammar_nlu", "go to the kitchen"], cwd=outside)
     assert result.returncode == 1
     assert f"data/lexicon.json (in {outside})" in result.stderr
     assert "dvc repro lexicon" in result.stderr and "--lexicon PATH" in result.stderr
+    result = _run([installed / "robocmd", "parse", "go to the kitchen"], cwd=outside)
+    assert result.returncode == 1 and "guided needs the constrained decoder's LoRA adapter" in result.stderr
 
 
 def test_the_readme_lists_every_script():
