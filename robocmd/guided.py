@@ -73,8 +73,8 @@ class GuidedMethod:
         if is_failure(winner):  # both failed: the decoder's fallback stands
             attempts.append(attempt("fallback", None, "neither method gave a valid command"))
         # the answer's confidence: when the two sides agree, their mean; when they differ, half the winner's. On the
-        # 5-fold CV the winner of a disagreement is right about half the time (0.51, against 0.92 for an agreement),
-        # and this rule took the pooled cross-fitted ECE from 0.075 to 0.022 (README, "Calibration of guided")
+        # 5-fold CV the winner of a disagreement is right half the time (106 of 210, against 411 of 446 agreements),
+        # and this rule took the pooled cross-fitted ECE from 0.075 to 0.022 (scripts/guided_calibration_designs.py)
         confidence = (confidences["grammar_nlu"] + confidences["constrained"]) / 2 if agree else confidences[chose] / 2
         return result(winner["output"], winner["command"], attempts, confidence)
 
