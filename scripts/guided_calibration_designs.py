@@ -76,7 +76,7 @@ def main() -> int:
     differ = [r["right"] for r in flat if not r["select"]["agree"]]
     print(f"guided over the CV: agreements {sum(agree)} of {len(agree)} right, "
           f"disagreements {sum(differ)} of {len(differ)}")
-    print(f"| guided's confidence (then one fitted power) | cross-fitted ECE | with the map |\n|---|---:|---:|")
+    print("| guided's confidence (then one fitted power) | cross-fitted ECE | with the map |\n|---|---:|---:|")
     for design, (confidence, group) in DESIGNS.items():
         eces = [cross_fitted_ece(folds[n], confidence, group) for n in ("guided", "guided_map")]
         print(f"| {design} | {eces[0]:.3f} | {eces[1]:.3f} |")
