@@ -16,7 +16,8 @@ from pathlib import Path
 
 from robocmd.corpus.jsonl import read_jsonl
 from robocmd.evaluation.stats import expected_calibration_error
-from robocmd.evaluation.thresholds import fit_power, raw_confidence
+from robocmd.evaluation.thresholds import cross_fitted_powers, raw_confidence
+from robocmd.language.confidence import calibrated
 
 ROOT = Path(__file__).resolve().parent.parent
 FOLDS = 5
@@ -61,11 +62,11 @@ def cross_fitted_ece(folds: list[list[dict]], confidence, group) -> float:
         return group(r) if r["select"] else 0
 
     pooled = []
-    for k, held_out in enumerate(folds):
-        train = [r for j, fold in enumerate(folds) if j != k for r in fold]
-        powers = {g: fit_power([value(r) for r in train if key(r) == g], [r["right"] for r in train if key(r) == g])
-                  for g in {key(r) for r in train}}
-        pooled += [(value(r) ** powers.get(key(r), 1.0), r["right"]) for r in held_out]
+    for g in {key(r) for fold in folds for r in fold}:  # each group's powers, cross-fitted as cv_report does
+        members = [[r for r in fold if key(r) == g] for fold in folds]
+        powers = cross_fitted_powers([[value(r) for r in m] for m in members],
+                                     [[r["right"] for r in m] for m in members])
+        pooled += [(calibrated(value(r), t), r["right"]) for m, t in zip(members, powers) for r in m]
     return expected_calibration_error([c for c, _ in pooled], [r for _, r in pooled])
 
 
