@@ -52,6 +52,11 @@ def commands(line: str) -> list[list[str]]:
     return out
 
 
+@cache
+def read_yaml(name: str) -> dict:
+    return yaml.safe_load((ROOT / name).read_text())
+
+
 def _lookup(variables: dict, name: str):
     node = variables
     for part in name.split("."):
@@ -69,10 +74,10 @@ def _resolved(variables: dict, match: re.Match) -> str:
 @cache
 def stage_outputs() -> list[re.Pattern]:
     """Each stage's outs as a pattern: vars resolved, ``${item}``/``${key}`` one of the stage's foreach items."""
-    params = yaml.safe_load((ROOT / "params.yaml").read_text())
+    params = read_yaml("params.yaml")
     found = []
     for name in ("dvc.yaml", "cv/dvc.yaml"):
-        pipeline = yaml.safe_load((ROOT / name).read_text())
+        pipeline = read_yaml(name)
         variables = {k: v for entry in pipeline.get("vars", []) if isinstance(entry, dict) for k, v in entry.items()}
         variables = {**params, **variables}
         for stage in pipeline["stages"].values():
@@ -98,7 +103,7 @@ def check_path(word: str) -> None:
 
 
 def params_key_exists(key: str) -> bool:
-    node = yaml.safe_load((ROOT / "params.yaml").read_text())
+    node = read_yaml("params.yaml")
     for part in key.split("."):
         if not isinstance(node, dict) or part not in node:
             return False
@@ -139,7 +144,7 @@ def check_dvc(argv: list[str]) -> None:
         settings = [rest[i + 1] for i, w in enumerate(rest) if w == "-S"]
         targets = [w for i, w in enumerate(rest) if not w.startswith("-") and (i == 0 or rest[i - 1] != "-S")]
         for target in targets:
-            stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
+            stages = read_yaml("dvc.yaml")["stages"]
             assert (ROOT / target).is_file() or target.split("@")[0] in stages, f"dvc: no pipeline or stage {target}"
         for setting in settings:
             key = setting.split("=")[0]
