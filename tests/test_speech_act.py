@@ -19,6 +19,9 @@ COMMANDS = [
     "i lost my ring in the living room can you search for it maybe it 's near the sofa",
     "i 'm hungry go to the kitchen",
     "i want to watch tv bring me the remote",
+    "make sure you close the window",                     # "make sure" without a negation asks for the action
+    "i want you to go to the kitchen",
+    "be careful and bring me the glass",
     "there are some napkins on the kitchen table can you bring them here",
     "you are in the bedroom and the bed is between two lamps",   # Being_located
     "the fridge is on your right side",
@@ -81,6 +84,13 @@ PROHIBITIONS = [
     ("hold on, don't go yet", "do n't"),
     ("You're not allowed to go in there.", "not allowed to"),
     ("you don't need to check the windows", "you do n't need to"),
+    ("please refrain from closing the curtains", "refrain from"),
+    ("cease moving", "cease moving"),
+    ("you better not touch my laptop", "better not"),
+    ("you'd better not open that", "better not"),
+    ("be careful not to drop the plates", "careful not to"),
+    ("make sure you don't spill the milk", "you do n't"),
+    ("i don't want you to go to the kitchen", "i do n't want you to"),
     # a prohibition anywhere calls the whole sentence off
     ("bring me the book but don't open it", "do n't"),
     ("no no, leave it, don't touch the glass", "do n't"),

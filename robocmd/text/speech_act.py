@@ -79,6 +79,8 @@ _SAYING = frozenset("say says said tell tells told ask asks asked remind reminds
 _REQUEST_VERBS = ACTION_VERBS | frozenset("tell show remind wake call ask bring".split())
 # Action verbs that are adjectives too: after a noun they describe it ("the window open").
 _ADJECTIVE_VERBS = frozenset("open close clean dry empty".split())
+# "be careful not to drop it", "make sure not to", "remember not to": told what not to do
+_CAREFUL = frozenset("try careful care sure remember".split())
 _NICE = frozenset("nice great good lovely cool helpful wonderful fantastic better perfect".split())
 
 
@@ -106,6 +108,10 @@ def prohibition(w: list[str]) -> str | None:
                 continue  # "do n't you think ..."
             if nxt2 == "forget" or (nxt2 in ("hesitate", "fail") and at(w, k + 3) == "to"):
                 continue  # "do n't forget to close the window", "do n't forget the pen" ask for the action
+            if before == "you" and at(w, k - 2) in ("sure", "that"):
+                return span(w, k - 1, 3)  # "make sure you do n't drop the glass"
+            if before in ("i", "we") and nxt2 == "want" and at(w, k + 3) in ("you", "anyone", "anybody"):
+                return span(w, k - 1, 6 if at(w, k + 4) == "to" else 5)  # "i do n't want you to go to the kitchen"
             if (before in SUBJECT_PRONOUNS and before != "it") or before in ("you", "if") or before in RELATIVES:
                 # ("leave it , do n't touch the glass": "it" ends the clause before)
                 # "i do n't know" is not a prohibition; "you do n't need to check" and "we do n't need you to" are
@@ -121,7 +127,7 @@ def prohibition(w: list[str]) -> str | None:
         if word == "not" and nxt == "allowed" and nxt2 == "to":
             return "not allowed to"
         if word == "not" and nxt == "to" and (at(w, k - 1) in _SAYING or at(w, k - 2) in _SAYING
-                                              or at(w, k - 1) == "try"):
+                                              or at(w, k - 1) in _CAREFUL):
             return span(w, k - 2 if at(w, k - 2) in _SAYING else k - 1, 4 if at(w, k - 2) in _SAYING else 3)
         if word == "no" and nxt in ("need", "more") and (nxt == "need" or is_gerund(nxt2)):
             return span(w, k, 2)
@@ -129,8 +135,12 @@ def prohibition(w: list[str]) -> str | None:
             return "under no circumstances"
         if word == "let" and nxt in ("'s", "us") and nxt2 == "not":
             return span(w, k, 3)
-        if word in ("stop", "quit", "avoid") and is_gerund(nxt) and _clause_start(w, k, first):
+        if word in ("stop", "quit", "avoid", "cease") and is_gerund(nxt) and _clause_start(w, k, first):
             return span(w, k, 2)
+        if word == "refrain" and nxt == "from":
+            return span(w, k, 2)
+        if word == "better" and nxt in NEGATIONS and (at(w, k - 1) in ("you", "'d", "had") or _clause_start(w, k, first)):
+            return span(w, k, 2)  # "you 'd better not touch my laptop"
         if word == "not" and nxt in OBJECT_START and nxt != "now" and (k == first or at(w, k - 1) == "no"):
             return span(w, k, 2)  # "no , not the red mug": a correction that calls the action off
     return None
