@@ -48,7 +48,7 @@ from robocmd.language.results import Result, attempt, refused, result
 from robocmd.language.semantic_map import MapError, SemanticMap
 from robocmd.text.normalize import normalize
 from robocmd.text.speech_act import classify, explanation
-from robocmd.text.wrappers import strip_wrappers
+from robocmd.text.wrappers import commas, strip_wrappers
 
 
 # The methods, by plain imports inside their loaders: a method's code (and torch, for the LLM ones) loads only
@@ -172,7 +172,7 @@ class CommandParser:
             raise ValueError(f"predict_many: {len(maps)} maps for {len(texts)} texts; give one map (or None) per text")
         results: list[dict | None] = [None] * len(texts)
         parsed_maps: list[SemanticMap | None] = [None] * len(texts)
-        todo = []
+        todo, marks = [], []  # marks: the words a comma follows ("Anna, ..."), for strip_wrappers
         for i, text in enumerate(texts):
             text = str(text)
             if maps is not None and maps[i] is not None:
@@ -184,7 +184,8 @@ class CommandParser:
             if len(text) > 10 * self.max_chars:  # not worth normalizing: refuse on the raw length
                 results[i] = refused(f"command longer than {self.max_chars} characters")
                 continue
-            normalized = normalize(text).text
+            words = normalize(text)
+            normalized = words.text
             if not normalized:
                 results[i] = refused("empty command")
             elif len(normalized) > self.max_chars:
@@ -193,7 +194,8 @@ class CommandParser:
                 results[i] = {**not_asked(act), "normalized": normalized}
             else:
                 todo.append((i, normalized))
-        seen = [" ".join(strip_wrappers(t.split())) if self.wrappers else t for _, t in todo]
+                marks.append(commas(text, words))
+        seen = [" ".join(strip_wrappers(t.split(), marked)) if self.wrappers else t for (_, t), marked in zip(todo, marks)]
         if todo:
             given = [parsed_maps[i] for i, _ in todo]
             # a method that reads maps gets them only when there is one: without a map, the call of old

@@ -22,7 +22,7 @@ from robocmd.evaluation.metrics import exact_match
 from robocmd.nlu.lexicon import build_lexicon, save_lexicon
 from robocmd.parser import CommandParser
 from robocmd.text.normalize import normalize
-from robocmd.text.wrappers import strip_record, strip_wrappers
+from robocmd.text.wrappers import commas, strip_record, strip_wrappers
 
 
 def main() -> None:
@@ -53,7 +53,7 @@ def main() -> None:
         for input_name, texts in inputs.items():
             row = []
             for parser, strip in parsers.values():
-                seen = [" ".join(strip_wrappers(normalize(t).words)) if strip else t for t in texts]
+                seen = [" ".join(strip_wrappers(normalize(t).words, commas(t, normalize(t)))) if strip else t for t in texts]
                 commands = parser.parse_many(seen)
                 row.append(sum(exact_match(c, r["command"]) for c, r in zip(commands, dev)) / len(dev))
             print(f"{input_name:24s}" + "".join(f"{v:26.3f}" for v in row))

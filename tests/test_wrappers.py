@@ -10,11 +10,13 @@ from conftest import ROOT
 from robocmd.corpus.jsonl import read_jsonl
 from robocmd.corpus.wrapping import ADDRESSES, wrap, wrapped
 from robocmd.text.normalize import normalize
-from robocmd.text.wrappers import strip_record, strip_wrappers
+from robocmd.text.wrappers import commas, strip_record, strip_wrappers
 
 
 def stripped(text: str) -> str:
-    return " ".join(strip_wrappers(normalize(text).words))
+    """As CommandParser strips: the normalized words, with the commas of the typed text."""
+    words = normalize(text)
+    return " ".join(strip_wrappers(words.words, commas(text, words)))
 
 
 @pytest.mark.parametrize("text,expected", [
@@ -29,6 +31,10 @@ def stripped(text: str) -> str:
     ("carefully search for my wallet please", "carefully search for my wallet"),   # a Manner, not a name
     ("take the cup please and bring it here", "take the cup please and bring it here"),  # only at the ends
     ("follow john", "follow john"),
+    ("Anna, the fridge is on your right side", "the fridge is on your right side"),   # a name before a comma
+    ("John, there is a bed with two lamps thanks", "there is a bed with two lamps"),
+    ("anna the fridge is on your right side", "anna the fridge is on your right side"),  # no comma: not sure
+    ("Bring me the book, John", "bring me the book john"),                            # only leading names
 ])
 def test_strip_wrappers(text, expected):
     assert stripped(text) == expected
@@ -66,6 +72,16 @@ def test_no_huric_command_loses_an_annotated_word():
     records = read_jsonl(ROOT / "data/huric.jsonl")
     changed = [r for r in records if strip_record(r) is not r]
     assert len(changed) > 100   # HuRIC has 121 "please" and 71 "robot": the check is not vacuous
+
+
+@pytest.mark.skipif(not (ROOT / "data/huric.jsonl").is_file(), reason="data/huric.jsonl: run stages/convert.py")
+def test_every_wrapped_huric_command_strips_to_the_command():
+    """The em_wrapped variant adds only words the parser strips: whatever the seed, the input the method sees is the
+    command's own (before the commas were read, "Anna, the fridge is ..." kept the name: 32 of 2,950)."""
+    records = read_jsonl(ROOT / "data/huric.jsonl")
+    for seed in range(3):
+        for record in records:
+            assert stripped(wrapped(record, seed)) == stripped(record["sentence"]), (seed, record["id"])
 
 
 def test_wrap_adds_one_or_two_wrappers_and_leaves_the_command():

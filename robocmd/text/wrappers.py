@@ -9,7 +9,8 @@ never annotated:
 - leading: "please" (69 times there, 0 annotated), "robot" (71, 0), "hey" (2, 0), "sorry" (2, 0);
   "hi", "hello", "ok", "okay", "so", "now", "excuse me" (never in HuRIC, so never annotated);
 - a leading name before a verb, "can you", "please" or a subject ("michael go to ...", "john can
-  you ..."; 6, 0);
+  you ..."; 6, 0), or before a comma whatever follows ("Anna, the fridge is on your right": the
+  comma is read from the typed text by ``commas``, since the normalized words hold none);
 - "please" right after a leading "can / could / would / will / may you" (21, 0). The modal and
   "you" stay: HuRIC annotates that "you" (93 of 93 times, as Agent or Theme);
 - trailing: "please" (31, 0), "thanks" (1, 0), "thank you" (1, 0), "now" (never in HuRIC).
@@ -29,6 +30,7 @@ Example:
 
 from __future__ import annotations
 
+from robocmd.text.normalize import Normalized
 from robocmd.text.verb_forms import ACTION_VERBS
 from robocmd.text.word_classes import ADVERBS, DETERMINERS, PREPOSITIONS, WH_WORDS
 
@@ -42,7 +44,15 @@ _NOT_NAMES = (DETERMINERS | PREPOSITIONS | WH_WORDS | MODALS | ACTION_VERBS | AD
               | frozenset("i you he she we they it there this these here let do does did is are".split()))
 
 
-def _lead(words: list[str]) -> int:
+def commas(text: str, normalized: Normalized) -> frozenset[int]:
+    """The indices of the normalized words that a comma follows in the typed ``text``.
+
+    Example: commas("Anna, the fridge is here", normalize("Anna, the fridge is here")) == {0}
+    """
+    return frozenset(i for i, (_, end) in enumerate(normalized.offsets) if text[end:].lstrip().startswith(","))
+
+
+def _lead(words: list[str], marked: frozenset[int]) -> int:
     """How many words at the start are wrappers (one name among them at most)."""
     i, named = 0, False
     while i < len(words):
@@ -50,7 +60,7 @@ def _lead(words: list[str]) -> int:
             i += 2
         elif words[i] in LEADING:
             i += 1
-        elif not named and _name_before(words, i):
+        elif not named and (_name_before(words, i) or (i in marked and _name_like(words[i]) and i + 1 < len(words))):
             i, named = i + 1, True
         else:
             break
@@ -61,10 +71,14 @@ def _name_before(words: list[str], i: int) -> bool:
     """Whether ``words[i]`` is a name addressing the robot: an open-class word, then a verb, "can you",
     "please" or a subject ("michael go ...", "john can you ...", "michael please ...", "michael i want ...")."""
     word, after = words[i], words[i + 1:i + 2]
-    if not after or word in _NOT_NAMES or not word.isalpha() or word.endswith("ly"):
-        return False  # not "carefully search ...": a Manner
+    if not after or not _name_like(word):
+        return False
     return (after[0] in ACTION_VERBS or after[0] in LEADING or after[0] in ("i", "we")
             or (after[0] in MODALS and words[i + 2:i + 3] == ["you"]))
+
+
+def _name_like(word: str) -> bool:
+    return word not in _NOT_NAMES and word.isalpha() and not word.endswith("ly")  # not "carefully": a Manner
 
 
 def _tail(words: list[str], start: int) -> int:
@@ -80,10 +94,10 @@ def _tail(words: list[str], start: int) -> int:
     return end
 
 
-def kept(words) -> list[int]:
-    """The indices of the words ``strip_wrappers`` keeps, in order."""
+def kept(words, marked: frozenset[int] = frozenset()) -> list[int]:
+    """The indices of the words ``strip_wrappers`` keeps, in order; ``marked``: the words a comma follows."""
     words = list(words)
-    start = _lead(words)
+    start = _lead(words, marked)
     if start + 2 < len(words) and words[start] in MODALS and words[start + 1] == "you" and words[start + 2] == "please":
         middle = [start, start + 1]
         start += 3
@@ -96,14 +110,14 @@ def kept(words) -> list[int]:
     return indices
 
 
-def strip_wrappers(words) -> list[str]:
-    """The words without the leading and trailing wrappers (module docstring).
+def strip_wrappers(words, marked: frozenset[int] = frozenset()) -> list[str]:
+    """The words without the leading and trailing wrappers (module docstring); ``marked``: ``commas``' answer.
 
     Example: strip_wrappers(["thank", "you"]) == ["thank", "you"] (nothing would be left);
              strip_wrappers("michael go to the kitchen now".split()) == ["go", "to", "the", "kitchen"]
     """
     words = list(words)
-    return [words[i] for i in kept(words)]
+    return [words[i] for i in kept(words, marked)]
 
 
 def strip_record(record: dict) -> dict:
