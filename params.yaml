@@ -17,6 +17,9 @@ split:
 lexicon:
   train: data/split/train.jsonl   # the grammar NLU's lexicon is counted on the TRAINING split only
   output: data/lexicon.json
+  prior_verbs: grammars/frame_verbs.tsv   # FrameNet's verbs of each frame, added where training never saw the verb
+                                          # (5-fold CV on train, scripts/cv_nlu.py: EM 0.736 -> 0.753, with the map
+                                          # 0.761 -> 0.778; commands without frames 1.9 % -> 0)
 
 train:  # LoRA SFT with TRL (robocmd/llm/training.py: TrainConfig documents every field)
   seed: 42                       # training order and LoRA init; independent of the split (split.seed)
@@ -62,7 +65,7 @@ infer:
     memo_size: 4096     # per-sentence result cache
     map_weight: 3.0     # with the robot's map: weight of the readings' map consistency (robocmd/grounding/map_fit.py); 0 = off.
                         # 5-fold CV on train (scripts/cv_nlu.py --map): EM 0.736 at 0, 0.750 at 1, 0.761 at 3 and 4, 0.755 at 6
-    confidence_power: 2.65   # calibration: confidence = raw ** power, fitted on dev commands (scripts/tune_confidence.py)
+    confidence_power: 2.6    # calibration: confidence = raw ** power, fitted on dev commands (scripts/tune_confidence.py)
     min_confidence: 0.1069     # chosen on dev, on the calibrated scale: dev false action 0.000, false abstain 0.034
   # The LLM methods share one set of decoding options (robocmd.llm.methods.LLMOptions; unknown keys fail loudly).
   zero_shot:
@@ -119,7 +122,7 @@ infer:
     # grammar_nlu's side: infer.grammar_nlu's settings (tests/test_params_defaults.py keeps them equal); the lexicon and
     # the adapter are passed by dvc.yaml (stage infer_guided)
     grammar: {alpha: 0.5, min_verb_count: 1, min_slot_count: 1, beam: 24, head_weight: 1.0, max_words: 60, memo_size: 4096, map_weight: 3.0}
-    grammar_power: 2.65    # = infer.grammar_nlu.confidence_power: the two confidences are compared calibrated
+    grammar_power: 2.6     # = infer.grammar_nlu.confidence_power: the two confidences are compared calibrated
     llm_power: 2.0         # = infer.constrained.confidence_power
     base_model: models/base
     batch_size: 33

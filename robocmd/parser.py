@@ -32,7 +32,10 @@ What the parser adds to every method:
   checked command gains ``"groundings"``, the atom of each element the map names. A malformed map
   answers ``{"frames": []}`` with an attempt of kind "input" saying what is wrong. Without a map the
   result is what it always was. A method whose ``predict_many`` takes ``maps`` (``uses_map``: grammar_nlu,
-  which lets the map choose between its readings) is given them too; its output is grounded the same way.
+  which lets the map choose between its readings, and guided) is given them too; its output is grounded the same
+  way. A method that reads the words alone (the LLM methods) has its answer's locative phrases re-attached
+  between Theme and Goal where the map bears the other reading out better (robocmd.grounding.reattach; the
+  trace gains an attempt of kind "map" with what it replaced).
 """
 
 from __future__ import annotations
@@ -42,6 +45,8 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from robocmd.grounding.ground import ground
+from robocmd.grounding.map_fit import MapFit
+from robocmd.grounding.reattach import reattach
 from robocmd.language.command import EMPTY_COMMAND, canonical_text, is_valid
 from robocmd.language.confidence import calibrated
 from robocmd.language.results import Result, attempt, refused, result
@@ -113,6 +118,19 @@ def uses_map(method) -> bool:
         return "maps" in inspect.signature(getattr(method, "predict_many", None)).parameters
     except (TypeError, ValueError):  # no signature to read (a builtin): it takes none
         return False
+
+
+def _reattached(out: dict, semantic_map: SemanticMap) -> dict:
+    """A words-only method's answer with its locative phrases attached as the map says (robocmd.grounding.reattach)."""
+    command = out["command"]
+    if not command["frames"]:
+        return out
+    new = reattach(command, MapFit(semantic_map))
+    if new is command:
+        return out
+    text = canonical_text(new)
+    return {**out, "output": text, "command": new,
+            "attempts": [*out.get("attempts", []), attempt("map", text, None, was=canonical_text(command))]}
 
 
 class CommandParser:
@@ -207,8 +225,10 @@ class CommandParser:
                     raise
                 outputs = [refused(f"{self.method_name} failed: {type(err).__name__}: {err}", "fallback") for _ in todo]
             for (i, normalized), stripped, out in zip(todo, seen, outputs):
-                results[i] = {**self._checked(out), "normalized": normalized,
-                              **({"stripped": stripped} if stripped != normalized else {})}
+                out = self._checked(out)
+                if parsed_maps[i] is not None and not uses_map(self.method):
+                    out = _reattached(out, parsed_maps[i])
+                results[i] = {**out, "normalized": normalized, **({"stripped": stripped} if stripped != normalized else {})}
         for i, semantic_map in enumerate(parsed_maps):
             if semantic_map is not None:  # after the check: the grounder reads a valid command's values
                 command = results[i]["command"]

@@ -1,7 +1,7 @@
 """DVC stage `cv_infer@<i>` (cv/dvc.yaml): every method on the commands of cross-validation fold i.
 
 Everything a method learns comes from the other folds: the grammar NLU's lexicon (counted here, as
-stages/lexicon.py does) and the fold's LoRA adapter (cv_train@<i>, models/cv/<i>/adapter). Every method in
+stages/lexicon.py does, with the same prior verbs) and the fold's LoRA adapter (cv_train@<i>, models/cv/<i>/adapter). Every method in
 cv.methods parses fold i's commands -> data/cv/<i>/predictions/<method>.jsonl and data/cv/<i>/scores/; each
 method in cv.map_methods parses them a second time with each command's semantic map, as "<method>_map".
 Wall seconds per method -> data/cv/<i>/times.json (the adapter's training: models/cv/<i>/train.json).
@@ -18,9 +18,8 @@ from _params import ROOT, section
 from robocmd.corpus.jsonl import write_json, write_jsonl
 from robocmd.evaluation.metrics import score_predictions
 from robocmd.evaluation.scoring import prediction_row
-from robocmd.nlu.lexicon import build_lexicon, save_lexicon
+from robocmd.nlu.lexicon import save_lexicon, training_lexicon
 from robocmd.parser import CommandParser
-from robocmd.text.wrappers import strip_record
 
 NEEDS_ADAPTER = {"finetuned", "hybrid", "constrained", "guided"}
 NEEDS_LEXICON = {"grammar_nlu", "guided"}
@@ -32,7 +31,8 @@ def main(fold: int) -> None:
     out = ROOT / f"data/cv/{fold}"
     print(f"cv fold {fold}: {len(train_records)} train / {len(test_records)} test", flush=True)
     lexicon, adapter = out / "lexicon.json", ROOT / f"models/cv/{fold}/adapter"
-    save_lexicon(build_lexicon([strip_record(r) for r in train_records]), lexicon)
+    prior_verbs = section("lexicon").get("prior_verbs")
+    save_lexicon(training_lexicon(train_records, prior_verbs and ROOT / prior_verbs), lexicon)
     sentences, maps = [r["sentence"] for r in test_records], [r.get("map") for r in test_records]
     times = {}
     for method in params.methods:

@@ -7,6 +7,7 @@ from test_nlu import rec
 
 import robocmd.parser as parser_module
 from robocmd.grounding.map_fit import MapFit, inner_phrases, is_room
+from robocmd.grounding.reattach import alternatives, reattach
 from robocmd.language.command import canonical_text
 from robocmd.language.semantic_map import SemanticMap
 from robocmd.nlu.grammar_nlu import GrammarNLU, NLUParams
@@ -125,3 +126,48 @@ def test_the_parser_passes_maps_to_a_method_that_reads_them_and_still_grounds(mo
     parser.parse("take the mug on the table")
     assert method.maps is None  # no map: called as before, without ``maps``
     assert uses_map(method) and uses_map(GrammarNLU(build_lexicon(TRAIN))) and not uses_map(object())
+
+
+@pytest.mark.parametrize("command, expected", [
+    # the couch is far from the mug: "on the couch" is where it goes, so a Goal
+    (frames(("Taking", {"Theme": "the mug on the couch"})), frames(("Bringing", {"Theme": "the mug", "Goal": "on the couch"}))),
+    # the table is near: "on the table" says which mug, so one Theme
+    (frames(("Bringing", {"Theme": "the mug", "Goal": "on the table"})), frames(("Taking", {"Theme": "the mug on the table"}))),
+    # the whole Theme fits (+1); cut before "on the couch" it fits better (+1 table, +1 couch goal)
+    (frames(("Taking", {"Theme": "the mug on the table on the couch"})),
+     frames(("Bringing", {"Theme": "the mug on the table", "Goal": "on the couch"}))),
+    (frames(("Taking", {"Theme": "the mug on the table"})), frames(("Taking", {"Theme": "the mug on the table"}))),
+    (frames(("Taking", {"Theme": "the bottle on the shelf"})), frames(("Taking", {"Theme": "the bottle on the shelf"}))),
+    # a Goal beside a Beneficiary is not joined to the Theme; a pronoun names nothing
+    (frames(("Bringing", {"Theme": "the mug", "Goal": "on the table", "Beneficiary": "me"})),
+     frames(("Bringing", {"Theme": "the mug", "Goal": "on the table", "Beneficiary": "me"}))),
+    (frames(("Placing", {"Theme": "it", "Goal": "on the couch"})), frames(("Placing", {"Theme": "it", "Goal": "on the couch"}))),
+])
+def test_reattach_takes_the_reading_the_map_bears_out(command, expected):
+    assert reattach(command, MapFit(HOUSE)) == expected
+
+
+def test_alternatives_cut_before_a_preposition_run_not_inside_it():
+    cut = alternatives(frames(("Taking", {"Theme": "the mug next to the table"})))
+    assert [f["frames"][0]["elements"] for f in cut] == [{"Theme": "the mug", "Goal": "next to the table"}]
+
+
+class WordsOnly:
+    """A method that reads the words alone (an LLM method): answers Taking with one whole Theme."""
+
+    def predict_many(self, sentences):
+        command = frames(("Taking", {"Theme": "the mug on the couch"}))
+        return [{"output": canonical_text(command), "command": command, "attempts": [], "confidence": 0.9}
+                for _ in sentences]
+
+
+def test_the_parser_reattaches_a_words_only_answer_with_a_map(monkeypatch):
+    monkeypatch.setattr(parser_module, "load_method", lambda name, **options: WordsOnly())
+    parser = CommandParser("words_only")
+    with_map = parser.predict_many(["take the mug on the couch"], [HOUSE])[0]
+    assert with_map["command"]["frames"] == frames(("Bringing", {"Theme": "the mug", "Goal": "on the couch"}))["frames"]
+    assert with_map["output"] == canonical_text({"frames": with_map["command"]["frames"]}) and with_map["confidence"] == 0.9
+    assert with_map["attempts"][-1]["kind"] == "map"
+    assert with_map["command"]["groundings"] == [{"Theme": "mug_1", "Goal": "couch_1"}]
+    plain = parser.predict_many(["take the mug on the couch"])[0]   # no map: the method's own answer
+    assert plain["command"] == frames(("Taking", {"Theme": "the mug on the couch"})) and not plain["attempts"]

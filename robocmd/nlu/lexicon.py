@@ -31,6 +31,7 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 from robocmd.files import atomic_write
+from robocmd.text.wrappers import strip_record
 
 LEXICON_VERSION = 3  # 2: signatures name the inner preposition (np+on); 3: heads
 
@@ -130,6 +131,47 @@ def build_lexicon(records: list[dict]) -> dict:
         "span_words": dict(sorted(span_words.items())),
         "heads": {f: {h: dict(sorted(c.items())) for h, c in sorted(hs.items())} for f, hs in sorted(heads.items())},
     }
+
+
+def load_prior_verbs(path: str | Path) -> dict[str, list[str]]:
+    """``grammars/frame_verbs.tsv``: verb -> the frames it evokes (lines ``frame<TAB>verb``; ``#`` comments)."""
+    path = Path(path)
+    prior: dict[str, list[str]] = defaultdict(list)
+    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+        if not line.strip() or line.startswith("#"):
+            continue
+        parts = line.split("\t")
+        if len(parts) != 2 or not parts[0].strip() or not parts[1].strip():
+            raise ValueError(f"{path}:{number}: expected 'frame<TAB>verb', got {line!r}")
+        frame, verb = parts[0].strip(), " ".join(parts[1].lower().split())
+        if frame not in prior[verb]:
+            prior[verb].append(frame)
+    if not prior:
+        raise ValueError(f"{path}: no 'frame<TAB>verb' lines")
+    return dict(prior)
+
+
+def add_prior_verbs(lexicon: dict, prior: dict[str, list[str]]) -> dict:
+    """The lexicon with each prior verb that training never saw evoking its frames with a count of 1 (pure).
+
+    Only frames the training split has are used (their slots come from the frame's seen verbs), and a verb seen
+    in training keeps its counts alone. ``prior_verbs`` lists what was added.
+
+    Example: add_prior_verbs({"verbs": {"go": {"Motion": 9}}, "frames": {"Motion": 9}},
+                             {"go": ["Motion"], "drive": ["Motion"], "fly": ["Flying"]})["verbs"]
+             == {"drive": {"Motion": 1}, "go": {"Motion": 9}}
+    """
+    added = {verb: {f: 1 for f in sorted(frames) if f in lexicon["frames"]}
+             for verb, frames in prior.items() if verb not in lexicon["verbs"]}
+    added = {verb: frames for verb, frames in added.items() if frames}
+    return {**lexicon, "verbs": dict(sorted({**lexicon["verbs"], **added}.items())), "prior_verbs": sorted(added)}
+
+
+def training_lexicon(records: list[dict], prior_verbs: str | Path | None = None) -> dict:
+    """The lexicon of the stages (lexicon, cv_infer): training records counted on the surface the parser gives the
+    method (without wrapper words), plus the prior verbs of ``prior_verbs`` (a frame<TAB>verb file) when given."""
+    lexicon = build_lexicon([strip_record(r) for r in records])
+    return add_prior_verbs(lexicon, load_prior_verbs(prior_verbs)) if prior_verbs else lexicon
 
 
 def prepositions_view(lexicon: dict) -> dict:
