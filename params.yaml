@@ -66,7 +66,9 @@ infer:
     map_weight: 3.0     # with the robot's map: weight of the readings' map consistency (robocmd/grounding/map_fit.py); 0 = off.
                         # 5-fold CV on train (scripts/cv_nlu.py --map): EM 0.736 at 0, 0.750 at 1, 0.761 at 3 and 4, 0.755 at 6
     confidence_power: 2.6    # calibration: confidence = raw ** power, fitted on dev commands (scripts/tune_confidence.py)
-    min_confidence: 0.1069     # chosen on dev, on the calibrated scale: dev false action 0.000, false abstain 0.034
+    min_confidence: 0.0574     # chosen on dev (calibrated scale) among the thresholds that turn away <= 0.03 of the
+                               # training commands out of fold (scripts/tune_confidence.py): dev false action 0.011,
+                               # false abstain 0.017; out of fold 0.028 (0.1115, the dev-only choice, turns away 0.051)
   # The LLM methods share one set of decoding options (robocmd.llm.methods.LLMOptions; unknown keys fail loudly).
   zero_shot:
     base_model: models/base
@@ -134,7 +136,7 @@ infer:
     dtype: bfloat16
     speculative: true
     draft_hint: true       # the grammar's parse as the decoder's draft (speculative decoding: same output, fewer passes)
-    confidence_power: 0.8  # of guided's own confidence (robocmd/guided.py: the sides' mean, or half the winner's), fitted on dev
+    confidence_power: 0.65 # of guided's own confidence (robocmd/guided.py: the sides' mean, or half the winner's), fitted on dev
     min_confidence: 0.0
 
 evaluate:
@@ -146,5 +148,5 @@ cv:  # k-fold cross-validation over all 656 commands (cv/dvc.yaml; not part of t
   folds: [0, 1, 2, 3, 4]   # the fold ids; k = their number (5). Reduced CI runs: [0, 1]
   seed: 42
   methods: [grammar_nlu, finetuned, hybrid, constrained, guided]  # zero_shot: not trained, not ranked (issue 21)
-  map_methods: [grammar_nlu, guided]  # also run with each command's semantic map, reported as <method>_map
+  map_methods: [grammar_nlu, finetuned, hybrid, constrained, guided]  # also run with each command's map, as <method>_map
   max_commands: null       # a seeded sample of the corpus (reduced CI runs)

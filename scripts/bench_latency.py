@@ -3,6 +3,7 @@
     python scripts/bench_latency.py --adapter models/adapters/smollm2-lora
     python scripts/bench_latency.py --methods constrained,constrained+lexicon,guided --input data/split/dev.jsonl
     python scripts/bench_latency.py --adapter A --methods constrained --n 50 --set merge_adapter=false
+    python scripts/bench_latency.py --methods constrained --input data/split/dev.jsonl --cold 0 --map   # with maps
 
 For each method, with its params.yaml ``infer.<method>`` options (then ``--set KEY=VALUE``):
 - cold start: a fresh ``python`` subprocess, from its start to the first parsed command
@@ -89,13 +90,16 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--batch", type=int, default=66, help="commands in the throughput run")
     ap.add_argument("--cold", type=int, default=3, help="cold-start subprocesses per method")
     ap.add_argument("--params", type=Path, default=ROOT / "params.yaml")
+    ap.add_argument("--map", action="store_true", help="parse each timed command with its record's map")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="an LLMOptions field, value as YAML")
     args = ap.parse_args(argv)
 
     from robocmd import config
 
     params = config.load(args.params)
-    sentences = [r["sentence"] for r in read_jsonl(args.input, required=("sentence",))]
+    records = read_jsonl(args.input, required=("sentence",) + (("map",) if args.map else ()))
+    sentences = [r["sentence"] for r in records]
+    maps = [r["map"] if args.map else None for r in records]
     for name in args.methods.split(","):
         method = "constrained" if name == "constrained+lexicon" else name
         options = options_for(method, params, args.adapter, args.set, args.lexicon)
@@ -106,9 +110,9 @@ def main(argv: list[str] | None = None) -> None:
         for s in WARM_UP:  # first-call allocations
             parser.parse(s)
         seconds = []
-        for s in sentences[:args.n]:
+        for s, semantic_map in zip(sentences[:args.n], maps):
             start = time.perf_counter()
-            parser.parse(s)
+            parser.parse(s, semantic_map)
             seconds.append(time.perf_counter() - start)
         seconds.sort()
         batch = sentences[:args.batch]
@@ -117,10 +121,10 @@ def main(argv: list[str] | None = None) -> None:
         parser = CommandParser(method, **options)
         parser.predict_many(WARM_UP * 11)  # a whole batch of 33: first-call allocations at the batch's shapes
         start = time.perf_counter()
-        parser.predict_many(batch)
+        parser.predict_many(batch, maps[:args.batch] if args.map else None)
         batched = time.perf_counter() - start
         print(json.dumps({
-            "method": name, "options": {k: v for k, v in options.items() if k != "progress"},
+            "method": name, "map": args.map, "options": {k: v for k, v in options.items() if k != "progress"},
             "cold_start": cold,
             "latency": {"commands": len(seconds), "p50_s": round(statistics.median(seconds), 3),
                         "p95_s": round(seconds[min(len(seconds) - 1, round(0.95 * (len(seconds) - 1)))], 3),

@@ -9,7 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from robocmd.nlu.lexicon import build_lexicon, head_word, load_lexicon, prepositions_view, save_lexicon, signature
+from robocmd.nlu.lexicon import (
+    add_prior_verbs, build_lexicon, head_word, load_lexicon, load_prior_verbs, prepositions_view, save_lexicon, signature,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -139,3 +141,23 @@ def test_stage_refuses_anything_but_the_training_split(tmp_path, monkeypatch, na
     stage = _stage(monkeypatch, tmp_path / name, tmp_path / "l.json")
     with pytest.raises(SystemExit, match="training split only"):
         stage.main()
+
+
+def test_prior_verbs_fill_only_what_training_never_saw(tmp_path):
+    lexicon = build_lexicon([record("1", ["go", "to", "the", "kitchen"], [("Motion", [1], [("Goal", [2, 3, 4])])]),
+                             record("2", ["take", "it"], [("Taking", [1], [("Theme", [2])])])])
+    prior = tmp_path / "verbs.tsv"
+    prior.write_text("# frame\tverb\nMotion\tdrive\nMotion\ttake\nMotion\tgo\nFlying\tfly\nTaking\tgrab\n", encoding="utf-8")
+    out = add_prior_verbs(lexicon, load_prior_verbs(prior))
+    assert out["verbs"] == {"drive": {"Motion": 1}, "go": {"Motion": 1}, "grab": {"Taking": 1}, "take": {"Taking": 1}}
+    assert out["prior_verbs"] == ["drive", "grab"]      # "take" keeps its training counts; no frame "Flying" to add
+    assert out["frames"] == lexicon["frames"] and "prior_verbs" not in lexicon   # pure
+
+
+def test_the_shipped_prior_verbs_load_and_a_bad_line_names_itself(tmp_path):
+    shipped = load_prior_verbs(ROOT / "grammars/frame_verbs.tsv")
+    assert shipped["fetch"] == ["Bringing"] and sorted(shipped["shut"]) == ["Change_operational_state", "Closure"]
+    bad = tmp_path / "bad.tsv"
+    bad.write_text("Motion\tdrive\nMotion drive\n", encoding="utf-8")
+    with pytest.raises(ValueError, match=r"bad.tsv:2: expected 'frame<TAB>verb'"):
+        load_prior_verbs(bad)

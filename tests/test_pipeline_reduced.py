@@ -129,7 +129,7 @@ def test_cross_validation_reduced(reproduced):
     assert "cv_train@0" in out and "cv_infer@0" in out
     cv = json.loads((project / "metrics/cv.json").read_text())
     ranked = [m for m in METHODS if m != "zero_shot"]  # params.yaml's cv.methods, then its map methods with the map
-    names = [*ranked, "grammar_nlu_map", "guided_map"]
+    names = [*ranked, *(f"{m}_map" for m in ranked)]   # every ranked method is also in cv.map_methods
     assert cv["folds"] == 2 and list(cv["methods"]) == names
     assert sorted(cv["ranking"]) == sorted(names) and len(cv["comparisons"]) == len(names) * (len(names) - 1) // 2
     first = cv["comparisons"][0]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from robocmd.text.normalize import normalize
@@ -181,3 +183,11 @@ def test_explanation_names_the_kind_and_the_cue():
 
 def test_no_words_is_a_request_for_the_method_to_refuse():
     assert classify([]) == SpeechAct("request", "")
+
+
+def test_a_probe_of_prohibitions_written_apart_from_the_corpus():
+    """41 prohibitions written after the non-command parts, in forms they do not hold; one names a state, not an
+    action ("i don't want the lights on"), and is passed on to the method."""
+    lines = (Path(__file__).parent / "fixtures/prohibitions_probe.txt").read_text(encoding="utf-8").splitlines()
+    missed = [s for s in lines if act(s).kind != "prohibition"]
+    assert len(lines) == 41 and missed == ["i don't want the lights on"]

@@ -42,6 +42,19 @@ def test_choose_takes_the_smallest_of_the_best():
     assert best["min_confidence"] == 0.3
 
 
+def test_held_out_commands_bound_how_many_a_threshold_turns_away():
+    """Held out: four commands at 0.1, 0.25, 0.5, 0.95. At most 1/4 turned away leaves 0 (0/4), 0.2 (1/4: 0.1 is
+    below it); 0.3 would turn away 2/4. Of 0 and 0.2, both score 0.5: the smallest, 0."""
+    held_out = [{"id": str(i), "command": GO, "confidence": c, "attempts": []} for i, c in enumerate((0.1, 0.25, 0.5, 0.95))]
+    best, rows = choose_threshold(DEV, REFS, NONCOMMANDS, held_out, max_false_abstain=0.25)
+    assert [(r["min_confidence"], r["held_out_false_abstain"]) for r in rows] == [(0.0, 0.0), (0.2, 0.25)]
+    assert best["min_confidence"] == 0.0
+    # without held-out commands the bound reads dev's own: 0.9 turns away "b" (1/2 > 0.25), 0.3 none
+    assert choose_threshold(DEV, REFS, NONCOMMANDS, max_false_abstain=0.25)[0]["min_confidence"] == 0.3
+    assert [r["min_confidence"] for r in choose_threshold(DEV, REFS, NONCOMMANDS, max_false_abstain=0.25)[1]] == \
+        [0.0, 0.2, 0.3]
+
+
 def test_an_unsure_answer_is_replayed_from_the_command_it_replaced():
     unsure = {"id": "a", "command": NONE, "confidence": 0.4,
               "attempts": [{"kind": "unsure", "output": canonical_text(GO), "error": "unsure"}]}

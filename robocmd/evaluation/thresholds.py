@@ -7,6 +7,12 @@ raising t trades false actions on non-commands against false abstentions on real
 the t that maximizes the mean of dev exact match and dev non-command rejection (each part weighs the same,
 whatever its size); ties go to the smallest t, which abstains least.
 
+59 dev commands say little about how many commands a t turns away: a grammar_nlu dev run can hold no command
+at all between 0 and a t that turns away 4.7 % of unseen commands. So a method with out-of-fold predictions on
+the training split (``held_out``: grammar_nlu's 5-fold CV inside train, seconds) may bound that share: only the
+t whose held-out false abstain is at most ``max_false_abstain`` are candidates. Without held-out predictions the
+bound applies to the dev commands' own false abstain.
+
 Predictions already thresholded keep the command they replaced in their "unsure" attempt, so any t can be
 replayed from one run.
 
@@ -92,16 +98,29 @@ def replay(t: float, dev: list[dict], references: dict[str, dict], noncommands: 
             "false_action_rate": false_action / m, "score": (em / n + 1 - false_action / m) / 2}
 
 
-def choose_threshold(dev: list[dict], references: dict[str, dict], noncommands: list[dict]) -> tuple[dict, list[dict]]:
-    """(the chosen row, every candidate row). Candidates: 0 and each distinct confidence seen on dev."""
+def held_out_abstain(t: float, held_out: list[dict]) -> float:
+    """The share of held-out command predictions that abstain at threshold t (no frames, or below t)."""
+    return sum(not _acts(original_command(p), p.get("confidence"), t) for p in held_out) / max(len(held_out), 1)
+
+
+def choose_threshold(dev: list[dict], references: dict[str, dict], noncommands: list[dict],
+                     held_out: list[dict] | None = None, max_false_abstain: float = 1.0) -> tuple[dict, list[dict]]:
+    """(the chosen row, every candidate row). Candidates: 0 and each distinct confidence seen on dev; with
+    ``held_out`` (out-of-fold command predictions), only those whose held-out false abstain <= ``max_false_abstain``,
+    without, those whose dev false abstain is (0 always stays a candidate)."""
     # exact values: a candidate rounded up would drop the very predictions that sit at it
     seen = {p["confidence"] for p in dev + noncommands if p.get("confidence") is not None}
     rows = [replay(t, dev, references, noncommands) for t in sorted({0.0, *seen})]
+    if held_out is not None:
+        rows = [{**r, "held_out_false_abstain": held_out_abstain(r["min_confidence"], held_out)} for r in rows]
+    share = "held_out_false_abstain" if held_out is not None else "false_abstain_rate"  # without: dev's own
+    rows = [r for r in rows if r["min_confidence"] == 0 or r[share] <= max_false_abstain]
     best = max(rows, key=lambda r: (r["score"], -r["min_confidence"]))
     return best, rows
 
 
-def calibrate(dev: list[dict], references: dict[str, dict], noncommands: list[dict]) -> dict:
+def calibrate(dev: list[dict], references: dict[str, dict], noncommands: list[dict],
+              held_out: list[dict] | None = None, max_false_abstain: float = 1.0) -> dict:
     """A method's parser settings from its dev predictions: ``confidence_power`` fitted on the dev commands
     (confidence against exact match of the command it came with), then ``min_confidence`` chosen on the
     calibrated confidences (``choose_threshold``). Returns the chosen threshold's dev row plus the power."""
@@ -112,5 +131,6 @@ def calibrate(dev: list[dict], references: dict[str, dict], noncommands: list[di
     def recalibrated(p: dict) -> dict:
         return {**p, "confidence": calibrated(raw_confidence(p), power)}
 
-    best, _ = choose_threshold([recalibrated(p) for p in dev], references, [recalibrated(p) for p in noncommands])
+    best, _ = choose_threshold([recalibrated(p) for p in dev], references, [recalibrated(p) for p in noncommands],
+                               None if held_out is None else [recalibrated(p) for p in held_out], max_false_abstain)
     return {"confidence_power": power, **best}
