@@ -217,7 +217,8 @@ class CommandParser:
         if todo:
             given = [parsed_maps[i] for i, _ in todo]
             # a method that reads maps gets them only when there is one: without a map, the call of old
-            extra = {"maps": given} if any(m is not None for m in given) and uses_map(self.method) else {}
+            reads_maps = uses_map(self.method)
+            extra = {"maps": given} if any(m is not None for m in given) and reads_maps else {}
             try:
                 outputs = self.method.predict_many(seen, **extra)
             except Exception as err:  # a method bug must not reach the robot as an exception
@@ -226,7 +227,7 @@ class CommandParser:
                 outputs = [refused(f"{self.method_name} failed: {type(err).__name__}: {err}", "fallback") for _ in todo]
             for (i, normalized), stripped, out in zip(todo, seen, outputs):
                 out = self._checked(out)
-                if parsed_maps[i] is not None and not uses_map(self.method):
+                if parsed_maps[i] is not None and not reads_maps:
                     out = _reattached(out, parsed_maps[i])
                 results[i] = {**out, "normalized": normalized, **({"stripped": stripped} if stripped != normalized else {})}
         for i, semantic_map in enumerate(parsed_maps):

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from robocmd.text.verb_forms import ACTION_VERBS, ING, PAST_ONLY, THIRD_PERSON
 from robocmd.text.word_classes import (
-    ADVERBS, AUXILIARIES, DETERMINERS, FAMILY, FILLER_PAIRS, FILLERS, JOINED, NEGATIONS, OBJECT_PRONOUNS, PARTICLES,
+    ADVERBS, AUXILIARIES, CLAUSE_WORDS, DETERMINERS, FAMILY, FILLER_PAIRS, FILLERS, JOINED, NEGATIONS, OBJECT_PRONOUNS, PARTICLES,
     PREPOSITIONS, RELATIVES, SUBJECT_PRONOUNS, WH_WORDS,
 )
 
@@ -123,3 +123,8 @@ def clear_subject(w: list[str], k: int) -> bool:
 
 def span(w: list[str], i: int, n: int) -> str:
     return " ".join(w[i:i + n])
+
+
+def clause_start(w: list[str], k: int, first: int) -> bool:
+    """Whether a clause may open at ``k``: the sentence's first word or right after a clause or filler word."""
+    return k == first or (k > 0 and (w[k - 1] in CLAUSE_WORDS or w[k - 1] in FILLERS))

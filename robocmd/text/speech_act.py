@@ -10,7 +10,7 @@ A command names an action and asks for it. Four kinds of sentence name an action
 ``classify(words)`` reads the normalized words (robocmd.text.normalize: lower case, no punctuation, Penn clitics
 split: "do n't", "let 's") and answers ``SpeechAct(kind, cue)``; kind "request" means: not one of the four, let
 the method decide (greetings and questions to the robot go on to the methods, which have their own gates).
-``CommandParser`` calls it on every method's input.
+``CommandParser`` calls it on every method's input. The prohibition cues are in robocmd.text.prohibition.
 
 The order of the tests is the design:
 1. a prohibition anywhere wins, whatever else the sentence asks ("leave it, don't touch the glass"): a robot
@@ -39,13 +39,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from robocmd.text.clause_shape import (
-    CLOSED, OBJECT_START, at, before_adverbs, chain_start, clear_subject, expand, is_gerund, opening, plural_noun, span,
-    subject_kind, verbish,
+    CLOSED, OBJECT_START, at, before_adverbs, chain_start, clause_start, clear_subject, expand, is_gerund, opening,
+    plural_noun, span, subject_kind, verbish,
 )
+from robocmd.text.prohibition import prohibition
 from robocmd.text.verb_forms import ACTION_VERBS, AMBIGUOUS_PAST, ING, PAST_ONLY, THIRD_PERSON
 from robocmd.text.word_classes import (
     AUXILIARIES, BE, CLAUSE_WORDS, COORDINATORS, DETERMINERS, FAMILY, FILLERS, HABIT_ADVERBS, HAVE, MODALS, NEGATIONS,
-    OBJECT_PRONOUNS, PREPOSITIONS, RELATIVES, SUBJECT_PRONOUNS, TIME_CUES, WH_WORDS,
+    OBJECT_PRONOUNS, PREPOSITIONS, SAYING, SUBJECT_PRONOUNS, TIME_CUES, WH_WORDS,
 )
 
 KINDS = ("request", "prohibition", "report", "question", "mention")
@@ -73,77 +74,11 @@ _NEED_BEFORE_TO = frozenset("want wants wanted wanna need needs needed have has 
                             "'ve".split())
 _WOULD = frozenset({"would", "'d"})
 _LIKING = frozenset("like likes liked love loves loved hate hates hated enjoy enjoys enjoyed prefer prefers".split())
-_SAYING = frozenset("say says said tell tells told ask asks asked remind reminds reminded teach teaches taught "
-                    "warn warns warned".split())
 # Verbs of requests that are not actions on things ("tell me what you cooked", "show me the way").
 _REQUEST_VERBS = ACTION_VERBS | frozenset("tell show remind wake call ask bring".split())
 # Action verbs that are adjectives too: after a noun they describe it ("the window open").
 _ADJECTIVE_VERBS = frozenset("open close clean dry empty".split())
-# "be careful not to drop it", "make sure not to", "remember not to": told what not to do
-_CAREFUL = frozenset("try careful care sure remember".split())
 _NICE = frozenset("nice great good lovely cool helpful wonderful fantastic better perfect".split())
-
-
-# --- 1. prohibitions ---------------------------------------------------------------------------
-
-def _clause_start(w: list[str], k: int, first: int) -> bool:
-    """Whether a clause may open at ``k``: the sentence's first word or right after a clause or filler word."""
-    return k == first or (k > 0 and (w[k - 1] in CLAUSE_WORDS or w[k - 1] in FILLERS))
-
-
-def prohibition(w: list[str]) -> str | None:
-    """The cue of a prohibition anywhere in the sentence, or None.
-
-    Example: prohibition("no no leave it do n't touch the glass".split()) == "do n't";
-             prohibition("stop the tap".split()) is None ("stop" + a noun is HuRIC's command)
-    """
-    first = opening(w)
-    for k, word in enumerate(w):
-        nxt, nxt2 = at(w, k + 1), at(w, k + 2)
-        if word == "do" and nxt in NEGATIONS:
-            before = at(w, k - 1)
-            if before == "why":
-                continue  # "why do n't you go around": HuRIC 3123, a request
-            if nxt2 == "you" and at(w, k + 3) in ("think", "know", "want", "like", "remember", "see", "mind"):
-                continue  # "do n't you think ..."
-            if nxt2 == "forget" or (nxt2 in ("hesitate", "fail") and at(w, k + 3) == "to"):
-                continue  # "do n't forget to close the window", "do n't forget the pen" ask for the action
-            if before == "you" and at(w, k - 2) in ("sure", "that"):
-                return span(w, k - 1, 3)  # "make sure you do n't drop the glass"
-            if before in ("i", "we") and nxt2 == "want" and at(w, k + 3) in ("you", "anyone", "anybody"):
-                return span(w, k - 1, 6 if at(w, k + 4) == "to" else 5)  # "i do n't want you to go to the kitchen"
-            if (before in SUBJECT_PRONOUNS and before != "it") or before in ("you", "if") or before in RELATIVES:
-                # ("leave it , do n't touch the glass": "it" ends the clause before)
-                # "i do n't know" is not a prohibition; "you do n't need to check" and "we do n't need you to" are
-                if nxt2 in ("need", "have") and before in ("you", "we"):
-                    return span(w, k - 1, 5 if at(w, k + 3) in ("to", "you") else 4)
-                continue
-            return span(w, k, 2)
-        if word == "never" and _clause_start(w, k, first) and nxt not in ("mind", "forget"):
-            return "never"
-        if word in ("must", "should", "may", "can", "ca", "shall") and nxt in NEGATIONS and \
-                (at(w, k - 1) == "you" or (word in ("must", "should") and _clause_start(w, k, first))):
-            return span(w, k - 1 if at(w, k - 1) == "you" else k, 3 if at(w, k - 1) == "you" else 2)
-        if word == "not" and nxt == "allowed" and nxt2 == "to":
-            return "not allowed to"
-        if word == "not" and nxt == "to" and (at(w, k - 1) in _SAYING or at(w, k - 2) in _SAYING
-                                              or at(w, k - 1) in _CAREFUL):
-            return span(w, k - 2 if at(w, k - 2) in _SAYING else k - 1, 4 if at(w, k - 2) in _SAYING else 3)
-        if word == "no" and nxt in ("need", "more") and (nxt == "need" or is_gerund(nxt2)):
-            return span(w, k, 2)
-        if word == "under" and nxt == "no" and nxt2 == "circumstances":
-            return "under no circumstances"
-        if word == "let" and nxt in ("'s", "us") and nxt2 == "not":
-            return span(w, k, 3)
-        if word in ("stop", "quit", "avoid", "cease") and is_gerund(nxt) and _clause_start(w, k, first):
-            return span(w, k, 2)
-        if word == "refrain" and nxt == "from":
-            return span(w, k, 2)
-        if word == "better" and nxt in NEGATIONS and (at(w, k - 1) in ("you", "'d", "had") or _clause_start(w, k, first)):
-            return span(w, k, 2)  # "you 'd better not touch my laptop"
-        if word == "not" and nxt in OBJECT_START and nxt != "now" and (k == first or at(w, k - 1) == "no"):
-            return span(w, k, 2)  # "no , not the red mug": a correction that calls the action off
-    return None
 
 
 # --- 2. stories and words ------------------------------------------------------------------------
@@ -226,7 +161,7 @@ def request(w: list[str], doubt_from: int | None = None, asked: bool = False) ->
             return span(w, k, 3)  # "i need you to bring ...", "i 'd like you to", "i need you in the bathroom"
         if word == "please":
             return "please"
-        if word in ("forget", "remember") and nxt == "to" and (at(w, k - 1) in NEGATIONS or _clause_start(w, k, first)):
+        if word in ("forget", "remember") and nxt == "to" and (at(w, k - 1) in NEGATIONS or clause_start(w, k, first)):
             return span(w, k - 1, 3) if at(w, k - 1) in NEGATIONS else span(w, k, 2)  # "do n't forget to close it"
         if word == "let" and nxt in ("'s", "us", "me"):
             return span(w, k, 2)
@@ -339,7 +274,7 @@ def mention(w: list[str]) -> str | None:
             return span(w, k, j - k + 2)  # "my dog loves to fetch sticks", "she loves moving furniture"
         if word == "if" and before in _NICE and nxt != "you":
             return span(w, k, 2)  # "it would be nice if the dishes cleaned themselves"
-        if word in _SAYING and at(w, j + 1 + (nxt in OBJECT_PRONOUNS - {"you"} or nxt == "people")) in ("to", "how"):
+        if word in SAYING and at(w, j + 1 + (nxt in OBJECT_PRONOUNS - {"you"} or nxt == "people")) in ("to", "how"):
             return span(w, j, 3)  # "the recipe says to put ...", "the doctor told me to take a walk"
         if word in ACTION_VERBS and before in MODALS | {"can", "cannot"} | NEGATIONS:
             m = k if before not in NEGATIONS else k - 1

@@ -47,3 +47,6 @@ ADVERBS = frozenset("already just also never always often usually sometimes real
 HABIT_ADVERBS = frozenset("always usually often sometimes never rarely seldom normally generally".split())
 TIME_CUES = frozenset("yesterday ago already just earlier last again recently before tonight".split())
 WH_WORDS = frozenset("who whom whose why when where what how which".split())
+# Verbs of saying: "i told you not to", "my mom told me to clean my room".
+SAYING = frozenset("say says said tell tells told ask asks asked remind reminds reminded teach teaches taught "
+                   "warn warns warned".split())
