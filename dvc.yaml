@@ -57,7 +57,7 @@ stages:
   train:  # LoRA SFT with TRL on train + the non-commands' train part: only the adapter is written
     cmd: python stages/train.py ${adapter}
     params: [train]
-    deps: [stages/train.py, stages/_params.py, robocmd/llm/training.py, robocmd/llm/prompts.py, robocmd/llm/models.py,
+    deps: [stages/train.py, stages/_params.py, robocmd/llm/training.py, robocmd/machine.py, robocmd/llm/prompts.py, robocmd/llm/models.py,
            robocmd/corpus/huric.py, robocmd/corpus/jsonl.py, robocmd/__init__.py, robocmd/corpus/__init__.py,
            robocmd/language/__init__.py, robocmd/llm/__init__.py, robocmd/text/__init__.py, robocmd/config.py,
            robocmd/files.py, robocmd/text/wrappers.py, robocmd/text/word_classes.py, robocmd/text/verb_forms.py,
@@ -66,7 +66,8 @@ stages:
            models/base]
     outs:
       - "${adapter}"
-      - metrics/details/train.json: {cache: false}   # time, tokens/s, peak memory: a committed file, not a metric
+      - metrics/details/train.json: {cache: false}   # losses, steps, precision: a committed file, not a metric
+      - metrics/details/train_run.json               # time, tokens/s, memory, threads, CPU: cached, not in git
       - dvclive/metrics.json: {cache: false}
       - dvclive/params.yaml: {cache: false}
     plots:

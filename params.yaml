@@ -32,7 +32,8 @@ train:  # LoRA SFT with TRL (robocmd/llm/training.py: TrainConfig documents ever
   warmup: 0.05
   lr_scheduler: cosine
   weight_decay: 0.0
-  precision: bf16                # bf16 autocast: 1.36-1.41x fp32 on this AMX CPU (scripts/bench_train_cpu.py)
+  precision: fp32                # the same figures on every CPU; bf16 is a speed profile (params/bf16.yaml): on a
+                                 # CPU with native bf16 it moved 3-4 test commands per LLM method (issue 31)
   threads: null                  # torch threads, null = one per core: on an idle 2-core CPU 2 threads are 1.65x
                                  # faster than 1; on a CPU shared with other jobs, 1 (3-4x faster than 2 there)
   group_by_length: false         # random batches: grouped by length, the short non-commands filled whole batches
@@ -78,7 +79,7 @@ infer:
     top_p: 1.0               # used only when temperature > 0
     repetition_penalty: 1.0  # 1 = off
     threads: null            # null = one per core (finetuned, idle 2-core CPU: 2 threads 4.1/s, 1 thread 2.5/s)
-    dtype: bfloat16          # float32 is ~2x slower, EM within one command
+    dtype: float32           # the same replies on every CPU; bfloat16: params/bf16.yaml
     confidence_power: 1.0
     min_confidence: 0.0
   finetuned:
@@ -89,7 +90,7 @@ infer:
     top_p: 1.0
     repetition_penalty: 1.0
     threads: null
-    dtype: bfloat16
+    dtype: float32
     confidence_power: 1.65
     min_confidence: 0.0
   hybrid:
@@ -100,7 +101,7 @@ infer:
     top_p: 1.0
     repetition_penalty: 1.0
     threads: null
-    dtype: bfloat16
+    dtype: float32
     max_feedback_rounds: 2   # feedback re-prompts after the first reply; then {"frames": []}
     feedback_temperature: 0.0
     constrained_first: false # true: the first reply is decoded under robocmd.llm.constrained's grammar
@@ -114,7 +115,7 @@ infer:
     top_p: 1.0
     repetition_penalty: 1.0
     threads: null
-    dtype: bfloat16
+    dtype: float32
     speculative: true        # drafts the model checks in one pass (forced text, the command's words, the last replies):
                              # the same greedy output in fewer passes. A robot may add draft_lexicon: data/lexicon.json
                              # (grammar_nlu's parse as a draft too: the README's Speed); this stage loads one artefact
@@ -133,7 +134,7 @@ infer:
     top_p: 1.0
     repetition_penalty: 1.0
     threads: null
-    dtype: bfloat16
+    dtype: float32
     speculative: true
     draft_hint: true       # the grammar's parse as the decoder's draft (speculative decoding: same output, fewer passes)
     confidence_power: 0.65 # of guided's own confidence (robocmd/guided.py: the sides' mean, or half the winner's), fitted on dev

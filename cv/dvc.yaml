@@ -10,7 +10,7 @@ stages:
       wdir: ..
       cmd: python stages/cv_train.py ${item}
       params: [cv.folds, cv.seed, cv.max_commands, train]
-      deps: [stages/cv_train.py, stages/_cv.py, stages/_params.py, robocmd/llm/training.py, robocmd/llm/prompts.py,
+      deps: [stages/cv_train.py, stages/_cv.py, stages/_params.py, robocmd/llm/training.py, robocmd/machine.py, robocmd/llm/prompts.py,
              robocmd/llm/models.py, robocmd/corpus/huric.py, robocmd/corpus/jsonl.py, robocmd/__init__.py,
              robocmd/corpus/__init__.py, robocmd/language/__init__.py, robocmd/llm/__init__.py,
              robocmd/text/__init__.py, robocmd/config.py, robocmd/files.py, robocmd/corpus/splitting.py,

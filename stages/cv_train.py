@@ -26,7 +26,7 @@ def main(fold: int) -> None:
     config = TrainConfig.from_params({**section("train"), "base_model": str(BASE_MODEL)})
     start = time.perf_counter()
     result = train(config, train_records + noncommands, out / "adapter")
-    write_json(out / "train.json", {**result["metrics"], "wall_s": round(time.perf_counter() - start, 1)})
+    write_json(out / "train.json", {**result["metrics"], **result["run"], "wall_s": round(time.perf_counter() - start, 1)})
 
 
 if __name__ == "__main__":

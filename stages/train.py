@@ -3,7 +3,10 @@
     python stages/train.py models/adapters/smollm2-lora     # dvc.yaml passes the adapter directory
 
 The dev and test splits are never read here. The loss curve is logged with DVCLive (dvclive/), which
-`dvc plots show` and `dvc exp show` read; run figures (time, tokens/s, memory) go to metrics/details/train.json.
+`dvc plots show` and `dvc exp show` read; what the run computed (losses, steps, precision) goes to
+metrics/details/train.json, tracked in git, and where and how fast it ran (time, tokens/s, memory, threads, the
+CPU) to metrics/details/train_run.json, which DVC caches but git does not track: it differs on every machine.
+Under `accelerate launch` (several processes) only rank 0 writes.
 """
 
 from __future__ import annotations
@@ -14,9 +17,12 @@ from pathlib import Path
 from _params import BASE_MODEL, ROOT, section
 
 from robocmd.corpus.jsonl import read_jsonl, write_json
-from robocmd.llm.training import TrainConfig, train
+from robocmd.llm.training import TrainConfig, is_main_process, train
 
 TRAIN_FILES = ("data/split/train.jsonl", "data/split/noncommands_train.jsonl")
+
+
+TIMING_LOGS = ("runtime", "per_second")   # the Trainer's timing logs: a machine's, not the run's, so kept out of git
 
 
 def dvclive_callbacks() -> list:
@@ -24,8 +30,15 @@ def dvclive_callbacks() -> list:
 
     from dvclive import Live
 
+    class LossCallback(DVCLiveCallback):
+        def on_log(self, args, state, control, model=None, logs=None, **kwargs):
+            logs = {k: v for k, v in (logs or {}).items() if not any(part in k for part in TIMING_LOGS)}
+            super().on_log(args, state, control, model=model, logs=logs, **kwargs)
+
+    if not is_main_process():
+        return []
     try:  # dvcyaml=None: dvc.yaml declares these plots itself; DVCLive must not edit it
-        return [DVCLiveCallback(live=Live(dir=str(ROOT / "dvclive"), dvcyaml=None, save_dvc_exp=False))]
+        return [LossCallback(live=Live(dir=str(ROOT / "dvclive"), dvcyaml=None, save_dvc_exp=False))]
     except Exception as err:  # e.g. a git repository without a commit yet: train anyway, without the curve
         print(f"train: DVCLive cannot log here ({type(err).__name__}: {err}); the loss curve is not written. "
               "Commit once (git commit) to have it.", flush=True)
@@ -37,8 +50,10 @@ def main(out: str) -> None:
     records = [r for name in TRAIN_FILES for r in read_jsonl(ROOT / name, required=("sentence", "frames"))]
     print(f"train: {len(records)} examples ({', '.join(TRAIN_FILES)}), {config}", flush=True)
     result = train(config, records, ROOT / out, callbacks=dvclive_callbacks())
-    write_json(ROOT / "metrics/details/train.json", result["metrics"])
-    print(f"train: adapter -> {out}; {result['metrics']}")
+    if is_main_process():
+        write_json(ROOT / "metrics/details/train.json", result["metrics"])
+        write_json(ROOT / "metrics/details/train_run.json", result["run"])
+        print(f"train: adapter -> {out}; {result['metrics']}; {result['run']}")
 
 
 if __name__ == "__main__":

@@ -30,6 +30,8 @@ def folders(tmp_path):
                                   {"id": "2", "command": {**TAKE, "groundings": [{"Theme": "mug_1"}]}}])
     _write(preds / "test.jsonl", [_pred("1", GO, 0.9), _pred("2", NONE, 0.6)])   # right; abstained
     _write(preds / "typed.jsonl", [_pred("1", GO, 0.9), _pred("2", None, 0.0)])  # right; failed
+    _write(split / "dev.jsonl", [{"id": "d1", "command": GO}, {"id": "d2", "command": GO}, {"id": "d3", "command": TAKE}])
+    _write(preds / "dev.jsonl", [_pred("d1", GO, 0.9), _pred("d2", TAKE, 0.5), _pred("d3", TAKE, 0.8)])  # 2 of 3
     _write(preds / "wrapped.jsonl", [_pred("1", NONE, 0.9), _pred("2", None, 0.0)])  # wrong; failed
     _write(preds / "test_map.jsonl", [_pred("1", {**GO, "groundings": [{"Goal": "kitchen_1"}]}, 0.9),   # both right
                                       _pred("2", {**TAKE, "groundings": [{"Theme": "mug_2"}]}, 0.8)])  # frames right, atom wrong
@@ -54,6 +56,7 @@ def test_trust_figures(folders):
     assert trust["ece"] == pytest.approx(0.35)
     assert details["test"]["exact_match"] == 0.5 and details["test"]["failed_rate"] == 0.0
     assert details["typed"]["failed_rate"] == 0.5
+    assert details["dev"]["exact_match"] == pytest.approx(2 / 3) and details["dev"]["n"] == 3
     assert [s["acts"] for s in scores["noncommands"]] == [True, False, False]
     assert [s["category"] for s in scores["noncommands"]] == ["report", "report", "prohibition"]
 

@@ -70,7 +70,8 @@ def test_train_changes_adapter_not_base_and_reloads_identically(tiny_dir, tmp_pa
     assert not (out / "model.safetensors").exists()                       # adapter only
     assert not list(out.parent.glob(".tiny.*"))                          # temp dir and checkpoints cleaned
     assert result["metrics"]["steps"] == 3 and len(result["history"]) == 3
-    assert result["metrics"]["tokens_per_s"] > 0
+    assert result["run"]["tokens_per_s"] > 0 and result["run"]["matmul_reference_gflops"] > 0
+    assert result["metrics"]["precision_used"] == "fp32" and "train_time_s" not in result["metrics"]   # timings: run only
 
     base, _ = load_model(tiny_dir)
     tuned, tokenizer = load_model(tiny_dir, adapter=out)

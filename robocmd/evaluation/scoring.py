@@ -100,6 +100,8 @@ def evaluate_method(pred_dir: Path, split_dir: Path, resamples: int = 2000, seed
     test, test_scores = score_file(pred_dir / "test.jsonl", test_refs, resamples=resamples, seed=seed)
     typed, typed_scores = score_file(pred_dir / "typed.jsonl", test_refs, resamples=resamples, seed=seed)
     wrapped, wrapped_scores = score_file(pred_dir / "wrapped.jsonl", test_refs, resamples=resamples, seed=seed)
+    # dev: the part every choice is made on; beside test so that a seed sweep shows the spread on both
+    dev, _ = score_file(pred_dir / "dev.jsonl", load_references(split_dir / "dev.jsonl"), resamples=resamples, seed=seed)
     map_records = read_jsonl(split_dir / "test.jsonl", required=("id", "command"))
     with_map, map_scores = map_figures(read_jsonl(pred_dir / "test_map.jsonl", required=PREDICTION_FIELDS), map_records,
                                        resamples=resamples, seed=seed)
@@ -116,7 +118,7 @@ def evaluate_method(pred_dir: Path, split_dir: Path, resamples: int = 2000, seed
         "ece": ece,
         "n_noncommands": len(noncommands),
     }
-    details = {"test": test, "typed": typed, "wrapped": wrapped, "map": with_map, "trust": trust, "reliability": reliability}
+    details = {"test": test, "dev": dev, "typed": typed, "wrapped": wrapped, "map": with_map, "trust": trust, "reliability": reliability}
     nc_scores = [{"id": p["id"], "category": categories.get(p["id"]), "acts": acts(p), "confidence": p.get("confidence")}
                  for p in noncommands]
     return details, {"test": test_scores, "typed": typed_scores, "wrapped": wrapped_scores, "test_map": map_scores,

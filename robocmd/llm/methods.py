@@ -57,7 +57,8 @@ class LLMOptions:
     repetition_penalty: float = 1.0
     seed: int = 42
     threads: int | None = None             # torch intra-op threads; null = torch's default
-    dtype: str = "bfloat16"                # "bfloat16" (fast on AVX512-BF16/AMX CPUs, as trained) or "float32"
+    dtype: str = "float32"                 # "float32" (the same replies on every CPU) or "bfloat16" (faster on
+                                           # AVX512-BF16/AMX CPUs, but other replies: params/bf16.yaml)
     merge_adapter: bool = True             # fold LoRA into the weights (in fp32, then cast): faster than LoRA layers
     merge_cache: bool = True               # keep the merged weights for the next start (robocmd.llm.models.cache_root())
     share_prefix: bool = True              # the shared system turn's cache, once per process (robocmd.decoding.generate)

@@ -6,8 +6,10 @@ assistant turn ``prompts.target_text(gold_command(record))``. TRL masks the prom
 labels from that form alone (SmolLM2's chat template has no generation markers, so
 ``assistant_only_loss`` cannot be used).
 
-The CPU defaults are the measured fast ones (scripts/bench_train_cpu.py): bf16 autocast,
-a short system prompt (tokens per step are the cost),
+The default precision is fp32, the one that computes the same thing on every CPU: bf16 autocast on a CPU with
+native bf16 moved 3-4 test commands of every LLM method against the fp32 run (issue 31), so it is a named speed
+profile (params/bf16.yaml), never what a CPU's features pick. The other CPU defaults are the measured fast ones
+(scripts/bench_train_cpu.py): a short system prompt (tokens per step are the cost),
 no gradient checkpointing (TRL turns it on by default), no eval, no dataloader workers.
 Batches are drawn at random, not grouped by length: grouping saves padding, but it fills whole
 batches with the short non-commands, and the model then learns a bias for ``{"frames":[]}``
@@ -77,8 +79,8 @@ class TrainConfig:
     max_length: int = 256                 # tokens per example (prompt + reply); longer ones are truncated
     seed: int = 42
     # speed and memory
-    precision: str = "bf16"               # "bf16" (autocast; CPU with AVX512-BF16/AMX, or CUDA) or "fp32";
-                                          # bf16 measured 1.36-1.41x fp32 here (scripts/bench_train_cpu.py)
+    precision: str = "fp32"               # "fp32" (the same figures on every CPU) or "bf16" (autocast: a speed
+                                          # profile for CPUs with AVX512-BF16/AMX and for GPUs, params/bf16.yaml)
     threads: int | None = None            # CPU intra-op threads; null = one per core. On a 2-core machine shared
                                           # with other jobs, 1 thread ran 3-4x faster than 2
     group_by_length: bool = False         # True batches similar lengths (less padding), but then batches of short
@@ -293,14 +295,23 @@ def build_trainer(config: TrainConfig, train_records: list[dict], checkpoint_dir
                       processing_class=tokenizer, peft_config=lora_config(config), callbacks=list(callbacks))
 
 
+def is_main_process() -> bool:
+    """Whether this is rank 0 of an ``accelerate launch`` / ``torchrun`` run (or the only process): the one that writes."""
+    return int(os.environ.get("RANK", "0")) == 0
+
+
 def train(config: TrainConfig, train_records: list[dict], out_dir: Path, callbacks=()) -> dict:
-    """Train a LoRA adapter and save it (adapter only) to ``out_dir``; returns the run's metrics.
+    """Train a LoRA adapter and save it (adapter only) to ``out_dir``; returns the run's figures.
 
     The adapter is written to a temporary sibling and renamed at the end: an interrupted
     run leaves no adapter at all. Checkpoints go to ``.<name>.checkpoints`` beside it;
-    ``config.resume`` continues from the last one. The returned dict holds ``metrics``
-    (for metrics/train.json) and ``history`` (loss per step, for the plot).
+    ``config.resume`` continues from the last one. Under several processes (``accelerate launch``) only rank 0
+    writes. The returned dict holds ``metrics`` (what the run computed: the same on every machine of one kind,
+    so tracked in git), ``run`` (where and how fast it ran: time, tokens/s, memory, threads, the CPU, and the
+    share of this machine's matmul reference it reached) and ``history`` (loss per step, for the plot).
     """
+    from robocmd.machine import machine_info, matmul_reference
+
     out_dir = Path(out_dir)
     checkpoints = _checkpoint_dir(out_dir)
     history = _History()
@@ -317,12 +328,14 @@ def train(config: TrainConfig, train_records: list[dict], out_dir: Path, callbac
         raise RuntimeError(f"{OOM_ADVICE} ({err})".replace("\n", " ")) from None
     seconds = time.perf_counter() - start
 
-    with atomic_dir(out_dir) as tmp:
-        trainer.model.save_pretrained(tmp)   # a PeftModel: the adapter weights and config only
-        (tmp / "train_config.json").write_text(json.dumps(dataclasses.asdict(config), indent=2) + "\n")
-    shutil.rmtree(checkpoints, ignore_errors=True)
+    if trainer.is_world_process_zero():
+        with atomic_dir(out_dir) as tmp:
+            trainer.model.save_pretrained(tmp)   # a PeftModel: the adapter weights and config only
+            (tmp / "train_config.json").write_text(json.dumps(dataclasses.asdict(config), indent=2) + "\n")
+        shutil.rmtree(checkpoints, ignore_errors=True)
 
-    tokens = int(getattr(trainer, "_total_train_tokens", 0))
+    processes = trainer.args.world_size
+    tokens = int(getattr(trainer, "_total_train_tokens", 0)) * processes   # each rank counts its own share
     trainable = sum(p.numel() for p in trainer.model.parameters() if p.requires_grad)
     peak_mb = (torch.cuda.max_memory_allocated() if torch.cuda.is_available()
                else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024) / 2**20
@@ -332,10 +345,20 @@ def train(config: TrainConfig, train_records: list[dict], out_dir: Path, callbac
         "final_loss": losses[-1] if losses else None,
         "last10_loss": round(sum(losses[-10:]) / len(losses[-10:]), 5) if losses else None,
         "steps": int(result.global_step), "epochs": config.epochs, "examples": len(train_records),
-        "examples_trained": len(trainer.train_dataset), "precision": resolved_precision(config.precision),
-        "train_time_s": round(seconds, 1), "tokens": tokens,
-        "tokens_per_s": round(tokens / seconds, 1) if seconds > 0 and not resume else None,
-        "peak_memory_mb": round(peak_mb, 1), "peak_memory_kind": "cuda_allocated" if torch.cuda.is_available() else "cpu_max_rss",
-        "trainable_params": trainable, "resumed": bool(resume),
+        "examples_trained": len(trainer.train_dataset), "seed": config.seed,
+        "precision": config.precision, "precision_used": resolved_precision(config.precision),
+        "processes": processes, "trainable_params": trainable, "resumed": bool(resume),
     }
-    return {"metrics": metrics, "history": history.rows}
+    # Trainer's FLOP count (6 x parameters x tokens) over the time, against this machine's matmul at the
+    # model's shapes measured now: a speed that can be compared across CPUs, unlike seconds.
+    flops_per_s = float(getattr(trainer.state, "total_flos", 0.0)) / seconds if seconds > 0 else 0.0
+    reference = matmul_reference(dtype=torch.bfloat16 if metrics["precision_used"] == "bf16" else torch.float32)
+    run = {
+        **machine_info(), "train_time_s": round(seconds, 1), "tokens": tokens,
+        "tokens_per_s": round(tokens / seconds, 1) if seconds > 0 and not resume else None,
+        "achieved_gflops": round(flops_per_s / 1e9, 1), "matmul_reference_gflops": round(reference, 1),
+        "share_of_reference": round(flops_per_s / 1e9 / reference, 3) if reference else None,
+        "peak_memory_mb": round(peak_mb, 1),
+        "peak_memory_kind": "cuda_allocated" if torch.cuda.is_available() else "cpu_max_rss",
+    }
+    return {"metrics": metrics, "run": run, "history": history.rows}
