@@ -115,10 +115,14 @@ stages:
       - metrics/grounding_accuracy.json: {cache: false}  # ... and its groundings against the gold atoms (evaluation/metrics.py)
       - metrics/grounded_em.json: {cache: false}         # ... frames exact and every gold atom right
       - metrics/false_action.json: {cache: false}
-      - metrics/false_action_by_category: {cache: false}  # one file per non-command category, one key per method
       - metrics/false_abstain.json: {cache: false}
       - metrics/ece.json: {cache: false}
-    outs:  # drawn by the top-level plots below, which name several columns of one file
+    # The metrics above are the headline: `dvc metrics show` prints them within 120 columns. The rest is read on
+    # demand: every figure of a method in metrics/details/<method>.json (stage evaluate), and the false-action rate
+    # per non-command category, one file each with one key per method (`dvc metrics show metrics/false_action_by_category`)
+    outs:
+      - metrics/false_action_by_category: {cache: false}
+      # drawn by the top-level plots below, which name several columns of one file
       - plots/similarity.csv: {cache: false}
       - plots/outcomes.csv: {cache: false}
       - plots/reliability.csv: {cache: false}

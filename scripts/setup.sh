@@ -3,7 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install.sh
-. "${VENV:-.venv}/bin/activate"
+venv="${VENV:-.venv}"   # no activation: install.sh makes the environment's programs put its bin/ first on PATH
 [ -d .git ] || git init -q
-dvc repro
-dvc metrics show
+"$venv/bin/dvc" repro
+"$venv/bin/dvc" metrics show

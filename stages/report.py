@@ -5,6 +5,8 @@ so that `dvc metrics show` prints one row per figure and one column per method, 
 figures are added. A figure with one value per category (false_action_by_category) is a folder of such files,
 one per category (metrics/false_action_by_category/prohibition.json: {"grammar_nlu": 0.0, ...}), so that it too
 prints as rows (one per category) in the method columns; a nested file would print method x category columns.
+dvc.yaml declares the flat files as the metrics, the headline that `dvc metrics show` prints within 120 columns,
+and the category folder as a plain output, read on demand (`dvc metrics show metrics/false_action_by_category`).
 The methods are those of dvc.yaml's `evaluated`, in that order.
 """
 
