@@ -15,13 +15,18 @@ Any method's frames will do: only the element values are read. Per value:
 3. several entities named: drop the speaker and the robot unless the phrase is "me"/"you", then keep
    the one whose atom's stem is the phrase ("person" -> person_1, not me_2), then the one near
    (robocmd.grounding.relations) an entity the rest of the value names ("the mug on the table"),
-   then the one a modifier names ("the kitchen table"); still several: no atom, never a guess;
+   then the one a modifier names ("the kitchen table"), then the one near what the frame's Source or
+   Location (a Sought_entity's Ground) names ("take the box from the table"); still several: no atom, never
+   a guess (``read_values`` says which, robocmd.grounding.status says so in the result);
 4. pronouns (it, them, that, this one, ...) take the atom of the most recent earlier element of
    another frame, in sentence order, that names an object (not a person, not in a locative role such
-   as Goal or Source; else the most recent earlier one of any role); "me" and "you"
+   as Goal or Source; else the most recent earlier one of any role); when that element is ambiguous, the
+   pronoun is too (no atom: it is the same unknown thing, never an older one); "me" and "you"
    name the map's speaker (an entity answering to "me") and robot (type Robot, or answering to "you").
 
-Built on HuRIC's train split (scripts/check_grounding.py gives the figures on gold spans).
+Built on HuRIC's train split (scripts/check_grounding.py gives the figures on gold spans). The map is read
+through its index (robocmd.grounding.map_index), built once per SemanticMap object: pass the same object for
+every command and a map of thousands of entities grounds in milliseconds.
 """
 
 from __future__ import annotations
@@ -30,50 +35,38 @@ import re
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from robocmd.grounding.relations import NEAR_DISTANCE, distance
+from robocmd.grounding.mention import Mention, read_mention
+from robocmd.grounding.names import Choice, EntityNames
+from robocmd.grounding.words import (  # noqa: F401  (re-exported: scripts and map_fit read them from here)
+    CLAUSE_WORDS, DETERMINERS, LEADING_ADVERBS, MIN_COMPOUND_PART, PEOPLE_TYPES, PREPOSITIONS, PRONOUNS,
+    ROBOT_WORDS, SPEAKER_WORDS, entity_names, is_person, words,
+)
 from robocmd.language.command import element_values
 from robocmd.language.semantic_map import Entity, SemanticMap
 
-# Words that end a head phrase; a run of them may also open a value ("in front of the tv").
-PREPOSITIONS = frozenset([
-    "on", "in", "at", "near", "to", "from", "of", "with", "into", "onto", "towards", "toward", "under",
-    "underneath", "behind", "beside", "besides", "by", "inside", "outside", "for", "through", "between",
-    "among", "next", "close", "front", "top", "over", "above", "below", "across", "along", "around", "against",
-    "beneath", "upon", "off", "out", "via", "within", "without", "up", "down",
-])
-DETERMINERS = frozenset([
-    "the", "a", "an", "this", "that", "these", "those", "my", "your", "his", "her", "our", "their", "its",
-    "some", "any", "all", "both", "each", "every", "another", "other", "one", "two", "three", "four", "five",
-    "six", "seven", "eight", "nine", "ten", "few", "several", "many", "much", "more", "most", "please",
-])
-# Words after which a head phrase has ended: a clause ("the coke that is in the kitchen") or a second
-# conjunct ("the laptop and the book": the first is the head, as HuRIC annotates it).
-CLAUSE_WORDS = frozenset([
-    "that", "which", "who", "whom", "whose", "where", "when", "is", "are", "was", "were", "and", "or", "but",
-])
-# Adverbs that may open a value before its preposition ("away from the oven", "straight to the hall").
-LEADING_ADVERBS = frozenset([
-    "away", "straight", "directly", "back", "just",
-])
-PRONOUNS = frozenset([
-    "it", "them", "they", "that", "this", "these", "those", "one",
-])
 # An antecedent is an object: of the elements said before a pronoun, those in these roles name places
 # and landmarks ("take the plates from the table and put them ...": them = the plates).
 LOCATIVE_ROLES = frozenset({"Goal", "Source", "Ground", "Location", "Place", "Area", "Path", "Containing_object",
                             "Direction"})
-SPEAKER_WORDS = frozenset({"me", "myself", "i"})
-ROBOT_WORDS = frozenset({"you", "yourself"})
-PEOPLE_TYPES = frozenset({"person", "robot"})
-MIN_COMPOUND_PART = 3  # "handbag" is a bag; shorter tails ("tv" in "stv") say nothing
+# (the element of a thing, the elements of the same frame that say where it is: near it), as in map_fit
+WHERE_ROLES = {"Theme": ("Source", "Location"), "Sought_entity": ("Ground",)}
+
+_entity_names = entity_names  # the names other modules have imported from here
+_words = words
+
+Key = tuple[int, str, int]  # (frame position, element, value index)
 
 
 @dataclass(frozen=True)
-class Mention:
-    """The words of a value as the grounder reads them."""
-    head: tuple[str, ...]                   # the head phrase ("big", "table")
-    rest: tuple[tuple[str, tuple[str, ...]], ...]  # the later phrases, each after its word (("near", ("door",)),)
-    pronoun: bool                           # the value is a pronoun ("it", "on it", "this one")
+class Reading:
+    """What the grounder made of one value: ``entity`` when it is grounded; else ``choice`` says what the words
+    left (several entities, or none), or, for a pronoun, ``antecedent`` the value it stands for."""
+    key: Key
+    value: str
+    mention: Mention
+    entity: Entity | None
+    choice: Choice | None = None            # None for a pronoun
+    antecedent: Key | None = None           # a pronoun's: the value said before it that it stands for
 
 
 def ground(command: dict, sentence: str | Iterable[dict], semantic_map: SemanticMap | dict | str) -> list[dict]:
@@ -83,21 +76,12 @@ def ground(command: dict, sentence: str | Iterable[dict], semantic_map: Semantic
     then serve for singular forms). ``semantic_map``: a SemanticMap or its JSON (MapError when malformed).
     An element with several values gets a list of atoms only when every value is grounded.
     """
-    entities = SemanticMap.from_json(semantic_map).entities
-    text, lemmas = _sentence(sentence)
-    names = EntityNames(entities, lemmas)
-    # every value once, in sentence order, so that a pronoun finds the element said before it
-    values = [(i, element, k, value) for i, frame in enumerate(command["frames"])
-              for element, raw in frame["elements"].items() for k, value in enumerate(element_values(raw))]
-    values.sort(key=lambda v: _position(text, v[3]))
-    atoms: dict[tuple[int, str, int], str] = {}
-    said: list[tuple[int, str, Entity]] = []  # (frame position, role, entity) named so far, for pronouns
-    for i, element, k, value in values:
-        mention = read_mention(value)
-        entity = _antecedent(said, i) if mention.pronoun else names.resolve(mention)
-        if entity is not None:
-            atoms[(i, element, k)] = entity.atom
-            said.append((i, element, entity))
+    return groundings_of(command, read_values(command, sentence, semantic_map))
+
+
+def groundings_of(command: dict, readings: list[Reading]) -> list[dict]:
+    """The ``groundings`` list of a command from its values' readings (grammars/groundings.md)."""
+    atoms = {r.key: r.entity.atom for r in readings if r.entity is not None}
     groundings = []
     for i, frame in enumerate(command["frames"]):
         grounded = {}
@@ -109,189 +93,64 @@ def ground(command: dict, sentence: str | Iterable[dict], semantic_map: Semantic
     return groundings
 
 
-def read_mention(value: str) -> Mention:
-    """Example: read_mention("on the big table near the door") == Mention(("big", "table"), (("near", ("door",)),), False)"""
-    words = _words(value)
-    while len(words) > 1 and (words[0] in PREPOSITIONS or words[0] in LEADING_ADVERBS):
-        words = words[1:]
-    if words in (["this", "one"], ["that", "one"]) or (len(words) == 1 and words[0] in PRONOUNS):
-        return Mention(tuple(words), (), True)
-    phrases: list[tuple[str, list[str]]] = [("", [])]
-    for word in words:
-        if word in PREPOSITIONS or (word in CLAUSE_WORDS and phrases[-1][1]):
-            if _strip_determiners(phrases[-1][1]):
-                phrases.append((word, []))
-            else:  # "to the front of the fridge": nothing before "of" but a determiner and "front"
-                phrases[-1] = (word, [])
+def read_values(command: dict, sentence: str | Iterable[dict], semantic_map: SemanticMap | dict | str,
+                chosen: dict[Key, Entity] | None = None) -> list[Reading]:
+    """Every value of ``command``, read against the map, in sentence order. ``chosen``: values whose entity is
+    already known (the answer to a question: robocmd.grounding.clarify); pronouns after them follow them."""
+    semantic_map = SemanticMap.from_json(semantic_map)
+    text, lemmas = _sentence(sentence)
+    names = EntityNames(semantic_map, lemmas)
+    chosen = chosen or {}
+    # every value once, in sentence order, so that a pronoun finds the element said before it
+    values = [((i, element, k), value) for i, frame in enumerate(command["frames"])
+              for element, raw in frame["elements"].items() for k, value in enumerate(element_values(raw))]
+    values.sort(key=lambda v: _position(text, v[1]))
+    readings: list[Reading] = []
+    said: list[tuple[Key, Entity | None]] = []  # values named so far (None: ambiguous), for pronouns
+    for key, value in values:
+        mention = read_mention(value)
+        if mention.pronoun and key not in chosen:
+            antecedent = _antecedent(said, key[0])
+            entity = None if antecedent is None else dict(said)[antecedent]
+            readings.append(Reading(key, value, mention, entity, None, antecedent))
         else:
-            phrases[-1][1].append(word)
-    phrases = [(link, tuple(_strip_determiners(p))) for link, p in phrases]
-    phrases = [(link, p) for link, p in phrases if p] or [("", ())]
-    return Mention(phrases[0][1], tuple(phrases[1:]), False)
+            choice = names.choose(mention, _where(command, key, names))
+            entity = chosen.get(key) or (choice.entities[0] if len(choice.entities) == 1 else None)
+            readings.append(Reading(key, value, mention, entity, choice))
+            if entity is None and len(choice.entities) < 2:
+                continue
+        if readings[-1].entity is not None or readings[-1].choice is not None:
+            said.append((key, readings[-1].entity))
+    return readings
 
 
-def _antecedent(said: list[tuple[int, str, Entity]], frame: int) -> Entity | None:
-    """The entity a pronoun of frame ``frame`` stands for: the last object said before it, else the last
-    thing said; never one of its own frame ("leave the box on it": it is not the box)."""
-    things = [(role, e) for i, role, e in said if i != frame and not _is_person(e)]
-    objects = [e for role, e in things if role not in LOCATIVE_ROLES]
-    return (objects or [e for _, e in things] or [None])[-1]
+def _where(command: dict, key: Key, names: EntityNames) -> list[Entity]:
+    """The entities the frame's other elements name as where the value's thing is (WHERE_ROLES)."""
+    i, element, _ = key
+    elements = command["frames"][i]["elements"]
+    return [e for role in WHERE_ROLES.get(element, ()) for value in element_values(elements.get(role, []))
+            for e in names.choose(read_mention(value)).entities]
 
 
-# ---------------------------------------------------------------- names of the map's entities
-
-
-class EntityNames:
-    """Which entities a phrase names, and which one of several a mention means."""
-
-    def __init__(self, entities: tuple[Entity, ...], lemmas: dict[str, str]):
-        self.entities = entities
-        self.lemmas = lemmas
-        self.exact: dict[str, list[Entity]] = {}
-        self.singular: dict[str, list[Entity]] = {}
-        self.words: dict[str, list[Entity]] = {}  # one-word names, for compounds
-        for entity in entities:
-            for name in _entity_names(entity):
-                for form in _written_forms(name.split()):
-                    _add(self.exact, form, entity)
-                    _add(self.singular, self._singular(form), entity)
-                if " " not in name and len(name) >= MIN_COMPOUND_PART:
-                    _add(self.words, name, entity)
-
-    def _singular(self, phrase: str) -> str:
-        *first, last = phrase.split(" ")
-        return " ".join([*first, self.lemmas.get(last) or _singular(last)])
-
-    def named(self, words: tuple[str, ...]) -> tuple[list[Entity], int]:
-        """(entities, length of the phrase) named by the longest run of ``words`` ending at its last word;
-        when nothing ends there, at the word before, and so on ("the sink nearest", "the mobile phone")."""
-        for end in range(len(words), 0, -1):
-            for table, form in ((self.exact, lambda p: p), (self.singular, self._singular)):
-                for start in range(end):
-                    for phrase in _written_forms(list(words[start:end])):
-                        found = table.get(form(phrase))
-                        if found:
-                            return found, end - start
-            # a compound whose last part is a name: "sunglasses" (glasses), "handbag" (bag)
-            word = words[end - 1]
-            for split in range(1, len(word) - MIN_COMPOUND_PART + 1):
-                found = self.words.get(word[split:]) or self.words.get(_singular(word[split:]))
-                if found:
-                    return found, 1
-        return [], 0
-
-    def resolve(self, mention: Mention) -> Entity | None:
-        head, rest = mention.head, list(mention.rest)
-        if len(head) == 1 and head[0] in SPEAKER_WORDS | ROBOT_WORDS:
-            return self._person(head[0])
-        candidates, length = self.named(head)
-        while not candidates and rest and rest[0][0] == "of":  # "the center of the dining room"
-            head, rest = rest[0][1], rest[1:]
-            candidates, length = self.named(head)
-        if len(candidates) <= 1:
-            return candidates[0] if candidates else None
-        # several entities answer to the phrase: narrow down, most telling evidence first
-        phrase = "".join(head[len(head) - length:])
-        for narrow in (lambda c: [e for e in c if not _is_speaker(e) and not _is_robot(e)],
-                       lambda c: [e for e in c if _atom_stem(e) == phrase],
-                       lambda c: self._near_landmark(c, rest),
-                       lambda c: self._named_by_modifier(c, head[: len(head) - length])):
-            narrowed = narrow(candidates)
-            if len(narrowed) == 1:
-                return narrowed[0]
-            if narrowed:
-                candidates = narrowed
-        return None
-
-    def _near_landmark(self, candidates: list[Entity], rest: list[tuple[str, ...]]) -> list[Entity]:
-        """The candidates near what the rest of the value names; of several, the nearest."""
-        landmarks = [e for _, phrase in rest for e in self.named(phrase)[0] if e not in candidates]
-        near = [(min(distance(c, m) for m in landmarks), c) for c in candidates if landmarks]
-        near = [(d, c) for d, c in near if d <= NEAR_DISTANCE]
-        if not near:
-            return []
-        best = min(d for d, _ in near)
-        return [c for d, c in near if d == best]
-
-    def _named_by_modifier(self, candidates: list[Entity], modifiers: tuple[str, ...]) -> list[Entity]:
-        return [c for c in candidates if any(m in _entity_names(c) or m == _atom_stem(c) for m in modifiers)]
-
-    def _person(self, word: str) -> Entity | None:
-        found = [e for e in self.entities if (_is_speaker(e) if word in SPEAKER_WORDS else _is_robot(e))]
-        return found[0] if len(found) == 1 else None
-
-
-def _entity_names(entity: Entity) -> set[str]:
-    """Its lexical references and its type, lower case, words split ("LivingRoom" -> "living room")."""
-    kind = re.sub(r"(?<=[a-z])(?=[A-Z])", " ", entity.type)
-    return {" ".join(_words(n)) for n in (*entity.lexical_references, kind) if _words(n)}
-
-
-def _written_forms(words: list[str]) -> list[str]:
-    """A phrase with spaces, and written together ("bed room" -> "bedroom")."""
-    return [" ".join(words)] + (["".join(words)] if len(words) > 1 else [])
-
-
-def _is_speaker(entity: Entity) -> bool:
-    return "me" in entity.lexical_references or _atom_stem(entity) == "me"
-
-
-def _is_robot(entity: Entity) -> bool:
-    return entity.type.lower() == "robot" or "you" in entity.lexical_references
-
-
-def _is_person(entity: Entity) -> bool:
-    return entity.type.lower() in PEOPLE_TYPES or _is_speaker(entity) or _is_robot(entity)
-
-
-def _atom_stem(entity: Entity) -> str:
-    """book_1484050845354 -> "book"; living_room_17 -> "livingroom" (HuRIC's atoms are stem_timestamp)."""
-    stem = re.sub(r"_\d+$", "", entity.atom.lower())
-    return stem.replace("_", "")
-
-
-# ---------------------------------------------------------------- words
-
-
-def _words(text: str) -> list[str]:
-    """Lower-case words; "_" and "-" join nothing ("bath-tub" -> "bath tub"); "tv's" -> "tv"."""
-    text = re.sub(r"'s\b", "", text.lower())
-    return re.findall(r"[a-z0-9]+", text)
-
-
-def _strip_determiners(words: list[str]) -> list[str]:
-    while words and words[0] in DETERMINERS:
-        words = words[1:]
-    return words
-
-
-def _singular(word: str) -> str:
-    """Example: lights -> light, batteries -> battery, couches -> couch, glass -> glass."""
-    if word.endswith("ies") and len(word) > 4:
-        return word[:-3] + "y"
-    if word.endswith(("ches", "shes", "sses", "xes")):
-        return word[:-2]
-    if word.endswith("s") and not word.endswith("ss") and len(word) > 3:
-        return word[:-1]
-    return word
-
-
-def _add(table: dict[str, list[Entity]], key: str, entity: Entity) -> None:
-    found = table.setdefault(key, [])
-    if entity not in found:
-        found.append(entity)
+def _antecedent(said: list[tuple[Key, Entity | None]], frame: int) -> Key | None:
+    """The value a pronoun of frame ``frame`` stands for: the last object said before it, else the last
+    thing said; never one of its own frame ("leave the box on it": it is not the box). A value that is
+    still ambiguous (entity None) counts as said: the pronoun is that same thing."""
+    things = [(key, e) for key, e in said if key[0] != frame and (e is None or not is_person(e))]
+    objects = [key for key, e in things if key[1] not in LOCATIVE_ROLES]
+    return (objects or [key for key, _ in things] or [None])[-1]
 
 
 def _sentence(sentence: str | Iterable[dict]) -> tuple[str, dict[str, str]]:
     """(lower-case text, surface -> lemma) of a text or of a record's tokens."""
     if isinstance(sentence, str):
-        return " ".join(_words(sentence)), {}
+        return " ".join(words(sentence)), {}
     tokens = list(sentence)
     lemmas = {t["surface"].lower(): t["lemma"].lower() for t in tokens if t.get("lemma")}
-    return " ".join(w for t in tokens for w in _words(t["surface"])), lemmas
+    return " ".join(w for t in tokens for w in words(t["surface"])), lemmas
 
 
 def _position(text: str, value: str) -> int:
     """Where a value starts in the sentence (word boundary); values not found go last, in command order."""
-    found = re.search(r"(?:^| )" + re.escape(" ".join(_words(value))) + r"(?: |$)", text)
+    found = re.search(r"(?:^| )" + re.escape(" ".join(words(value))) + r"(?: |$)", text)
     return found.start() if found else len(text) + 1

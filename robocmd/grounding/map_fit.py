@@ -27,8 +27,10 @@ from __future__ import annotations
 
 import re
 
-from robocmd.grounding.ground import PREPOSITIONS, EntityNames, _words, read_mention
-from robocmd.grounding.relations import NEAR_DISTANCE, distance
+from robocmd.grounding.mention import read_mention
+from robocmd.grounding.names import EntityNames
+from robocmd.grounding.words import PREPOSITIONS
+from robocmd.grounding.words import words as _words
 from robocmd.language.command import element_values
 from robocmd.language.semantic_map import Entity, SemanticMap
 
@@ -75,7 +77,9 @@ class MapFit:
     """The map-consistency count of a command's frames (module docstring); built once per map."""
 
     def __init__(self, semantic_map: SemanticMap | dict | str):
-        self.names = EntityNames(SemanticMap.from_json(semantic_map).entities, {})
+        # the map's index (robocmd.grounding.map_index): built once per SemanticMap object, whatever the readings
+        self.names = EntityNames(SemanticMap.from_json(semantic_map), {})
+        self.index = self.names.index
 
     def __call__(self, command: dict) -> int:
         return sum(self._frame(frame["elements"]) for frame in command["frames"])
@@ -88,16 +92,16 @@ class MapFit:
                 head, region, landmarks = self._read(value)
                 heads.setdefault(role, []).append((head, region))
                 # every locative phrase inside a value names something near its head ("the mug on the table")
-                total += sum(_vote(_near(head, landmark)) for landmark in landmarks)
+                total += sum(_vote(self._near(head, landmark)) for landmark in landmarks)
         for thing, located in NEAR_ROLES:
             for obj, _ in heads.get(thing, []):
-                total += sum(_vote(_near(obj, place)) for role in located for place, _ in heads.get(role, []))
+                total += sum(_vote(self._near(obj, place)) for role in located for place, _ in heads.get(role, []))
         for thing in MOVED_ROLES:
             for obj, _ in heads.get(thing, []):
                 for goal, region in heads.get("Goal", []):
                     if region or any(is_room(g) for g in goal):
                         continue
-                    near = _near(obj, goal)
+                    near = self._near(obj, goal)
                     total += _vote(None if near is None else not near)
         return total
 
@@ -113,16 +117,17 @@ class MapFit:
         while not found and rest and rest[0][0] == "of":
             head, rest, region = rest[0][1], rest[1:], True
             found = self.names.named(head)[0]
-        landmarks = [[e for e in self.names.named(tuple(words))[0] if e not in found]
+        them = {id(e) for e in found}
+        landmarks = [[e for e in self.names.named(tuple(words))[0] if id(e) not in them]
                      for link, words in inner_phrases(value) if link[0] in LOCATIVE]
         return list(found), region, [m for m in landmarks if m]
 
-
-def _near(a: list[Entity], b: list[Entity]) -> bool | None:
-    """Whether some entity of ``a`` is near some entity of ``b``; None when either names nothing."""
-    if not a or not b:
-        return None
-    return any(distance(x, y) <= NEAR_DISTANCE for x in a for y in b)
+    def _near(self, a: list[Entity], b: list[Entity]) -> bool | None:
+        """Whether some entity of ``a`` is near (NEAR_DISTANCE) some entity of ``b``; None when either names
+        nothing. The map's grid answers it when the lists are long (robocmd.grounding.map_index)."""
+        if not a or not b:
+            return None
+        return self.index.any_near(a, b)
 
 
 def _vote(agrees: bool | None) -> int:

@@ -21,6 +21,7 @@ Example:
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 
 ENTITY_KEYS = ("atom", "type", "lexical_references", "coordinates", "contain_ability", "support_ability")
@@ -134,7 +135,15 @@ def _read_coordinates(raw, where: str) -> Coordinates:
         # a bool is an int in Python but not a number in JSON
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise MapError(f"{where}.{axis}: {value!r} is not a number")
-        values.append(float(value))
+        # NaN and infinity are no position (every distance to them is NaN or infinite); Python's JSON reader
+        # accepts NaN and Infinity, JSON itself does not
+        try:
+            number = float(value)
+        except OverflowError:  # an integer beyond any float
+            number = math.inf
+        if not math.isfinite(number):
+            raise MapError(f"{where}.{axis}: {value!r} is not a finite number; write the entity's position")
+        values.append(number)
     return Coordinates(*values)
 
 
