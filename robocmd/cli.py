@@ -9,6 +9,9 @@
     robocmd parse --params other.yaml --set min_confidence=0.2 "go to the kitchen"
     robocmd parse --map map.json "take the mug"              # grounded: the atoms of the robot's map (groundings.md)
     robocmd parse --input commands.jsonl                     # a line's own "map" grounds that line (else --map's)
+    robocmd parse --map map.json --ask "take the mug"        # ask on stderr, read the answers on stdin, then act
+    robocmd parse --map map.json --full "take the mug" > r.json   # the whole result: references, clarification
+    robocmd clarify --result r.json --map map.json "the one on the table"   # the result after the answer
 """
 
 from __future__ import annotations
@@ -89,22 +92,107 @@ def _parse(args) -> int:
         return 2
     parser = CommandParser(args.method, **_parser_options(args))
     if not args.input:
-        print(canonical_text(parser.parse(" ".join(args.text), semantic_map)))
-        return 0
+        return _parse_one(parser, " ".join(args.text), semantic_map, args)
     lines = read_input_lines(args.input)
-    readable = [line for line in lines if line.error is None]
+    readable = [line for line in lines if line.error is None and not line.follow_up]
     # a JSONL line's own "map" is its map (a malformed one refuses that line only); else --map's, if any
     maps = [line.extra.get("map", semantic_map) for line in readable]
     given = maps if any(m is not None for m in maps) else None
     results = dict(zip((line.number for line in readable), parser.predict_many([line.sentence for line in readable], given)))
     rows = []
+    by_id: dict[str, tuple[dict, object]] = {}  # an earlier line's id -> (its result, its map), for answers
     for line in lines:  # one output row per input line, in order
-        result = results[line.number] if line.error is None else refused(line.error)
-        rows.append(json.dumps({"sentence": line.sentence, **line.extra, **result}, ensure_ascii=False) + "\n")
+        if line.follow_up:
+            result, used = _answer(parser, line, by_id, semantic_map)
+            row = {**line.extra, **result}
+        else:
+            result = results[line.number] if line.error is None else refused(line.error)
+            used = line.extra.get("map", semantic_map)
+            row = {"sentence": line.sentence, **line.extra, **result}
+        if "id" in line.extra:
+            by_id[str(line.extra["id"])] = (result, used)
+        rows.append(json.dumps(row, ensure_ascii=False, default=_map_json) + "\n")
     if args.output:
         args.output.write_text("".join(rows), encoding="utf-8")
     else:
         sys.stdout.writelines(rows)
+    return 0
+
+
+def _parse_one(parser, text: str, semantic_map, args) -> int:
+    """One command: its command JSON (--full: the whole result); with --ask, each open question on stderr and
+    its answer from stdin, until the command is settled (or cancelled, or stdin ends)."""
+    result = parser.predict_many([text], None if semantic_map is None else [semantic_map])[0]
+    while args.ask and result.get("clarification"):
+        print(result["clarification"]["question"], file=sys.stderr)
+        answer = sys.stdin.readline()
+        if not answer:
+            print("robocmd parse: no answer (end of input): nothing will be done", file=sys.stderr)
+            return 3
+        answered = parser.clarify(result, answer.strip() or " ", semantic_map)
+        if answered.get("error"):
+            print(f"robocmd parse: {answered['error']}", file=sys.stderr)
+        result = {k: v for k, v in answered.items() if k != "error"}
+    if args.full:
+        print(json.dumps(result, ensure_ascii=False))
+    else:
+        print(canonical_text(result["command"]))
+    if result.get("clarification"):
+        print(f"robocmd parse: not executable until answered: {result['clarification']['question']} "
+              "(--ask to answer here; --full, then robocmd clarify)", file=sys.stderr)
+    return 0
+
+
+def _answer(parser, line, by_id: dict, semantic_map) -> tuple[dict, object]:
+    """The result of a JSONL answer line (robocmd.inputs), and the map it was grounded with."""
+    from robocmd.language.results import refused
+
+    if line.reply_to not in by_id:
+        why = (f"{line.reply_to!r} is the id of no earlier line; an answer line replies to a line above it "
+               f"that has that \"id\"")
+        return {**refused(f"line {line.number}: reply_to {why}"), "error": f"line {line.number}: reply_to {why}"}, None
+    earlier, used = by_id[line.reply_to]
+    used = line.extra.get("map", used if used is not None else semantic_map)
+    if used is None:
+        why = f"line {line.number}: no map to ground the answer with; give the line a \"map\", or --map"
+        return {**earlier, "error": why}, None
+    return parser.clarify(earlier, line.answer, used), used
+
+
+def _map_json(value):
+    """A SemanticMap (from --map) in an output row: its JSON object."""
+    return value.to_json()
+
+
+def _clarify(args) -> int:
+    """`robocmd clarify`: the result after an answer; exit 2 when the result or the answer is not one to take."""
+    from robocmd.grounding.clarify import clarify
+
+    try:
+        text = args.result.read_text(encoding="utf-8").strip().splitlines()
+        result = json.loads(text[-1]) if text else None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        print(f"robocmd clarify: --result {args.result}: not a result (one JSON object; the last line of a "
+              f"JSONL file): {err}", file=sys.stderr)
+        return 2
+    if args.map:
+        try:
+            semantic_map = read_map_file(args.map)
+        except MapFileError as err:
+            print(f"robocmd clarify: --map {err}", file=sys.stderr)
+            return 2
+    elif isinstance(result, dict) and "map" in result:
+        semantic_map = result["map"]
+    else:
+        print("robocmd clarify: no map: give --map (the map the question was asked with)", file=sys.stderr)
+        return 2
+    answered = clarify(result, " ".join(args.answer), semantic_map)
+    if answered.get("error"):
+        print(f"robocmd clarify: {args.result}: {answered['error']}", file=sys.stderr)
+        return 2
+    print(json.dumps(answered, ensure_ascii=False) if args.full else canonical_text(answered["command"]))
+    if answered.get("clarification"):
+        print(f"robocmd clarify: still not executable: {answered['clarification']['question']}", file=sys.stderr)
     return 0
 
 
@@ -156,7 +244,19 @@ def build_parser() -> argparse.ArgumentParser:
                        help="below it a command becomes {\"frames\": []}, reason unsure (default: infer.<method>.min_confidence)")
     parse.add_argument("--confidence-power", type=float,
                        help="calibration: confidence = raw ** power (default: infer.<method>.confidence_power)")
+    parse.add_argument("--full", action="store_true", help="one command: print the whole result (references, "
+                                                       "clarification, executable), not the command alone")
+    parse.add_argument("--ask", action="store_true", help="one command with --map: print each open question on "
+                                                      "stderr and read its answer from stdin (robocmd.grounding.clarify)")
     parse.set_defaults(run=_parse)
+
+    clar = sub.add_parser("clarify", help="answer a result's question: the command grounded, asked again, or cancelled")
+    clar.add_argument("answer", nargs="+", help="the person's answer (\"the one on the table\", \"the second\", \"never mind\")")
+    clar.add_argument("--result", type=Path, required=True,
+                      help="the earlier result: a JSON object (robocmd parse --full), or a JSONL file's last line")
+    clar.add_argument("--map", type=Path, help="the map the question was asked with (default: the result's own \"map\")")
+    clar.add_argument("--full", action="store_true", help="print the whole result, not the command alone")
+    clar.set_defaults(run=_clarify)
     return ap
 
 

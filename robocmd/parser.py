@@ -31,7 +31,14 @@ What the parser adds to every method:
 - groundings, when the robot gives its semantic map (robocmd.grounding; grammars/groundings.md): the
   checked command gains ``"groundings"``, the atom of each element the map names. A malformed map
   answers ``{"frames": []}`` with an attempt of kind "input" saying what is wrong. Without a map the
-  result is what it always was. A method whose ``predict_many`` takes ``maps`` (``uses_map``: grammar_nlu,
+  result is what it always was;
+- ask, don't guess (robocmd.grounding.clarify; grammars/groundings.md, "Ask, don't guess"): with a map the
+  result also says, per element that names a thing, whether it is grounded, ambiguous (the candidates, and
+  what tells them apart) or absent (``references``); holds the question to ask (``clarification``, or None);
+  and says whether the robot may act (``executable``: frames, and no open question). ``clarify(result,
+  answer, map)`` takes the person's answer and gives the next result. The map is indexed once per
+  SemanticMap object (robocmd.grounding.map_index): a robot that parses its map once
+  (``SemanticMap.from_json``) and passes the object grounds each command in milliseconds, whatever its size. A method whose ``predict_many`` takes ``maps`` (``uses_map``: grammar_nlu,
   which lets the map choose between its readings, and guided) is given them too; its output is grounded the same
   way. A method that reads the words alone (the LLM methods) has its answer's locative phrases re-attached
   between Theme and Goal where the map bears the other reading out better (robocmd.grounding.reattach; the
@@ -44,7 +51,7 @@ import inspect
 from collections.abc import Iterable
 from pathlib import Path
 
-from robocmd.grounding.ground import ground
+from robocmd.grounding.clarify import clarify, settle
 from robocmd.grounding.map_fit import MapFit
 from robocmd.grounding.reattach import reattach
 from robocmd.language.command import EMPTY_COMMAND, canonical_text, is_valid
@@ -176,7 +183,18 @@ class CommandParser:
         return cls(method, **{**found, **options})
 
     def parse(self, text: str, semantic_map: SemanticMap | dict | str | None = None) -> dict:
+        """The command (frames, and groundings with a map). With a map, a robot that acts on it must first
+        check ``predict_many``'s ``executable``: an ambiguous or absent thing leaves a question open."""
         return self.parse_many([text], None if semantic_map is None else [semantic_map])[0]
+
+    def clarify(self, result: dict, answer: str, semantic_map: SemanticMap | dict | str) -> dict:
+        """The result after the person's ``answer`` to its ``clarification`` (robocmd.grounding.clarify):
+        grounded, asked again, or cancelled (``{"frames": []}``, no action); a malformed call gets the result
+        back with ``error`` saying why. ``semantic_map``: the one the question was asked with.
+
+        Example: parser.clarify(parser.predict_many(["take the mug"], [robot_map])[0], "the second one", robot_map)
+        """
+        return clarify(result, answer, semantic_map)
 
     def parse_many(self, texts: list[str], maps: list | None = None) -> list[dict]:
         return [r["command"] for r in self.predict_many(texts, maps)]
@@ -191,14 +209,19 @@ class CommandParser:
         results: list[dict | None] = [None] * len(texts)
         parsed_maps: list[SemanticMap | None] = [None] * len(texts)
         todo, marks = [], []  # marks: the words a comma follows ("Anna, ..."), for strip_wrappers
+        read: dict[int, SemanticMap | MapError] = {}  # one reading (and one index) per map object of this call
         for i, text in enumerate(texts):
             text = str(text)
             if maps is not None and maps[i] is not None:
-                try:
-                    parsed_maps[i] = SemanticMap.from_json(maps[i])
-                except MapError as err:  # the robot's input is wrong: say so, never raise
-                    results[i] = refused(f"semantic map: {err}")
+                if id(maps[i]) not in read:
+                    try:
+                        read[id(maps[i])] = SemanticMap.from_json(maps[i])
+                    except MapError as err:
+                        read[id(maps[i])] = err
+                if isinstance(read[id(maps[i])], MapError):  # the robot's input is wrong: say so, never raise
+                    results[i] = refused(f"semantic map: {read[id(maps[i])]}")
                     continue
+                parsed_maps[i] = read[id(maps[i])]
             if len(text) > 10 * self.max_chars:  # not worth normalizing: refuse on the raw length
                 results[i] = refused(f"command longer than {self.max_chars} characters")
                 continue
@@ -232,9 +255,8 @@ class CommandParser:
                 results[i] = {**out, "normalized": normalized, **({"stripped": stripped} if stripped != normalized else {})}
         for i, semantic_map in enumerate(parsed_maps):
             if semantic_map is not None:  # after the check: the grounder reads a valid command's values
-                command = results[i]["command"]
-                sentence = results[i].get("normalized", "")
-                results[i] = {**results[i], "command": {**command, "groundings": ground(command, sentence, semantic_map)}}
+                # groundings (as ever), references, clarification, executable (robocmd.grounding.clarify)
+                results[i] = {**results[i], **settle(results[i]["command"], results[i].get("normalized", ""), semantic_map)}
         return results  # type: ignore[return-value]
 
     def _checked(self, out: dict) -> dict:

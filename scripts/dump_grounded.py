@@ -23,6 +23,8 @@ from robocmd.corpus.jsonl import read_jsonl
 from robocmd.grounding.ground import ground
 from robocmd.parser import CommandParser
 
+OLD_KEYS = ("output", "command", "confidence", "attempts", "normalized", "stripped", "raw_confidence", "speech_act")
+
 
 def dump(splits: list[str], split_dir: Path, params: Path) -> dict:
     parser = CommandParser.from_params("grammar_nlu", params, strict=True)
@@ -30,11 +32,12 @@ def dump(splits: list[str], split_dir: Path, params: Path) -> dict:
     for split in splits:
         records = read_jsonl(split_dir / f"{split}.jsonl")
         sentences = [r["sentence"] for r in records]
-        plain = parser.parse_many(sentences)
-        mapped = parser.parse_many(sentences, [r["map"] for r in records])
+        plain = parser.predict_many(sentences)  # the whole result: every key must stay as it was
+        mapped = parser.predict_many(sentences, [r["map"] for r in records])
         for record, a, b in zip(records, plain, mapped):
             gold = gold_command(record, grounded=True)
-            out[f"{split}/{record['id']}"] = {"no_map": a, "map": b,
+            # with a map, the keys a result had before issue 28 (it adds references, clarification, executable)
+            out[f"{split}/{record['id']}"] = {"no_map": a, "map": {k: b[k] for k in OLD_KEYS if k in b},
                                               "gold_spans": ground(gold, record["tokens"], record["map"])}
     return out
 

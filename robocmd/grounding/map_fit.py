@@ -29,7 +29,7 @@ import re
 
 from robocmd.grounding.mention import read_mention
 from robocmd.grounding.names import EntityNames
-from robocmd.grounding.words import PREPOSITIONS
+from robocmd.grounding.words import PREPOSITIONS, ROOM_TYPES, is_room  # noqa: F401  (is_room: read from here too)
 from robocmd.grounding.words import words as _words
 from robocmd.language.command import element_values
 from robocmd.language.semantic_map import Entity, SemanticMap
@@ -45,16 +45,6 @@ MOVED_ROLES = ("Theme", "Cotheme")
 LOCATIVE = frozenset({"on", "in", "at", "near", "by", "beside", "besides", "inside", "under", "underneath",
                       "behind", "above", "below", "over", "upon", "beneath", "onto", "into", "within",
                       "against", "around", "along", "next", "close", "top", "front"})
-# A room's coordinates are one point of a large area: being "far" from it says nothing.
-ROOM_TYPES = frozenset({"kitchen", "garden", "studio", "hall", "corridor", "house", "building"})
-
-
-def is_room(entity: Entity) -> bool:
-    """By its type. Example: Bedroom, LivingRoom, Laundry_room and Kitchen are rooms; Table and Couch are not."""
-    kind = re.sub(r"[^a-z]", "", entity.type.lower())
-    return kind.endswith("room") or kind in ROOM_TYPES
-
-
 def inner_phrases(value: str) -> list[tuple[tuple[str, ...], list[str]]]:
     """The phrases after a value's first one, each with the run of prepositions that opens it.
 

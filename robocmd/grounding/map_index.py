@@ -13,7 +13,7 @@ unindexed code, entity for entity and in the same order):
   which names end in a word, so that a sentence's own lemmas can re-key them (``singular_with``);
 - positions: a grid of cubes whose side is a little over the near distance, so that every entity within
   that distance of a point lies in the 27 cubes around it (``within``);
-- the speaker ("me") and the robot ("you").
+- the speaker ("me"), the robot ("you") and the rooms.
 
     >>> from robocmd.language.semantic_map import SemanticMap
     >>> m = SemanticMap.from_json({"entities": [{"atom": "mug_1", "type": "Mug", "lexical_references": ["mug"],
@@ -29,7 +29,7 @@ from collections.abc import Iterable
 
 from robocmd.grounding.relations import NEAR_DISTANCE, distance
 from robocmd.grounding.words import (
-    MIN_COMPOUND_PART, entity_names, is_robot, is_speaker, singular, written_forms,
+    MIN_COMPOUND_PART, entity_names, is_robot, is_room, is_speaker, singular, written_forms,
 )
 from robocmd.language.semantic_map import Entity, SemanticMap
 
@@ -73,9 +73,11 @@ class MapIndex:
                     _add(self.words, name, entity)
         self.speakers = [e for e in entities if is_speaker(e)]
         self.robots = [e for e in entities if is_robot(e)]
+        self.rooms = [e for e in entities if is_room(e)]
         self.grid: dict[tuple[int, int, int], list[Entity]] = {}
         for entity in entities:
-            self.grid.setdefault(_cell(entity), []).append(entity)
+            self.grid.setdefault(cell_of(entity), []).append(entity)
+        self.levels = sorted({key[2] for key in self.grid})  # the heights that hold entities (HuRIC: one)
 
     # ------------------------------------------------------------ names
 
@@ -111,7 +113,7 @@ class MapIndex:
 
     def _around(self, entity: Entity) -> Iterable[Entity]:
         """The entities of the 27 cubes around an entity's: all those within NEAR_DISTANCE of it, and some more."""
-        x, y, z = _cell(entity)
+        x, y, z = cell_of(entity)
         for dx in (-1, 0, 1):
             for dy in (-1, 0, 1):
                 for dz in (-1, 0, 1):
@@ -149,7 +151,7 @@ def _singular_phrase(phrase: str, lemmas: dict[str, str]) -> str:
     return " ".join([*first, lemmas.get(last) or singular(last)])
 
 
-def _cell(entity: Entity) -> tuple[int, int, int]:
+def cell_of(entity: Entity) -> tuple[int, int, int]:
     c = entity.coordinates
     return math.floor(c.x / CELL), math.floor(c.y / CELL), math.floor(c.z / CELL)
 

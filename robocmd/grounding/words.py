@@ -40,6 +40,8 @@ PRONOUNS = frozenset([
 SPEAKER_WORDS = frozenset({"me", "myself", "i"})
 ROBOT_WORDS = frozenset({"you", "yourself"})
 PEOPLE_TYPES = frozenset({"person", "robot"})
+# A room's coordinates are one point of a large area: being "far" from it says nothing.
+ROOM_TYPES = frozenset({"kitchen", "garden", "studio", "hall", "corridor", "house", "building"})
 MIN_COMPOUND_PART = 3  # "handbag" is a bag; shorter tails ("tv" in "stv") say nothing
 
 
@@ -93,3 +95,9 @@ def is_robot(entity: Entity) -> bool:
 
 def is_person(entity: Entity) -> bool:
     return entity.type.lower() in PEOPLE_TYPES or is_speaker(entity) or is_robot(entity)
+
+
+def is_room(entity: Entity) -> bool:
+    """By its type. Example: Bedroom, LivingRoom, Laundry_room and Kitchen are rooms; Table and Couch are not."""
+    kind = re.sub(r"[^a-z]", "", entity.type.lower())
+    return kind.endswith("room") or kind in ROOM_TYPES

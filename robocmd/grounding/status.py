@@ -1,0 +1,118 @@
+"""Ask, don't guess: the grounding status of every element that names something, and the question to ask.
+
+The grounder (robocmd.grounding.ground) gives an element an atom only when its words name one entity of the map.
+A robot must also tell "which one?" from "there is none". ``references(command, readings, map)`` says, per value:
+- ``grounded``: one atom, the one ``groundings`` holds;
+- ``ambiguous``: several entities fit the words equally; ``candidates`` lists them, ranked (nearest the robot
+  first, when the map has one robot; else in the map's order), each with what tells it apart: a name only it has,
+  the nearest landmark, the nearest room (robocmd.grounding.describe);
+- ``absent``: nothing in the map fits; ``words`` are the words that found nothing.
+A pronoun that stands for an ambiguous element is ambiguous too (``same_as`` names that element): one answer
+settles both. Elements that name no thing (Manner "slowly", Operational_state "on", Goal "here", "me" and "you")
+get no entry.
+
+``clarification(command, references)`` is the first open question, in sentence order, of an element the action
+needs (every entry that is ambiguous or absent, and not a pronoun), or None:
+
+    {"frame": 0, "frame_name": "Taking", "element": "Theme", "index": 0, "value": "the mug", "reason": "ambiguous",
+     "words": "mug", "question": "Which mug do you mean: the one near the sink, or the one on the table?",
+     "candidates": [...], "asked": 1, "pending": 0}
+
+The shape is grammars/clarification.schema.json (grammars/groundings.md, "Ask, don't guess").
+"""
+
+from __future__ import annotations
+
+from robocmd.grounding.describe import describe_candidates, rank, spoken_name
+from robocmd.grounding.ground import Reading
+from robocmd.grounding.map_index import index_of
+from robocmd.language.semantic_map import SemanticMap
+
+# Elements whose value is a state, a manner or an amount, never a thing of the map.
+NOT_THINGS = frozenset({"Operational_state", "Desired_state", "Manner", "Direction", "Angle", "Degree", "Speed",
+                        "Category", "Time", "Duration", "Frequency", "Distance", "Message", "Topic", "Purpose"})
+# Words that name a place by its relation to the speaker or the robot, or nothing in particular: a head made of
+# these alone ("here", "the left side", "something") names no entity, so nothing is absent when the map lacks it.
+NO_ENTITY_WORDS = frozenset({
+    "here", "there", "where", "left", "right", "side", "front", "back", "behind", "ahead", "forward", "forwards",
+    "backward", "backwards", "around", "away", "down", "up", "over", "inside", "outside", "in", "out", "middle",
+    "center", "centre", "corner", "top", "bottom", "way", "direction", "everywhere", "somewhere", "anywhere",
+    "nowhere", "place", "position", "spot", "area", "something", "anything", "everything", "nothing", "stuff",
+    "thing", "things", "whatever", "all", "lot", "bit", "meters", "metres", "meter", "metre", "steps", "step",
+    "degrees", "him", "her", "them", "us", "someone", "somebody", "anyone", "anybody", "everybody", "everyone",
+    "upstairs", "downstairs", "home", "again", "now", "please",
+})
+
+
+def references(command: dict, readings: list[Reading], semantic_map: SemanticMap) -> list[dict]:
+    """One entry per value that names a thing, in sentence order (module docstring)."""
+    index = index_of(semantic_map)
+    by_key = {r.key: r for r in readings}
+    out = []
+    for reading in readings:
+        i, element, k = reading.key
+        if element in NOT_THINGS:
+            continue
+        entry = {"frame": i, "element": element, "index": k, "value": reading.value}
+        if reading.choice is None:  # a pronoun
+            source = by_key.get(reading.antecedent) if reading.antecedent else None
+            if reading.entity is not None:
+                out.append({**entry, "status": "grounded", "atom": reading.entity.atom})
+            elif source is not None and source.choice is not None and len(source.choice.entities) > 1:
+                same = {"frame": source.key[0], "element": source.key[1], "index": source.key[2]}
+                out.append({**entry, "status": "ambiguous", "same_as": same,
+                            "candidates": [c["atom"] for c in _candidates(source, index)]})
+            continue
+        choice = reading.choice
+        if reading.entity is not None:
+            if not choice.person:
+                out.append({**entry, "status": "grounded", "atom": reading.entity.atom})
+        elif choice.person:
+            continue
+        elif len(choice.entities) > 1:
+            out.append({**entry, "status": "ambiguous", "words": " ".join(choice.words),
+                        "candidates": _candidates(reading, index)})
+        elif names_a_thing(choice.words):
+            out.append({**entry, "status": "absent", "words": " ".join(choice.words)})
+    return out
+
+
+def names_a_thing(words: tuple[str, ...]) -> bool:
+    """Whether a head phrase that names nothing in the map would name a thing if the map had it: some word of it
+    is neither a place relative to someone ("here", "the left side") nor indefinite ("something"), nor a number."""
+    return any(w not in NO_ENTITY_WORDS and not w.isdigit() for w in words)
+
+
+def _candidates(reading: Reading, index) -> list[dict]:
+    return describe_candidates(rank(list(reading.choice.entities), index), index)
+
+
+def clarification(command: dict, refs: list[dict], asked: int = 1) -> dict | None:
+    """The first open question (module docstring), or None when every element the action needs is settled."""
+    open_refs = [r for r in refs if r["status"] in ("ambiguous", "absent") and "same_as" not in r]
+    if not open_refs:
+        return None
+    ref = open_refs[0]
+    frame = command["frames"][ref["frame"]]
+    question = (which_question(ref["words"], ref["candidates"]) if ref["status"] == "ambiguous"
+                else absent_question(ref["words"]))
+    return {"frame": ref["frame"], "frame_name": frame["frame"], "element": ref["element"], "index": ref["index"],
+            "value": ref["value"], "reason": ref["status"], "words": ref["words"], "question": question,
+            "candidates": ref.get("candidates", []), "asked": asked, "pending": len(open_refs) - 1}
+
+
+def which_question(words: str, candidates: list[dict]) -> str:
+    """Example: which_question("mug", [{"description": "the one near the sink"}, {"description": "the one on the
+    table"}]) == "Which mug do you mean: the one near the sink, or the one on the table?" """
+    described = [c["description"] for c in candidates]
+    listed = described[0] if len(described) == 1 else ", ".join(described[:-1]) + ", or " + described[-1]
+    return f"Which {words} do you mean: {listed}?"
+
+
+def absent_question(words: str) -> str:
+    """Example: absent_question("mug") == "I can't see a mug here. Where is it?" """
+    article = "an" if words[:1] in "aeiou" else "a"
+    return f"I can't see {article} {words} here. Where is it?"
+
+
+__all__ = ["references", "clarification", "which_question", "absent_question", "names_a_thing", "spoken_name"]
