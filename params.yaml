@@ -23,7 +23,7 @@ lexicon:
 
 train:  # LoRA SFT with TRL (robocmd/llm/training.py: TrainConfig documents every field)
   seed: 42                       # training order and LoRA init; independent of the split (split.seed)
-  epochs: 3                      # passes over the commands; 3.5 before the speed-up (dev check: README training figures)
+  epochs: 3                      # passes over the commands; 3.5 before the speed-up (dev check: docs/training.md)
   learning_rate: 1.0e-3          # LoRA on a 135M model: 2e-4 .. 2e-3
   batch_size: 8
   grad_accum: 1
@@ -118,7 +118,7 @@ infer:
     dtype: float32
     speculative: true        # drafts the model checks in one pass (forced text, the command's words, the last replies):
                              # the same greedy output in fewer passes. A robot may add draft_lexicon: data/lexicon.json
-                             # (grammar_nlu's parse as a draft too: the README's Speed); this stage loads one artefact
+                             # (grammar_nlu's parse as a draft too: docs/speed.md); this stage loads one artefact
     confidence_power: 2.0
     min_confidence: 0.0
   guided:  # grammar_nlu + constrained (robocmd/guided.py): the grammar's parse is the decoder's draft, the surer answer wins

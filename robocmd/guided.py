@@ -13,7 +13,7 @@
    readings, robocmd.grounding.map_fit), and when the two answers differ, the one the map bears out better
    (robocmd.grounding.map_fit.MapFit) wins; the confidences decide only a tie.
 
-Designs tried on dev (the README, "guided"): stacking, the grammar's parse in the prompt of an
+Designs tried on dev (docs/methods.md, "guided"): stacking, the grammar's parse in the prompt of an
 adapter trained on cross-fitted parses, copied the parse on 56 of 59 dev commands and scored
 below either method; this selector scored above both.
 """
@@ -57,7 +57,7 @@ class GuidedMethod:
         fits = None
         if semantic_map is not None and not agree and not is_failure(parse) and not is_failure(reply) \
                 and parse["command"]["frames"] and reply["command"]["frames"]:
-            # chosen on dev with maps (README, "Grounded commands"): 47 of 59 against 46 for confidence alone
+            # chosen on dev with maps (docs/grounding.md): 47 of 59 against 46 for confidence alone
             fit = MapFit(semantic_map)
             fits = {"grammar_nlu": fit(parse["command"]), "constrained": fit(reply["command"])}
             if fits["grammar_nlu"] != fits["constrained"]:
@@ -74,7 +74,8 @@ class GuidedMethod:
             attempts.append(attempt("fallback", None, "neither method gave a valid command"))
         # the answer's confidence: when the two sides agree, their mean; when they differ, half the winner's. On the
         # 5-fold CV the winner of a disagreement is right half the time (106 of 210, against 411 of 446 agreements),
-        # and this rule took the pooled cross-fitted ECE from 0.075 to 0.022 (scripts/guided_calibration_designs.py)
+        # and this rule took the pooled cross-fitted ECE from 0.075 to 0.022
+        # (scripts/analysis/guided_calibration_designs.py)
         confidence = (confidences["grammar_nlu"] + confidences["constrained"]) / 2 if agree else confidences[chose] / 2
         return result(winner["output"], winner["command"], attempts, confidence)
 

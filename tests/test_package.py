@@ -113,9 +113,3 @@ def test_installed_cli_without_lexicon_says_the_fix(installed, outside):
     assert "dvc repro lexicon" in result.stderr and "--lexicon PATH" in result.stderr
     result = _run([installed / "robocmd", "parse", "go to the kitchen"], cwd=outside)
     assert result.returncode == 1 and "guided needs the constrained decoder's LoRA adapter" in result.stderr
-
-
-def test_the_readme_lists_every_script():
-    readme = (ROOT / "README.md").read_text()
-    missing = [p.name for p in sorted((ROOT / "scripts").iterdir()) if p.is_file() and f"`scripts/{p.name}`" not in readme]
-    assert not missing, f"README.md's script table lacks {missing}"

@@ -1,6 +1,6 @@
 """The ECE a perfectly calibrated method would score on the test split: the noise floor of the ECE target.
 
-    python scripts/ece_noise_floor.py constrained hybrid guided
+    python scripts/analysis/ece_noise_floor.py constrained hybrid guided
 
 For each method, its test confidences (after `dvc repro`) are taken as the true probabilities of being
 right: 2,000 seeded draws of the 66 outcomes, each scored with the same 10-bin ECE as the metrics. A figure

@@ -1,6 +1,6 @@
-"""guided's confidence: the designs compared on the cross-validation (the README, "Calibration of guided").
+"""guided's confidence: the designs compared on the cross-validation (docs/methods.md, "Calibration of guided").
 
-    python scripts/guided_calibration_designs.py       # after `dvc repro cv/dvc.yaml`
+    python scripts/analysis/guided_calibration_designs.py       # after `dvc repro cv/dvc.yaml`
 
 Reads data/cv/<i>/predictions/guided{,_map}.jsonl and their scores. Each design is computed from the select
 attempt that every guided answer carries (the two sides' calibrated confidences, whether they agree, which one
@@ -19,7 +19,7 @@ from robocmd.evaluation.stats import expected_calibration_error
 from robocmd.evaluation.thresholds import cross_fitted_powers, raw_confidence
 from robocmd.language.confidence import calibrated
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]  # scripts/analysis/X.py -> the repository root
 FOLDS = 5
 
 

@@ -1,7 +1,7 @@
 """The ceiling of combining methods: per command, the best of their scores (an oracle selector).
 
-    python scripts/oracle.py grammar_nlu constrained     # reads data/scores/<method>/test.jsonl
-    python scripts/oracle.py grammar_nlu constrained --set dev
+    python scripts/analysis/oracle.py grammar_nlu constrained     # reads data/scores/<method>/test.jsonl
+    python scripts/analysis/oracle.py grammar_nlu constrained --set dev
 No real selector can beat this figure, so it bounds what any ensemble of these methods can reach.
 """
 

@@ -1,7 +1,7 @@
 """The LLM methods with the robot's map: their answers re-attached by map fit (robocmd.grounding.reattach), on dev and CV.
 
-    python scripts/eval_reattach.py                       # finetuned, hybrid, constrained, guided
-    python scripts/eval_reattach.py constrained --show    # and each command it changes
+    python scripts/analysis/eval_reattach.py                       # finetuned, hybrid, constrained, guided
+    python scripts/analysis/eval_reattach.py constrained --show    # and each command it changes
 
 The LLM methods decode from the words alone, so their answers with a map are their answers without one, then
 re-attached; this replays the re-attachment on the predictions already made:
@@ -22,7 +22,7 @@ from robocmd.evaluation.metrics import exact_match
 from robocmd.grounding.map_fit import MapFit
 from robocmd.grounding.reattach import reattach
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]  # scripts/analysis/X.py -> the repository root
 METHODS = ("finetuned", "hybrid", "constrained", "guided")
 
 

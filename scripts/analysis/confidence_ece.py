@@ -1,6 +1,6 @@
 """Calibration of the two confidences an LLM method can report, on TRAINING commands (never test).
 
-    python scripts/confidence_ece.py --adapter models/adapters/smollm2-lora --methods constrained,hybrid
+    python scripts/analysis/confidence_ece.py --adapter models/adapters/smollm2-lora --methods constrained,hybrid
 
 Per method, every command is parsed once; each result's attempts carry ``p_sequence`` (the
 probability of the whole reply) and ``p_min_token`` (that of its least likely free token),

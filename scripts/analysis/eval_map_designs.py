@@ -1,6 +1,6 @@
-"""guided with the robot's map: the two selection designs compared on dev (the README, "Grounded commands").
+"""guided with the robot's map: the two selection designs compared on dev (docs/grounding.md).
 
-    python scripts/eval_map_designs.py              # dev (59 commands), after `dvc repro`
+    python scripts/analysis/eval_map_designs.py              # dev (59 commands), after `dvc repro`
 
 The decoder's answers do not depend on the map (it reads the words alone; the map only changes grammar_nlu's
 parse, which is the decoder's draft: speed, not output), so they are read from the pipeline's guided dev
@@ -16,7 +16,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]  # scripts/analysis/X.py -> the repository root
 
 from robocmd import config
 from robocmd.corpus.jsonl import read_jsonl

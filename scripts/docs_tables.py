@@ -1,0 +1,245 @@
+"""The tables of figures in README.md and docs/*.md, written from the files of metrics/ between marker comments.
+
+    .venv/bin/python scripts/docs_tables.py                 # rewrite every table from metrics/ (after a dvc repro)
+    .venv/bin/python scripts/docs_tables.py --check         # exit 1 naming each table that differs (CI does this)
+    .venv/bin/python scripts/docs_tables.py --print cv      # print tables as Markdown: cv = cv_methods cv_best cv_pairs
+
+A page holds a table between two comments, which the rendered page does not show:
+
+    <!-- table results: .venv/bin/python scripts/docs_tables.py writes it from metrics/ -->
+    | method | ... |
+    <!-- end table results -->
+
+TABLES names each table and the function that renders it: the metrics folder in, Markdown out. The test split's
+figures come from metrics/details/<method>.json (every figure unrounded; the headline files of `dvc metrics show`
+round them to 4 places), the cross-validation's from metrics/cv.json (stage cv_report), the seed spread from
+metrics/seed_spread.json (skipped, with a line saying so, until that file exists). tests/test_docs_tables.py
+checks that every page matches the committed files.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+PAGES = ("README.md", "docs/*.md")
+BLOCK = re.compile(r"(<!-- table (?P<name>[\w-]+): [^\n]*-->\n)(?P<body>.*?)(<!-- end table (?P=name) -->)", re.DOTALL)
+MARKER = "<!-- table {name}: .venv/bin/python scripts/docs_tables.py writes it from metrics/ -->"
+
+
+def methods(root: Path) -> list[str]:
+    """dvc.yaml's `evaluated`: every method the pipeline scores, in its order."""
+    dvc = yaml.safe_load((root / "dvc.yaml").read_text(encoding="utf-8"))
+    return [m for entry in dvc["vars"] if isinstance(entry, dict) and "evaluated" in entry for m in entry["evaluated"]]
+
+
+def details(root: Path) -> dict[str, dict]:
+    return {m: json.loads((root / f"metrics/details/{m}.json").read_text(encoding="utf-8")) for m in methods(root)
+            if (root / f"metrics/details/{m}.json").is_file()}
+
+
+def read_cv(root: Path) -> dict:
+    return json.loads((root / "metrics/cv.json").read_text(encoding="utf-8"))
+
+
+def f3(value: float | None) -> str:
+    """Example: f3(0.6515151) == "0.652"; f3(None) == "—"."""
+    return "—" if value is None else f"{value:.3f}"
+
+
+def interval(value: float, low: float, high: float) -> str:
+    """Example: interval(0.697, 0.5909, 0.803) == "0.697 [0.591, 0.803]"."""
+    return f"{value:.3f} [{low:.3f}, {high:.3f}]"
+
+
+def table(header: list[str], rows: list[list[str]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    return "\n".join(lines + ["| " + " | ".join(row) + " |" for row in rows])
+
+
+def results(root: Path) -> str:
+    """The README's table: the CV's exact match (656 commands, without and with the map), then the test split's."""
+    cv, test = read_cv(root)["methods"], details(root)
+    order = [m for m in read_cv(root)["ranking"] if m in test] + [m for m in test if m not in cv]
+    rows = []
+    for m in order:
+        em = cv.get(m, {}).get("exact_match")
+        em_map = cv.get(f"{m}_map", {}).get("exact_match")
+        t = test[m]["test"]
+        rows.append([f"`{m}`", interval(em["mean"], em["low"], em["high"]) if em else "—",
+                     interval(em_map["mean"], em_map["low"], em_map["high"]) if em_map else "—",
+                     interval(t["exact_match"], t["exact_match_low"], t["exact_match_high"]),
+                     interval(t["json_similarity"], t["json_similarity_low"], t["json_similarity_high"]),
+                     f3(t["failed_rate"])])
+    return table(["method", "CV exact match (656)", "CV, with the map", "test exact match (66)", "test JSON similarity",
+                  "test failed"], rows)
+
+
+def test_split(root: Path) -> str:
+    """The test split on both similarity scales: sim scores a failed output 0, sim_valid averages valid outputs only."""
+    rows = [[f"`{m}`", interval(t["exact_match"], t["exact_match_low"], t["exact_match_high"]),
+             interval(t["json_similarity"], t["json_similarity_low"], t["json_similarity_high"]),
+             f3(t["json_similarity_valid"]), f3(t["failed_rate"])]
+            for m, t in ((m, d["test"]) for m, d in details(root).items())]
+    return table(["method", "exact match", "JSON similarity", "sim_valid", "failed"], rows)
+
+
+def seed_spread(root: Path) -> str:
+    """Each method's exact match over the training seeds of metrics/seed_spread.json, when that file exists."""
+    path = root / "metrics/seed_spread.json"
+    if not path.is_file():
+        return "_No seed spread yet: metrics/seed_spread.json does not exist (docs/reproducibility.md)._"
+    spread = json.loads(path.read_text(encoding="utf-8"))
+
+    def cell(entry: dict | None) -> str:
+        return "—" if not entry else interval(entry["mean"], entry["min"], entry["max"])
+
+    rows = [[f"`{m}`", cell(figures.get("test_em")), cell(figures.get("dev_em"))]
+            for m, figures in spread["methods"].items()]
+    seeds = ", ".join(str(s) for s in spread["seeds"])
+    return (f"Training seeds {seeds}, {spread.get('precision', '?')}; mean [min, max] over the seeds:\n\n"
+            + table(["method", "test EM mean [min, max]", "dev EM mean [min, max]"], rows))
+
+
+def trust(root: Path) -> str:
+    """Test parts: the share of non-commands acted on (overall, and the four kinds that name an action), the share of
+    commands turned away, the exact match of the as-typed and wrapped variants, and the ECE."""
+    kinds = ("prohibition", "report", "question_about_action", "mention")
+    rows = []
+    for m, d in details(root).items():
+        t = d["trust"]
+        by_kind = [f3(t["false_action_by_category"].get(k)) for k in kinds]
+        rows.append([f"`{m}`", f3(t["false_action_rate"]), *by_kind, f3(t["false_abstain_rate"]),
+                     f3(t["exact_match_typed"]), f3(t["exact_match_wrapped"]), f3(t["ece"])])
+    return table(["method", "false action", "prohibition", "report", "question", "mention", "false abstain", "EM typed",
+                  "EM wrapped", "ECE"], rows)
+
+
+def map_test(root: Path) -> str:
+    """The test split with each command's map: frames exact, gold grounded elements right, both at once."""
+    rows = [[f"`{m}`", f3(d["map"]["exact_match"]), f3(d["map"]["grounding_accuracy"]), f3(d["map"]["grounded_em"])]
+            for m, d in details(root).items() if m != "zero_shot"]
+    return table(["method (test, with the map)", "em_map (frames exact)", "grounding_accuracy", "grounded_em"], rows)
+
+
+def cv_methods(root: Path) -> str:
+    """Per method, by CV exact match: EM with its pooled 95 % interval, per fold, JSON similarity, ECE as run and
+    cross-fitted (each fold's power fitted on the other four), each with its bootstrap interval."""
+    cv = read_cv(root)
+    rows = []
+    for name in cv["ranking"]:
+        m = cv["methods"][name]
+        em, ece, ecx = m["exact_match"], m["ece"], m["ece_cross_fitted"]
+        folds = " ".join(f"{v:.3f}" for v in em["folds"])
+        similarity = f"{m['json_similarity']['mean']:.3f}"
+        rows.append([f"`{name}`", interval(em["mean"], em["low"], em["high"]), folds, similarity,
+                     interval(ece["value"], ece["low"], ece["high"]), interval(ecx["value"], ecx["low"], ecx["high"])])
+    return table(["method", "exact match", "per fold", "JSON similarity", "ECE as run", "ECE cross-fitted"], rows)
+
+
+def cv_best(root: Path) -> str:
+    """Every method against the first of the ranking: EM difference with its paired interval, McNemar p, wins."""
+    cv = read_cv(root)
+    best, rows = cv["ranking"][0], []
+    for c in cv["comparisons"]:
+        if best not in (c["a"], c["b"]):
+            continue
+        other, sign = (c["b"], 1) if c["a"] == best else (c["a"], -1)
+        low, high = sorted((sign * c["low"], sign * c["high"]))
+        wins_best, wins_other = (c["wins_a"], c["wins_b"]) if c["a"] == best else (c["wins_b"], c["wins_a"])
+        verdict = {"not distinguishable": "not distinguishable", "A better": f"`{c['a']}` better",
+                   "B better": f"`{c['b']}` better"}[c["conclusion"]]
+        p = f"{c['mcnemar_p']:.3g}" if c["mcnemar_p"] >= 0.001 else "< 0.001"
+        difference = f"{sign * c['diff']:+.3f} [{low:+.3f}, {high:+.3f}]"
+        rows.append([f"`{other}`", difference, p, f"{wins_best} : {wins_other}", verdict])
+    return table([f"`{best}` against", f"EM difference (other - `{best}`)", "McNemar p", f"wins `{best}` : other",
+                  "verdict"], rows)
+
+
+def cv_pairs(root: Path) -> str:
+    """Every pair at once: EM difference row - column in points, * where the pair is told apart."""
+    cv = read_cv(root)
+    ranking, pairs = cv["ranking"], {(c["a"], c["b"]): c for c in cv["comparisons"]}
+    rows = []
+    for row in ranking:
+        cells = []
+        for col in ranking:
+            c, sign = (pairs.get((col, row)), 1) if (col, row) in pairs else (pairs.get((row, col)), -1)
+            told_apart = c is not None and c["conclusion"] != "not distinguishable"
+            cells.append("" if c is None else f"{100 * sign * c['diff']:+.1f}" + ("*" if told_apart else ""))
+        rows.append([f"`{row}`"] + cells)
+    return table(["row - column (points)"] + [f"`{n}`" for n in ranking], rows)
+
+
+TABLES: dict[str, Callable[[Path], str]] = {
+    "results": results, "seed_spread": seed_spread, "test_split": test_split, "trust": trust, "map_test": map_test,
+    "cv_methods": cv_methods, "cv_best": cv_best, "cv_pairs": cv_pairs,
+}
+GROUPS = {"cv": ["cv_methods", "cv_best", "cv_pairs"]}
+
+
+def pages(root: Path) -> list[Path]:
+    return sorted(p for pattern in PAGES for p in root.glob(pattern))
+
+
+def render_page(text: str, root: Path, where: str = "page") -> str:
+    """The page with every table block rewritten. An unknown table name fails, naming the page and the names known."""
+
+    def block(match: re.Match) -> str:
+        name = match.group("name")
+        if name not in TABLES:
+            raise SystemExit(f"{where}: table {name!r} is unknown; scripts/docs_tables.py knows {sorted(TABLES)}")
+        return f"{match.group(1)}{TABLES[name](root)}\n{match.group(4)}"
+
+    return BLOCK.sub(block, text)
+
+
+def stale(root: Path = ROOT) -> list[str]:
+    """'page: table NAME' for each table whose text differs from what metrics/ gives."""
+    found = []
+    for page in pages(root):
+        text = page.read_text(encoding="utf-8")
+        for match in BLOCK.finditer(text):
+            name = match.group("name")
+            expected = TABLES[name](root) + "\n" if name in TABLES else None
+            if match.group("body") != expected:
+                found.append(f"{page.relative_to(root)}: table {name}")
+    return found
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="change nothing; exit 1 naming each table that differs")
+    parser.add_argument("--print", nargs="+", metavar="TABLE", dest="show",
+                        help=f"print these tables as Markdown: {', '.join([*TABLES, *GROUPS])}")
+    args = parser.parse_args(argv)
+    if args.show:
+        names = [n for name in args.show for n in GROUPS.get(name, [name])]
+        unknown = [n for n in names if n not in TABLES]
+        if unknown:
+            parser.error(f"unknown table {unknown}: choose from {', '.join([*TABLES, *GROUPS])}")
+        print("\n\n".join(TABLES[n](ROOT) for n in names))
+        return 0
+    if args.check:
+        differ = stale(ROOT)
+        for line in differ:
+            print(f"{line}: differs from metrics/; run .venv/bin/python scripts/docs_tables.py", file=sys.stderr)
+        return 1 if differ else 0
+    for page in pages(ROOT):
+        text = page.read_text(encoding="utf-8")
+        new = render_page(text, ROOT, str(page.relative_to(ROOT)))
+        if new != text:
+            page.write_text(new, encoding="utf-8")
+            print(f"docs_tables: wrote {page.relative_to(ROOT)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,101 @@
+"""Every table of figures in README.md and docs/*.md that comes from metrics/ matches the committed metrics/.
+
+The tables sit between ``<!-- table NAME: ... -->`` and ``<!-- end table NAME -->``; scripts/docs_tables.py writes
+them. A page that disagrees with the files fails here, and so in CI: after a `dvc repro` that moves a figure, run
+``.venv/bin/python scripts/docs_tables.py`` and commit the pages with the metrics.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import shutil
+
+import pytest
+from conftest import ROOT
+
+spec = importlib.util.spec_from_file_location("docs_tables", ROOT / "scripts/docs_tables.py")
+docs_tables = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(docs_tables)
+
+PAGES = docs_tables.pages(ROOT)
+BLOCKS = [(str(page.relative_to(ROOT)), m.group("name"), m) for page in PAGES
+          for m in docs_tables.BLOCK.finditer(page.read_text(encoding="utf-8"))]
+
+
+@pytest.mark.parametrize(("page", "name", "match"), BLOCKS, ids=[f"{p}: {n}" for p, n, _ in BLOCKS])
+def test_the_table_matches_metrics(page, name, match):
+    assert name in docs_tables.TABLES, f"{page}: table {name!r} is unknown to scripts/docs_tables.py"
+    marker = docs_tables.MARKER.format(name=name)
+    assert match.group(1).strip() == marker, f"{page}: table {name}: write its marker as {marker!r}"
+    expected = docs_tables.TABLES[name](ROOT) + "\n"
+    assert match.group("body") == expected, (f"{page}: table {name} differs from metrics/; "
+                                             "run .venv/bin/python scripts/docs_tables.py")
+
+
+def test_the_pages_hold_the_tables():
+    """The README holds the results and the seed spread; every table of TABLES is on some page."""
+    names = {name for _, name, _ in BLOCKS}
+    assert {"results", "seed_spread"} <= {name for page, name, _ in BLOCKS if page == "README.md"}
+    assert names == set(docs_tables.TABLES), f"tables on no page: {set(docs_tables.TABLES) - names}"
+
+
+def test_check_says_when_clean():
+    assert docs_tables.stale(ROOT) == []
+
+
+@pytest.fixture
+def project(tmp_path):
+    """A copy of what the tables read (dvc.yaml, metrics/) and one page holding every table, rendered."""
+    shutil.copy(ROOT / "dvc.yaml", tmp_path / "dvc.yaml")
+    shutil.copytree(ROOT / "metrics", tmp_path / "metrics")
+    page = "\n\n".join(f"{docs_tables.MARKER.format(name=n)}\n<!-- end table {n} -->" for n in docs_tables.TABLES)
+    (tmp_path / "README.md").write_text(docs_tables.render_page(page, tmp_path) + "\n", encoding="utf-8")
+    return tmp_path
+
+
+def test_a_moved_figure_is_caught(project):
+    """One method's test exact match moves by one command (1/66): the results table is stale, and only it."""
+    assert docs_tables.stale(project) == []
+    path = project / "metrics/details/guided.json"
+    details = json.loads(path.read_text())
+    details["test"]["exact_match"] += 1 / 66
+    path.write_text(json.dumps(details))
+    assert docs_tables.stale(project) == ["README.md: table results", "README.md: table test_split"]
+
+
+def test_a_hand_edit_is_caught(project):
+    page = project / "README.md"
+    page.write_text(page.read_text().replace("0.803 [0.771, 0.832]", "0.810 [0.771, 0.832]", 1))
+    assert "README.md: table results" in docs_tables.stale(project)
+
+
+def test_the_seed_spread_table(project):
+    """Skipped with a line until metrics/seed_spread.json exists; then mean [min, max] per method, by hand:
+    test EM values 0.697, 0.712, 0.682 -> mean 0.697, min 0.682, max 0.712."""
+    assert docs_tables.seed_spread(project).startswith("_No seed spread yet")
+    spread = {"seeds": [42, 43, 44], "precision": "fp32",
+              "methods": {"finetuned": {"test_em": {"mean": 0.697, "min": 0.682, "max": 0.712,
+                                                    "values": [0.697, 0.712, 0.682]},
+                                        "dev_em": {"mean": 0.7006, "min": 0.678, "max": 0.712,
+                                                   "values": [0.678, 0.712, 0.712]}},
+                          "guided": {"test_em": {"mean": 0.7, "min": 0.7, "max": 0.7, "values": [0.7, 0.7, 0.7]}}}}
+    (project / "metrics/seed_spread.json").write_text(json.dumps(spread))
+    assert docs_tables.seed_spread(project) == (
+        "Training seeds 42, 43, 44, fp32; mean [min, max] over the seeds:\n\n"
+        "| method | test EM mean [min, max] | dev EM mean [min, max] |\n|---|---|---|\n"
+        "| `finetuned` | 0.697 [0.682, 0.712] | 0.701 [0.678, 0.712] |\n"
+        "| `guided` | 0.700 [0.700, 0.700] | — |")
+    assert docs_tables.stale(project) == ["README.md: table seed_spread"]
+
+
+def test_known_answers():
+    """interval and f3 round half the usual way on the unrounded figure: 43/66 = 0.65151... -> 0.652."""
+    assert docs_tables.f3(43 / 66) == "0.652" and docs_tables.f3(None) == "—"
+    assert docs_tables.interval(46 / 66, 39 / 66, 53 / 66) == "0.697 [0.591, 0.803]"
+    assert docs_tables.table(["a", "b"], [["1", "2"]]) == "| a | b |\n|---|---|\n| 1 | 2 |"
+
+
+def test_an_unknown_table_fails_naming_the_page(tmp_path):
+    with pytest.raises(SystemExit, match="docs/x.md: table 'nope' is unknown"):
+        docs_tables.render_page("<!-- table nope: x -->\n<!-- end table nope -->", tmp_path, "docs/x.md")
