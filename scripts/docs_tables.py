@@ -64,8 +64,14 @@ def table(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines + ["| " + " | ".join(row) + " |" for row in rows])
 
 
+# The study's test exact match (Llama-3-8B on a GPU, the same 66 test commands), as it reported them: constants, not
+# metrics; the methods it did not run have none.
+STUDY_EM = {"grammar_nlu": 0.212, "zero_shot": 0.000, "finetuned": 0.363, "hybrid": 0.485}
+
+
 def results(root: Path) -> str:
-    """The README's table: the CV's exact match (656 commands, without and with the map), then the test split's."""
+    """The README's table: the CV's exact match (656 commands, without and with the map), then the test split's, and
+    the study's test exact match."""
     cv, test = read_cv(root)["methods"], details(root)
     order = [m for m in read_cv(root)["ranking"] if m in test] + [m for m in test if m not in cv]
     rows = []
@@ -77,9 +83,9 @@ def results(root: Path) -> str:
                      interval(em_map["mean"], em_map["low"], em_map["high"]) if em_map else "—",
                      interval(t["exact_match"], t["exact_match_low"], t["exact_match_high"]),
                      interval(t["json_similarity"], t["json_similarity_low"], t["json_similarity_high"]),
-                     f3(t["failed_rate"])])
+                     f3(t["failed_rate"]), f3(STUDY_EM.get(m))])
     return table(["method", "CV exact match (656)", "CV, with the map", "test exact match (66)", "test JSON similarity",
-                  "test failed"], rows)
+                  "test failed", "the study's test EM"], rows)
 
 
 def test_split(root: Path) -> str:
