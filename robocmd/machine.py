@@ -71,3 +71,31 @@ def matmul_reference(hidden: int = 576, intermediate: int = 1536, tokens: int = 
         a @ w
         count += 1
     return 2 * tokens * hidden * intermediate * count / elapsed / 1e9
+
+
+def decode_pass_seconds(model, tokenizer, sentence: str, repeats: int = 20) -> float:
+    """The median time of one decode pass of one command: one new token, the command's prompt already cached.
+
+    The unit that latency is stated in (``scripts/bench_latency.py``): a method that needs ``k`` such passes per
+    command takes about ``k`` of them, on any CPU. The prompt is the LLM methods' own (robocmd.llm.prompts).
+    """
+    from robocmd.llm.prompts import chat_messages
+
+    ids = tokenizer.apply_chat_template(chat_messages(sentence), add_generation_prompt=True, return_tensors="pt")
+    ids = ids["input_ids"] if hasattr(ids, "keys") else ids
+    with torch.inference_mode():
+        prefix = model(ids, use_cache=True)
+        token = prefix.logits[:, -1:].argmax(-1)
+        times = []
+        for _ in range(repeats + 3):
+            cache = _copy_cache(prefix.past_key_values)
+            start = time.perf_counter()
+            model(token, past_key_values=cache, use_cache=True)
+            times.append(time.perf_counter() - start)
+    return sorted(times[3:])[repeats // 2]
+
+
+def _copy_cache(cache):
+    import copy
+
+    return copy.deepcopy(cache)   # a pass appends to the cache: each timed pass starts from the same prompt

@@ -18,8 +18,11 @@ For each method, with its params.yaml ``infer.<method>`` options (then ``--set K
 ``constrained+lexicon`` is constrained with ``draft_lexicon`` (grammar_nlu's parse as one more draft);
 guided runs constrained with that draft, and selects. Use dev or training commands, never test (the
 lexicon was counted on train, so it drafts training commands too well: dev is the fair input).
-Targets (2-core CPU): constrained p50 <= 0.40 s, p95 <= 0.60 s, cold start <= 3 s, batched
-constrained >= finetuned and >= 10 commands/s. Prints one JSON object per method.
+Every figure carries its machine: the first line printed names the CPU, its features and the threads, with two
+references measured in the same run (robocmd.machine): the model's matmul throughput at its own shapes (GFLOP/s)
+and one decode pass of one command (one new token, the prompt cached). Latency is then given in seconds and in
+decode-pass equivalents (seconds / decode pass), the figure that compares across CPUs. Prints one JSON object per
+line: the machine, then one per method.
 """
 
 from __future__ import annotations
@@ -59,9 +62,9 @@ def options_for(method: str, params: dict, adapter: str | None, overrides: list[
     from robocmd import config
 
     options = config.parser_options(method, params)
-    if adapter and method != "zero_shot":
+    if adapter and method in ("finetuned", "hybrid", "constrained", "guided"):   # the methods that load an adapter
         options["adapter"] = adapter
-    if method == "guided":
+    if method in ("grammar_nlu", "guided"):
         options["lexicon"] = lexicon
     return config.apply_overrides({**options, "progress": False}, overrides, strict=False, source="--set")
 
@@ -75,6 +78,24 @@ def cold_start(method: str, options: dict, sentence: str, runs: int) -> dict:
         results.append(json.loads(out.stdout.strip().splitlines()[-1]))
     best = sorted(results, key=lambda r: r["total_s"])[len(results) // 2]
     return {k: round(v, 2) if isinstance(v, float) else v for k, v in best.items() if k != "command"}
+
+
+def machine_reference(params: dict, sentence: str) -> dict:
+    """This machine and its two references, in the LLM methods' dtype (infer.constrained.dtype)."""
+    import torch
+
+    from robocmd.llm.models import configure_threads, load_model, resolve_dtype
+    from robocmd.machine import decode_pass_seconds, describe, machine_info, matmul_reference
+
+    options = params["infer"]["constrained"]
+    configure_threads(options.get("threads"))
+    dtype = resolve_dtype(getattr(torch, options["dtype"]))
+    model, tokenizer = load_model(ROOT / options["base_model"], dtype=dtype)
+    info = machine_info()
+    return {"machine": describe(info), **info, "dtype": str(dtype).removeprefix("torch."),
+            "matmul_gflops_train_shape": round(matmul_reference(dtype=dtype), 1),
+            "matmul_gflops_decode_shape": round(matmul_reference(tokens=1, dtype=dtype), 1),
+            "decode_pass_s": round(decode_pass_seconds(model, tokenizer, sentence), 4)}
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -100,6 +121,8 @@ def main(argv: list[str] | None = None) -> None:
     records = read_jsonl(args.input, required=("sentence",) + (("map",) if args.map else ()))
     sentences = [r["sentence"] for r in records]
     maps = [r["map"] if args.map else None for r in records]
+    reference = machine_reference(params, sentences[0])
+    print(json.dumps(reference), flush=True)
     for name in args.methods.split(","):
         method = "constrained" if name == "constrained+lexicon" else name
         options = options_for(method, params, args.adapter, args.set, args.lexicon)
@@ -127,6 +150,7 @@ def main(argv: list[str] | None = None) -> None:
             "method": name, "map": args.map, "options": {k: v for k, v in options.items() if k != "progress"},
             "cold_start": cold,
             "latency": {"commands": len(seconds), "p50_s": round(statistics.median(seconds), 3),
+                        "p50_decode_passes": round(statistics.median(seconds) / reference["decode_pass_s"], 2),
                         "p95_s": round(seconds[min(len(seconds) - 1, round(0.95 * (len(seconds) - 1)))], 3),
                         "max_s": round(seconds[-1], 3)},
             "throughput": {"commands": len(batch), "seconds": round(batched, 2),

@@ -6,7 +6,9 @@ first ``--steps`` batches of the plan: padded vs padding-free batches (``--layou
 robocmd's completion loss (``--loss``: the LM head on reply positions only), fp32 vs bf16 autocast
 (``--precision``; bf16 is emulated, and slow, on a CPU without AVX512-BF16/AMX), threads. Each setting's
 forward + backward + optimizer step is timed, the loss of each step printed (the loss paths must agree).
-Timings on a shared machine are noisy: compare the ratios, and rerun.
+Timings on a shared machine are noisy: compare the ratios, and rerun. Each setting is also stated against this
+machine (robocmd.machine, measured in the same run): tokens/s, and the achieved FLOP/s (the Trainer's count,
+6 x non-embedding parameters x tokens) as a share of the model's matmul throughput at its own shapes.
 
     python scripts/bench_train_cpu.py --steps 4 --layout padded free --loss trl ours
     python scripts/bench_train_cpu.py --steps 4 --threads 1 2 --precision fp32 bf16
@@ -97,6 +99,11 @@ def main() -> None:
                         help="settings are interleaved this many times; the median is reported (a shared CPU is noisy)")
     args = parser.parse_args()
 
+    from robocmd.machine import describe, matmul_reference
+
+    print(f"machine: {describe()}; matmul reference (576 x 1536, 256 tokens): fp32 "
+          f"{matmul_reference():.1f} GFLOP/s" + (f", bf16 {matmul_reference(dtype=torch.bfloat16):.1f} GFLOP/s"
+                                                 if "bf16" in args.precision else ""), flush=True)
     config = replace(train_config(params_config.load(), base_model=args.base), precision="fp32")
     trainers = {layout: build_trainer(replace(config, padding_free=layout == "free"), records(),
                                       Path("/tmp/robocmd-bench-ckpt")) for layout in args.layout}
@@ -104,19 +111,27 @@ def main() -> None:
     data = {layout: batches(trainer, args.steps + 1) for layout, trainer in trainers.items()}
     settings = list(itertools.product(args.layout, args.loss, args.threads, args.precision))
     runs: dict[tuple, list[float]] = {s: [] for s in settings}
+    tokens_per_step: dict[tuple, float] = {}
     for round_ in range(args.rounds):
         for layout, loss_path, threads, precision in settings:
             configure_threads(threads)
-            _, step_s, losses = run(trainers[layout], data[layout], precision, loss_path)
+            tokens_s, step_s, losses = run(trainers[layout], data[layout], precision, loss_path)
             runs[(layout, loss_path, threads, precision)].append(step_s)
+            tokens_per_step[(layout, loss_path, threads, precision)] = tokens_s * step_s
             print(f"round {round_ + 1} layout={layout:6} loss={loss_path:4} threads={threads} precision={precision}: "
                   f"{step_s:6.2f} s/step  loss per step {losses}", flush=True)
     results = {s: statistics.median(v) for s, v in runs.items()}
     slowest = max(results.values())
-    print("median s/step (and speed-up over the slowest):")
+    model = trainers[args.layout[0]].model
+    flops_per_token = 6 * model.num_parameters(exclude_embeddings=True)
+    print("median s/step (and speed-up over the slowest), tokens/s, achieved GFLOP/s and its share of the reference:")
     for (layout, loss_path, threads, precision), step_s in results.items():
+        configure_threads(threads)
+        reference = matmul_reference(dtype=torch.bfloat16 if precision == "bf16" else torch.float32)
+        tokens_s = tokens_per_step[(layout, loss_path, threads, precision)] / step_s
         print(f"  layout={layout:6} loss={loss_path:4} threads={threads} precision={precision}: {step_s:6.2f} "
-              f"({slowest / step_s:.2f}x)")
+              f"({slowest / step_s:.2f}x)  {tokens_s:7.1f} tokens/s  {tokens_s * flops_per_token / 1e9:6.1f} GFLOP/s "
+              f"= {tokens_s * flops_per_token / 1e9 / reference:.0%} of {reference:.1f}")
 
 
 def batches(trainer, n):

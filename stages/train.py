@@ -11,10 +11,13 @@ Under `accelerate launch` (several processes) only rank 0 writes.
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
-from _params import BASE_MODEL, ROOT, section
+from _params import ROOT, section
+
+from robocmd.config import BASE_MODEL_DIR
 
 from robocmd.corpus.jsonl import read_jsonl, write_json
 from robocmd.llm.training import TrainConfig, is_main_process, train
@@ -46,10 +49,13 @@ def dvclive_callbacks() -> list:
 
 
 def main(out: str) -> None:
-    config = TrainConfig.from_params({**section("train"), "base_model": str(BASE_MODEL)})
-    records = [r for name in TRAIN_FILES for r in read_jsonl(ROOT / name, required=("sentence", "frames"))]
+    # Paths relative to the checkout: the adapter records its base model's path (train_config.json, PEFT's
+    # adapter_config.json), and an absolute one would give every checkout folder another adapter hash in dvc.lock.
+    os.chdir(ROOT)
+    config = TrainConfig.from_params({**section("train"), "base_model": BASE_MODEL_DIR})
+    records = [r for name in TRAIN_FILES for r in read_jsonl(name, required=("sentence", "frames"))]
     print(f"train: {len(records)} examples ({', '.join(TRAIN_FILES)}), {config}", flush=True)
-    result = train(config, records, ROOT / out, callbacks=dvclive_callbacks())
+    result = train(config, records, Path(out), callbacks=dvclive_callbacks())
     if is_main_process():
         write_json(ROOT / "metrics/details/train.json", result["metrics"])
         write_json(ROOT / "metrics/details/train_run.json", result["run"])

@@ -239,7 +239,13 @@ def _completion_loss_trainer():
             mask = inputs.get("attention_mask")
             self._total_train_tokens += int(mask.sum() if mask is not None else inputs["input_ids"].numel())
             self._metrics["train"]["num_tokens"] = [self._total_train_tokens]
-            return completion_loss(model, inputs, num_items_in_batch)
+            loss = completion_loss(model, inputs, num_items_in_batch)
+            if self.args.average_tokens_across_devices and num_items_in_batch is not None:
+                # num_items_in_batch counts every process's reply tokens, and DDP averages the gradients over the
+                # processes: scaled back by their number, the loss and its gradient are the one-process ones
+                # (Trainer.compute_loss does the same; with one process this multiplies by 1)
+                loss = loss * self.accelerator.num_processes
+            return loss
 
     return CompletionLossTrainer
 
@@ -335,7 +341,9 @@ def train(config: TrainConfig, train_records: list[dict], out_dir: Path, callbac
         shutil.rmtree(checkpoints, ignore_errors=True)
 
     processes = trainer.args.world_size
-    tokens = int(getattr(trainer, "_total_train_tokens", 0)) * processes   # each rank counts its own share
+    tokens = int(getattr(trainer, "_total_train_tokens", 0))   # this process's share
+    if processes > 1:
+        tokens = int(trainer.accelerator.gather(torch.tensor([tokens])).sum())
     trainable = sum(p.numel() for p in trainer.model.parameters() if p.requires_grad)
     peak_mb = (torch.cuda.max_memory_allocated() if torch.cuda.is_available()
                else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024) / 2**20
