@@ -65,12 +65,12 @@ def clarify(result: dict, answer, semantic_map) -> dict:
         return _error(result, f"clarify: the answer is {answer!r}; give the person's words as text")
     if len(answer) > MAX_ANSWER_CHARS:
         return _error(result, f"clarify: the answer is longer than {MAX_ANSWER_CHARS} characters")
+    if semantic_map is None:
+        return _error(result, "clarify: no semantic map; give the map the question was asked with")
     try:
         semantic_map = SemanticMap.from_json(semantic_map)
     except MapError as err:
         return _error(result, f"clarify: semantic map: {err}")
-    except TypeError:
-        return _error(result, "clarify: no semantic map; give the map the question was asked with")
     index = index_of(semantic_map)
     missing = [c["atom"] for c in question.get("candidates", []) if c.get("atom") not in index.by_atom]
     if missing:

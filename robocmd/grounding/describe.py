@@ -49,17 +49,18 @@ def describe_candidates(candidates: list[Entity], index: MapIndex) -> list[dict]
         names = sorted((n for n in index.names[id(c)] if not any(n in index.names[id(o)] for o in others)),
                        key=lambda n: (-len(n.split()), n))
         landmark = nearest_landmark(c, index, them)
-        room = min(index.rooms, key=lambda r: distance(c, r), default=None)
+        room = min((r for r in index.rooms if id(r) not in them), key=lambda r: distance(c, r), default=None)
         found.append({"atom": c.atom, "names": names,
                       "landmark": None if landmark is None else _landmark(c, landmark),
                       "room": None if room is None else {"atom": room.atom, "name": spoken_name(room)}})
-    for c in found:
-        c["description"] = _description(c, [o for o in found if o is not c])
+    for c, entity in zip(found, candidates):
+        others = [o for o in candidates if o is not entity]
+        c["description"] = _description(c, [o for o in found if o is not c], entity, others, index)
     seen: dict[str, int] = {}
-    for c, entity in zip(found, candidates):  # two alike descriptions ("near the table", two tables): say where
+    for c in found:  # two alike descriptions ("near the table", two tables), or none: say where
         seen[c["description"]] = seen.get(c["description"], 0) + 1
     for c, entity in zip(found, candidates):
-        if seen[c["description"]] > 1:
+        if not c["description"] or seen[c["description"]] > 1:
             c["description"] = _at(entity)
     return [{"atom": c["atom"], "description": c["description"], "names": c["names"], "landmark": c["landmark"],
              "room": c["room"]} for c in found]
@@ -109,12 +110,18 @@ def _landmark(entity: Entity, landmark: Entity) -> dict:
     return {"atom": landmark.atom, "name": spoken_name(landmark), "relation": relation, "distance": round(d, 3)}
 
 
-def _description(c: dict, others: list[dict]) -> str:
+def _description(c: dict, others: list[dict], entity: Entity, other_entities: list[Entity], index: MapIndex) -> str:
+    """The first thing only this candidate has: a name; a landmark that is no other's, or that it alone is near
+    (the other mug is "nearest" the same sink, but far from it); a room no other's. "" when none."""
     if c["names"]:
         return f"the {c['names'][0]}"
     landmark = c["landmark"]
-    if landmark and all(o["landmark"] is None or o["landmark"]["atom"] != landmark["atom"] for o in others):
-        return f"the one {landmark['relation']} the {landmark['name']}"
+    if landmark:
+        mark = index.by_atom[landmark["atom"]]
+        alone = all(o["landmark"] is None or o["landmark"]["atom"] != landmark["atom"] for o in others)
+        only_near = landmark["relation"] != "nearest" and all(distance(o, mark) > NEAR_DISTANCE for o in other_entities)
+        if alone or only_near:
+            return f"the one {landmark['relation']} the {landmark['name']}"
     room = c["room"]
     if room and all(o["room"] is None or o["room"]["atom"] != room["atom"] for o in others):
         return f"the one in the {room['name']}"
