@@ -36,9 +36,12 @@ CANCELS = frozenset({
     "let it be", "no need", "changed my mind", "i changed my mind", "i ve changed my mind", "scratch that",
     "not anymore", "none of your business", "don t do it", "do nothing", "no don t",
 })
-# An answer that starts so calls it off whatever follows ("never mind, i'll get it myself").
-CANCEL_OPENINGS = ("never mind", "nevermind", "forget it", "forget about it", "cancel", "abort", "stop",
-                   "scratch that", "don t do", "do not do", "don t bother")
+# Anywhere in an answer, these call it off whatever else it says ("never mind, i'll get it myself", "oh just
+# forget about it"); the short ones above ("no", "stop", "nothing") only as the whole answer ("no, the other one"
+# corrects, it does not cancel).
+STRONG_CANCEL = re.compile(r"\b(?:never ?mind|forget (?:it|about it|that|this)|cancel|abort|changed my mind|"
+                           r"don ?t (?:bother|worry|do (?:it|that|anything))|do not (?:bother|do (?:it|that))|"
+                           r"no need|not needed|scratch that|call it off|i ll do it myself|do nothing)\b")
 ANY = frozenset({"either", "either one", "either of them", "any", "any one", "anyone", "any of them", "whichever",
                  "whichever one", "whichever you like", "it doesn t matter", "doesn t matter", "does not matter",
                  "it does not matter", "you choose", "you pick", "your choice", "don t care", "i don t care",
@@ -72,7 +75,7 @@ def read_answer(answer: str, clarification: dict, names: EntityNames) -> Answer:
     said = words(answer)
     core = " ".join(w for w in said if w not in {"please", "thanks", "thank", "oh", "well", "um", "uh", "robot"})
     core = re.sub(r"^(?:no )+(?=\S)", "", core) if core not in CANCELS else core  # "no, the other ..." corrects
-    if core in CANCELS or core.startswith(CANCEL_OPENINGS):
+    if core in CANCELS or STRONG_CANCEL.search(core):
         return Answer("cancel", (), "Cancelled: nothing will be done.")
     index = names.index
     candidates = [index.by_atom[c["atom"]] for c in clarification.get("candidates", []) if c["atom"] in index.by_atom]

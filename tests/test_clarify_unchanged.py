@@ -1,0 +1,60 @@
+"""No existing figure moves (issue 28): on the test split, what grammar_nlu answers with and without the map, and what
+the grounder names on the gold spans, are those of the code before issue 28 (commit c2a7290).
+
+The fixture (tests/fixtures/grounded_test_split_c2a7290.json) is scripts/dump_grounded.py's output of that
+commit on data/split/test.jsonl: every key of every result without a map, the keys a result had with a map
+(output, command with its groundings, confidence, attempts, ...), and the gold-span groundings. The parser part
+needs the pipeline's lexicon as it was then (its hash is in the fixture); a changed lexicon changes frames for
+reasons of its own, so that part is skipped, saying so. All 656 commands: scripts/dump_grounded.py --compare.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+
+import pytest
+from conftest import ROOT
+
+from robocmd.corpus.huric import gold_command
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.grounding.ground import ground
+
+FIXTURE = json.loads((ROOT / "tests/fixtures/grounded_test_split_c2a7290.json").read_text(encoding="utf-8"))
+TEST = ROOT / "data/split/test.jsonl"
+LEXICON = ROOT / "data/lexicon.json"
+OLD_KEYS = ("output", "command", "confidence", "attempts", "normalized", "stripped", "raw_confidence", "speech_act")
+
+
+def _sha(path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@pytest.fixture(scope="module")
+def records():
+    if not TEST.is_file() or _sha(TEST) != FIXTURE["test_split_sha256"]:
+        pytest.skip("data/split/test.jsonl is missing or not the split of the fixture: run stages/convert.py, split.py")
+    return read_jsonl(TEST)
+
+
+def test_gold_span_groundings_are_those_of_before(records):
+    for record in records:
+        gold = gold_command(record, grounded=True)
+        assert ground(gold, record["tokens"], record["map"]) == FIXTURE["records"][record["id"]]["gold_spans"], record["id"]
+
+
+def test_grammar_nlu_answers_as_before_with_and_without_the_map(records):
+    if not LEXICON.is_file() or _sha(LEXICON) != FIXTURE["lexicon_sha256"]:
+        pytest.skip("data/lexicon.json is not the lexicon the fixture was made with (frames would differ for that "
+                    "reason alone); compare with scripts/dump_grounded.py --compare instead")
+    from robocmd.parser import CommandParser
+
+    parser = CommandParser("grammar_nlu", lexicon=LEXICON, **FIXTURE["grammar_nlu_params"])
+    sentences = [r["sentence"] for r in records]
+    plain = parser.predict_many(sentences)
+    mapped = parser.predict_many(sentences, [r["map"] for r in records])
+    for record, a, b in zip(records, plain, mapped):
+        old = FIXTURE["records"][record["id"]]
+        assert a == old["no_map"], record["id"]  # without a map: every key, byte for byte
+        assert {k: b[k] for k in OLD_KEYS if k in b} == old["map"], record["id"]
+        assert set(b) - set(OLD_KEYS) == {"references", "clarification", "executable"}
