@@ -22,7 +22,6 @@ Figures, per split group:
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from collections import defaultdict
 from pathlib import Path
@@ -146,21 +145,21 @@ def _answered(follow: dict, question: dict, after: dict, ref: dict) -> bool:
     if isinstance(expect, dict) and expect["ordinal"] > len(question["candidates"]):
         return False  # asked as absent, or with fewer candidates: no such one to pick
     atom = question["candidates"][expect["ordinal"] - 1]["atom"] if isinstance(expect, dict) else expect
-    return atom_of(after, ref) == atom and not (after.get("clarification") or {}).get("element") == question["element"]
+    return atom_of(after, ref) == atom and (after.get("clarification") or {}).get("element") != question["element"]
 
 
 def report(name: str, n: dict) -> list[str]:
     def rate(a: str, b: str) -> str:
         return f"{n.get(a, 0) / n[b]:.3f} ({n.get(a, 0)}/{n[b]})" if n.get(b) else "n/a"
 
-    lines = [f"== {name}: {n.get('ambiguous', 0)} ambiguous, {n.get('picked', 0)} picked by words, "
-             f"{n.get('unique', 0)} unique, {n.get('told', 0) - n.get('ambiguous', 0)} absent; "
-             f"{n.get('not_reached', 0)} not reached (frames without the element), {n.get('attachment', 0)} with a "
-             "landmark elsewhere in the sentence (left out)",
-             f"ambiguous: asks {rate('asks', 'ambiguous')}, guesses {rate('guesses', 'ambiguous')}, "
-             f"both candidates named {rate('both_named', 'ambiguous')}",
-             f"unique referent: asks {rate('unique_asked', 'unique')}; words pick one: grounded, not asked "
-             f"{rate('picked_right', 'picked')}",
+    lines = [(f"== {name}: {n.get('ambiguous', 0)} ambiguous, {n.get('picked', 0)} picked by words, "
+              f"{n.get('unique', 0)} unique, {n.get('told', 0) - n.get('ambiguous', 0)} absent; "
+              f"{n.get('not_reached', 0)} not reached (frames without the element), {n.get('attachment', 0)} with a "
+              "landmark elsewhere in the sentence (left out)"),
+             (f"ambiguous: asks {rate('asks', 'ambiguous')}, guesses {rate('guesses', 'ambiguous')}, "
+              f"both candidates named {rate('both_named', 'ambiguous')}"),
+             (f"unique referent: asks {rate('unique_asked', 'unique')}; words pick one: grounded, not asked "
+              f"{rate('picked_right', 'picked')}"),
              f"absent vs ambiguous told apart {rate('told_right', 'told')}"]
     done = sum(n.get(f"answer_{k}_ok", 0) for k in RESOLVING)
     total = sum(n.get(f"answer_{k}", 0) for k in RESOLVING)

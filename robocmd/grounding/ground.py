@@ -38,8 +38,18 @@ from dataclasses import dataclass
 from robocmd.grounding.mention import Mention, read_mention
 from robocmd.grounding.names import Choice, EntityNames
 from robocmd.grounding.words import (  # noqa: F401  (re-exported: scripts and map_fit read them from here)
-    CLAUSE_WORDS, DETERMINERS, LEADING_ADVERBS, MIN_COMPOUND_PART, PEOPLE_TYPES, PREPOSITIONS, PRONOUNS,
-    ROBOT_WORDS, SPEAKER_WORDS, entity_names, is_person, words,
+    CLAUSE_WORDS,
+    DETERMINERS,
+    LEADING_ADVERBS,
+    MIN_COMPOUND_PART,
+    PEOPLE_TYPES,
+    PREPOSITIONS,
+    PRONOUNS,
+    ROBOT_WORDS,
+    SPEAKER_WORDS,
+    entity_names,
+    is_person,
+    words,
 )
 from robocmd.language.command import element_values
 from robocmd.language.semantic_map import Entity, SemanticMap

@@ -25,8 +25,6 @@ Example (a mug at (1, 1), a table at (1, 2), a kitchen far away):
 
 from __future__ import annotations
 
-import re
-
 from robocmd.grounding.mention import read_mention
 from robocmd.grounding.names import EntityNames
 from robocmd.grounding.words import PREPOSITIONS, ROOM_TYPES, is_room  # noqa: F401  (is_room: read from here too)

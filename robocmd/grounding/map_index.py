@@ -29,7 +29,13 @@ from collections.abc import Iterable
 
 from robocmd.grounding.relations import NEAR_DISTANCE, distance
 from robocmd.grounding.words import (
-    MIN_COMPOUND_PART, entity_names, is_robot, is_room, is_speaker, singular, written_forms,
+    MIN_COMPOUND_PART,
+    entity_names,
+    is_robot,
+    is_room,
+    is_speaker,
+    singular,
+    written_forms,
 )
 from robocmd.language.semantic_map import Entity, SemanticMap
 

@@ -19,7 +19,14 @@ from dataclasses import dataclass
 from robocmd.grounding.map_index import MapIndex, index_of
 from robocmd.grounding.mention import Mention
 from robocmd.grounding.words import (
-    MIN_COMPOUND_PART, ROBOT_WORDS, SPEAKER_WORDS, atom_stem, is_robot, is_speaker, singular, written_forms,
+    MIN_COMPOUND_PART,
+    ROBOT_WORDS,
+    SPEAKER_WORDS,
+    atom_stem,
+    is_robot,
+    is_speaker,
+    singular,
+    written_forms,
 )
 from robocmd.language.semantic_map import Entity, SemanticMap
 

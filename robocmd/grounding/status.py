@@ -23,7 +23,7 @@ The shape is grammars/clarification.schema.json (grammars/groundings.md, "Ask, d
 
 from __future__ import annotations
 
-from robocmd.grounding.describe import describe_candidates, rank, spoken_name
+from robocmd.grounding.describe import describe_candidates, rank
 from robocmd.grounding.ground import Reading
 from robocmd.grounding.map_index import index_of
 from robocmd.language.semantic_map import SemanticMap
@@ -114,5 +114,3 @@ def absent_question(words: str) -> str:
     article = "an" if words[:1] in "aeiou" else "a"
     return f"I can't see {article} {words} here. Where is it?"
 
-
-__all__ = ["references", "clarification", "which_question", "absent_question", "names_a_thing", "spoken_name"]
