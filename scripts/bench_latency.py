@@ -66,7 +66,9 @@ def options_for(method: str, params: dict, adapter: str | None, overrides: list[
         options["adapter"] = adapter
     if method in ("grammar_nlu", "guided"):
         options["lexicon"] = lexicon
-    return config.apply_overrides({**options, "progress": False}, overrides, strict=False, source="--set")
+    if method != "grammar_nlu":   # the LLM methods' progress bar; grammar_nlu has none
+        options["progress"] = False
+    return config.apply_overrides(options, overrides, strict=False, source="--set")
 
 
 def cold_start(method: str, options: dict, sentence: str, runs: int) -> dict:

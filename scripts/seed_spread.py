@@ -1,7 +1,7 @@
 """The spread of one training (seeds), and whether a `dvc metrics diff` beats it.
 
     # the sweep, as a team would queue it: one experiment per seed, run one after the other
-    for s in 42 43 44; do .venv/bin/dvc exp run --queue -S train.seed=$s -n fp32-seed$s; done
+    .venv/bin/dvc exp run --queue -S train.seed=43 -n fp32-seed43     # and so on, one per seed
     .venv/bin/dvc queue start -j 1            # ~40 min a seed on a 2-core CPU; `dvc queue status` to follow
     .venv/bin/python scripts/seed_spread.py collect fp32-seed42 fp32-seed43 fp32-seed44   # -> metrics/seed_spread.json
 

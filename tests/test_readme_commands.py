@@ -37,7 +37,8 @@ OUTPUT_ROOTS = ("data/", "models/", "metrics/", "plots/")
 # tools whose lines name no project file or option to check (their own documentation covers them)
 PLAIN_TOOLS = {"git", "pip", "echo", "cp", "export"}
 DVC_OWN = {("exp", "show"), ("metrics", "diff"), ("metrics", "show"), ("plots", "show"), ("remote", "add"),
-           ("push",), ("pull",), ("status",)}
+           ("push",), ("pull",), ("status",), ("queue", "start"), ("queue", "status")}
+DVC_VALUED = {"-S", "--set-param", "-n", "--name", "-j", "--jobs"}   # options of repro / exp run that take a value
 
 
 def readme_commands(text: str = README) -> list[str]:
@@ -161,7 +162,7 @@ def check_dvc(argv: list[str]) -> None:
     if words[:1] == ["repro"] or words[:2] == ["exp", "run"]:
         rest = words[1:] if words[0] == "repro" else words[2:]
         settings = [rest[i + 1] for i, w in enumerate(rest) if w == "-S"]
-        targets = [w for i, w in enumerate(rest) if not w.startswith("-") and (i == 0 or rest[i - 1] != "-S")]
+        targets = [w for i, w in enumerate(rest) if not w.startswith("-") and (i == 0 or rest[i - 1] not in DVC_VALUED)]
         for target in targets:
             stages = read_yaml("dvc.yaml")["stages"]
             assert (ROOT / target).is_file() or target.split("@")[0] in stages, f"dvc: no pipeline or stage {target}"
@@ -190,7 +191,8 @@ def check(argv: list[str]) -> None:
     elif tool == "bash":
         assert (ROOT / argv[1]).is_file(), f"{tool} {argv[1]}: no such file"
     elif tool == "accelerate":
-        assert argv[1] == "launch" and (ROOT / argv[2]).is_file()
+        script = next(w for w in argv[2:] if w.endswith(".py"))   # after the launcher's own options
+        assert argv[1] == "launch" and (ROOT / script).is_file(), f"accelerate: no script {script}"
     else:
         assert tool in PLAIN_TOOLS, f"{tool}: a command this walk does not know; add a rule for it"
 

@@ -59,6 +59,7 @@ class LLMOptions:
     threads: int | None = None             # torch intra-op threads; null = torch's default
     dtype: str = "float32"                 # "float32" (the same replies on every CPU) or "bfloat16" (faster on
                                            # AVX512-BF16/AMX CPUs, but other replies: params/bf16.yaml)
+    device: str | None = None              # None: the CPU; "cuda" (or "cuda:1"): the model and decoding on that GPU
     merge_adapter: bool = True             # fold LoRA into the weights (in fp32, then cast): faster than LoRA layers
     merge_cache: bool = True               # keep the merged weights for the next start (robocmd.llm.models.cache_root())
     share_prefix: bool = True              # the shared system turn's cache, once per process (robocmd.decoding.generate)
@@ -113,7 +114,10 @@ def load_llm(options: LLMOptions, with_adapter: bool):
         if not options.adapter:
             raise ValueError("this method needs an adapter: set infer.<method>.adapter or pass --adapter DIR")
         adapter = Path(options.adapter)
-    model, tokenizer = load_model(Path(options.base_model), adapter=adapter, dtype=resolve_dtype(options.dtype),
+    device = options.device or "cpu"
+    model, tokenizer = load_model(Path(options.base_model), adapter=adapter,
+                                  dtype=resolve_dtype(options.dtype, device.split(":")[0]),
+                                  device=None if device == "cpu" else device,
                                   merge=options.merge_adapter, cache=options.merge_cache)
     return model, tokenizer
 
