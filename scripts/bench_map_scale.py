@@ -8,7 +8,7 @@ the parse with the command's own HuRIC map, then with that map plus N entities c
 types and names, new atoms), spread at random at a constant density around it (one entity per --area square
 units: a house, not a heap). The map is read and indexed once (SemanticMap.from_json; robocmd.grounding.map_index)
 and the same object is given to every parse, as a robot gives its map; the first parse's extra time (the index)
-is printed apart. Figures printed, never asserted: the median of --repeats parses (ms), the time the map adds
+is printed apart. Figures printed, never asserted: the least of --repeats parses (ms; other processes only add time), the time the map adds
 over HuRIC's own, and that time over N log N (flat when the growth is N log N or less).
 """
 
@@ -46,7 +46,8 @@ def grown(raw_map: dict, n: int, pool: list[dict], area: float, seed: int) -> di
 
 
 def timed(parser: CommandParser, sentence: str, semantic_map: SemanticMap, repeats: int) -> tuple[float, float, dict]:
-    """(first parse ms: the index is built there, median ms of the next ``repeats``, the last result)."""
+    """(first parse ms: the index is built there, the least ms of the next ``repeats``, the last result). The least,
+    not the median: on a shared machine the other processes only ever add time."""
     start = time.perf_counter()
     result = parser.predict_many([sentence], [semantic_map])[0]
     first = (time.perf_counter() - start) * 1000
@@ -55,7 +56,7 @@ def timed(parser: CommandParser, sentence: str, semantic_map: SemanticMap, repea
         start = time.perf_counter()
         result = parser.predict_many([sentence], [semantic_map])[0]
         times.append((time.perf_counter() - start) * 1000)
-    return first, statistics.median(times), result
+    return first, min(times), result
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -76,6 +77,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{len(dev)} dev commands, {args.repeats} repeats each; entity pool: {len(pool)} HuRIC entities")
     for k, record in enumerate(dev):
         own = SemanticMap.from_json(record["map"])
+        timed(parser, record["sentence"], own, 1)  # warm: the grammar and its tables load on the first parse
         _, base, answer = timed(parser, record["sentence"], own, args.repeats)
         line = [f"{record['sentence']!r}: own map ({len(own.entities)}) {base:.1f} ms"]
         for n in args.sizes:

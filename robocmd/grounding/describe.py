@@ -17,12 +17,14 @@ from __future__ import annotations
 
 import math
 import re
+from collections import Counter
 
 from robocmd.grounding.map_index import CELL, MapIndex, cell_of
 from robocmd.grounding.relations import NEAR_DISTANCE, distance
 from robocmd.grounding.words import is_person, is_room
 from robocmd.language.semantic_map import Entity
 
+MAX_DESCRIBED = 12  # candidates described by landmark and room; the rest by a name only they have, or the position
 MAX_RINGS = 64  # beyond this many cubes around, the nearest landmark is searched in the whole map
 
 
@@ -42,36 +44,38 @@ def rank(candidates: list[Entity], index: MapIndex) -> list[Entity]:
 
 
 def describe_candidates(candidates: list[Entity], index: MapIndex) -> list[dict]:
+    """Each candidate's names, landmark, room and description (module docstring), in the candidates' order.
+    Counts, not pairs; and past the first MAX_DESCRIBED (a big map: "the chair" names hundreds), only a name or
+    the position: the question reads out the first few (robocmd.grounding.status.MAX_LISTED)."""
     them = {id(c) for c in candidates}
+    name_count = Counter(n for c in candidates for n in index.names[id(c)])
     found = []
-    for c in candidates:
-        others = [o for o in candidates if o is not c]
-        names = sorted((n for n in index.names[id(c)] if not any(n in index.names[id(o)] for o in others)),
-                       key=lambda n: (-len(n.split()), n))
-        landmark = nearest_landmark(c, index, them)
-        room = min((r for r in index.rooms if id(r) not in them), key=lambda r: distance(c, r), default=None)
+    for k, c in enumerate(candidates):
+        names = sorted((n for n in index.names[id(c)] if name_count[n] == 1), key=lambda n: (-len(n.split()), n))
+        described = k < MAX_DESCRIBED
+        landmark = nearest(c, index, lambda e: id(e) not in them and not is_person(e) and not is_room(e)) \
+            if described else None
+        room = nearest(c, index, lambda e: id(e) not in them and is_room(e)) if described and index.rooms else None
         found.append({"atom": c.atom, "names": names,
                       "landmark": None if landmark is None else _landmark(c, landmark),
                       "room": None if room is None else {"atom": room.atom, "name": spoken_name(room)}})
-    for c, entity in zip(found, candidates):
-        others = [o for o in candidates if o is not entity]
-        c["description"] = _description(c, [o for o in found if o is not c], entity, others, index)
-    seen: dict[str, int] = {}
-    for c in found:  # two alike descriptions ("near the table", two tables), or none: say where
-        seen[c["description"]] = seen.get(c["description"], 0) + 1
-    for c, entity in zip(found, candidates):
+    marks = Counter(c["landmark"]["atom"] for c in found if c["landmark"])
+    rooms = Counter(c["room"]["atom"] for c in found if c["room"])
+    every = len(candidates) <= MAX_DESCRIBED  # the counts cover every candidate
+    for c in found:
+        c["description"] = _description(c, marks, rooms, every, index, them)
+    seen = Counter(c["description"] for c in found)
+    for c, entity in zip(found, candidates):  # two alike descriptions ("near the table", two tables), or none
         if not c["description"] or seen[c["description"]] > 1:
             c["description"] = _at(entity)
     return [{"atom": c["atom"], "description": c["description"], "names": c["names"], "landmark": c["landmark"],
              "room": c["room"]} for c in found]
 
 
-def nearest_landmark(entity: Entity, index: MapIndex, exclude: set[int]) -> Entity | None:
-    """The nearest entity that is not in ``exclude`` (ids), a person, the robot or a room; rings of grid cubes
-    outwards, so that a map of thousands is not read whole (the first ring that holds one, and the next)."""
-    def fits(e: Entity) -> bool:
-        return id(e) not in exclude and e is not entity and not is_person(e) and not is_room(e)
-
+def nearest(entity: Entity, index: MapIndex, fits) -> Entity | None:
+    """The nearest entity for which ``fits`` holds (not ``entity`` itself; the map's order breaks a tie); rings of
+    grid cubes outwards, so that a map of thousands is not read whole (the first ring that holds one, and the
+    next), the whole map only beyond MAX_RINGS."""
     x, y, _ = cell_of(entity)
     best, best_d = None, math.inf
     for ring in range(MAX_RINGS):
@@ -79,10 +83,10 @@ def nearest_landmark(entity: Entity, index: MapIndex, exclude: set[int]) -> Enti
             return best
         for key in _ring(x, y, index.levels, ring):
             for e in index.grid.get(key, ()):
-                if fits(e) and ((d := distance(entity, e)) < best_d or (d == best_d and index.order[id(e)]
-                                                                        < index.order[id(best)])):
+                if e is not entity and fits(e) and ((d := distance(entity, e)) < best_d or (
+                        d == best_d and index.order[id(e)] < index.order[id(best)])):
                     best, best_d = e, d
-    everything = [(distance(entity, e), index.order[id(e)], e) for e in index.entities if fits(e)]
+    everything = [(distance(entity, e), index.order[id(e)], e) for e in index.entities if e is not entity and fits(e)]
     return min(everything, key=lambda t: t[:2])[2] if everything else None
 
 
@@ -110,22 +114,26 @@ def _landmark(entity: Entity, landmark: Entity) -> dict:
     return {"atom": landmark.atom, "name": spoken_name(landmark), "relation": relation, "distance": round(d, 3)}
 
 
-def _description(c: dict, others: list[dict], entity: Entity, other_entities: list[Entity], index: MapIndex) -> str:
-    """The first thing only this candidate has: a name; a landmark that is no other's, or that it alone is near
-    (the other mug is "nearest" the same sink, but far from it); a room no other's. "" when none."""
+def _description(c: dict, marks: Counter, rooms: Counter, every: bool, index: MapIndex, them: set[int]) -> str:
+    """The first thing only this candidate has: a name; a landmark no other candidate has (``every``: the counts
+    cover all of them), or that it alone is near in the map (the other mug is "nearest" the same sink, but far
+    from it); a room no other's. "" when none."""
     if c["names"]:
         return f"the {c['names'][0]}"
     landmark = c["landmark"]
     if landmark:
-        mark = index.by_atom[landmark["atom"]]
-        alone = all(o["landmark"] is None or o["landmark"]["atom"] != landmark["atom"] for o in others)
-        only_near = landmark["relation"] != "nearest" and all(distance(o, mark) > NEAR_DISTANCE for o in other_entities)
-        if alone or only_near:
+        alone = every and marks[landmark["atom"]] == 1
+        if alone or (landmark["relation"] != "nearest" and _near_count(index.by_atom[landmark["atom"]], index, them) == 1):
             return f"the one {landmark['relation']} the {landmark['name']}"
     room = c["room"]
-    if room and all(o["room"] is None or o["room"]["atom"] != room["atom"] for o in others):
+    if room and every and rooms[room["atom"]] == 1:
         return f"the one in the {room['name']}"
     return ""  # filled in with the position (describe_candidates)
+
+
+def _near_count(mark: Entity, index: MapIndex, them: set[int]) -> int:
+    """How many candidates lie within NEAR_DISTANCE of ``mark``: the grid's cubes around it, not every candidate."""
+    return sum(1 for e in index.around(mark) if id(e) in them and distance(mark, e) <= NEAR_DISTANCE)
 
 
 def _at(entity: Entity) -> str:

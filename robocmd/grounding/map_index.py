@@ -108,7 +108,7 @@ class MapIndex:
             found = [min((distance(p, m) for m in among), default=math.inf) for p in points]
         else:
             wanted = {id(m) for m in among}
-            found = [min((distance(p, m) for m in self._around(p) if id(m) in wanted), default=math.inf)
+            found = [min((distance(p, m) for m in self.around(p) if id(m) in wanted), default=math.inf)
                      for p in points]
         return [d if d <= NEAR_DISTANCE else None for d in found]
 
@@ -117,7 +117,7 @@ class MapIndex:
         small, large = (a, b) if len(a) <= len(b) else (b, a)
         return any(d is not None for d in self.nearest_within(small, large))
 
-    def _around(self, entity: Entity) -> Iterable[Entity]:
+    def around(self, entity: Entity) -> Iterable[Entity]:
         """The entities of the 27 cubes around an entity's: all those within NEAR_DISTANCE of it, and some more."""
         x, y, z = cell_of(entity)
         for dx in (-1, 0, 1):

@@ -26,7 +26,10 @@ from __future__ import annotations
 from robocmd.grounding.describe import describe_candidates, rank
 from robocmd.grounding.ground import Reading
 from robocmd.grounding.map_index import index_of
+from robocmd.grounding.words import singular
 from robocmd.language.semantic_map import SemanticMap
+
+MAX_LISTED = 5  # candidates a question reads out; the rest stay in "candidates", in rank order
 
 # Elements whose value is a state, a manner or an amount, never a thing of the map.
 NOT_THINGS = frozenset({"Operational_state", "Desired_state", "Manner", "Direction", "Angle", "Degree", "Speed",
@@ -105,12 +108,18 @@ def which_question(words: str, candidates: list[dict]) -> str:
     """Example: which_question("mug", [{"description": "the one near the sink"}, {"description": "the one on the
     table"}]) == "Which mug do you mean: the one near the sink, or the one on the table?" """
     described = [c["description"] for c in candidates]
+    if len(described) > MAX_LISTED:  # nobody weighs 40 options read aloud: the first few, and how to say another
+        return (f"Which {words} do you mean? I can see {len(described)}: {', '.join(described[:MAX_LISTED])}, "
+                "or another: say where it is.")
     listed = described[0] if len(described) == 1 else ", ".join(described[:-1]) + ", or " + described[-1]
     return f"Which {words} do you mean: {listed}?"
 
 
 def absent_question(words: str) -> str:
-    """Example: absent_question("mug") == "I can't see a mug here. Where is it?" """
+    """Example: absent_question("mug") == "I can't see a mug here. Where is it?"; "keys": "any keys ... are they?" """
+    last = words.split()[-1] if words else ""
+    if last.endswith("s") and not last.endswith("ss") and singular(last) != last:
+        return f"I can't see any {words} here. Where are they?"
     article = "an" if words[:1] in "aeiou" else "a"
     return f"I can't see {article} {words} here. Where is it?"
 
