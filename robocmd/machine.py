@@ -73,11 +73,12 @@ def matmul_reference(hidden: int = 576, intermediate: int = 1536, tokens: int = 
     return 2 * tokens * hidden * intermediate * count / elapsed / 1e9
 
 
-def decode_pass_seconds(model, tokenizer, sentence: str, repeats: int = 20) -> float:
-    """The median time of one decode pass of one command: one new token, the command's prompt already cached.
+def decode_pass_seconds(model, tokenizer, sentence: str, repeats: int = 20, new_tokens: int = 1) -> float:
+    """The median time of one decode pass of one command: ``new_tokens`` (one) fed, the command's prompt cached.
 
     The unit that latency is stated in (``scripts/bench_latency.py``): a method that needs ``k`` such passes per
     command takes about ``k`` of them, on any CPU. The prompt is the LLM methods' own (robocmd.llm.prompts).
+    ``new_tokens=40`` times one pass that checks a 40-token draft (speculative decoding's unit of work).
     """
     from robocmd.llm.prompts import chat_messages
 
@@ -85,7 +86,7 @@ def decode_pass_seconds(model, tokenizer, sentence: str, repeats: int = 20) -> f
     ids = ids["input_ids"] if hasattr(ids, "keys") else ids
     with torch.inference_mode():
         prefix = model(ids, use_cache=True)
-        token = prefix.logits[:, -1:].argmax(-1)
+        token = prefix.logits[:, -1:].argmax(-1).repeat(1, new_tokens)
         times = []
         for _ in range(repeats + 3):
             cache = _copy_cache(prefix.past_key_values)

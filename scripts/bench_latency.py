@@ -97,7 +97,9 @@ def machine_reference(params: dict, sentence: str) -> dict:
     return {"machine": describe(info), **info, "dtype": str(dtype).removeprefix("torch."),
             "matmul_gflops_train_shape": round(matmul_reference(dtype=dtype), 1),
             "matmul_gflops_decode_shape": round(matmul_reference(tokens=1, dtype=dtype), 1),
-            "decode_pass_s": round(decode_pass_seconds(model, tokenizer, sentence), 4)}
+            "decode_pass_s": round(decode_pass_seconds(model, tokenizer, sentence), 4),
+            # one pass over a 40-token draft: what checking guided's draft costs, in decode passes
+            "draft_check_pass_s": round(decode_pass_seconds(model, tokenizer, sentence, new_tokens=40), 4)}
 
 
 def main(argv: list[str] | None = None) -> None:
