@@ -73,6 +73,7 @@ def test_a_hand_edit_is_caught(project):
 def test_the_seed_spread_table(project):
     """Skipped with a line until metrics/seed_spread.json exists; then mean [min, max] per method, by hand:
     test EM values 0.697, 0.712, 0.682 -> mean 0.697, min 0.682, max 0.712."""
+    (project / "metrics/seed_spread.json").unlink(missing_ok=True)   # the committed sweep, if any, set aside
     assert docs_tables.seed_spread(project).startswith("_No seed spread yet")
     spread = {"seeds": [42, 43, 44], "precision": "fp32",
               "methods": {"finetuned": {"test_em": {"mean": 0.697, "min": 0.682, "max": 0.712,

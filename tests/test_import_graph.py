@@ -23,7 +23,7 @@ LAYERS = [
     {"robocmd.grounding", "robocmd.evaluation"},   # atoms in the map; scoring predictions
     {"robocmd.nlu"},                           # grammar_nlu
     {"robocmd.decoding"},                      # the decoding loop the LLM methods share
-    {"robocmd.llm"},                           # models, training, prompts, the LLM methods
+    {"robocmd.llm", "robocmd.machine"},        # models, training, prompts, the LLM methods; the machine they run on
     {"robocmd.guided", "robocmd.options"},     # grammar_nlu + constrained; typed options of every part
     {"robocmd.parser"},                        # the facade robots call
     {"robocmd.cli", "robocmd.inputs"},         # the command line
