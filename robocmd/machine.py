@@ -55,21 +55,27 @@ def describe(info: dict | None = None) -> str:
 
 
 def matmul_reference(hidden: int = 576, intermediate: int = 1536, tokens: int = 256, dtype=torch.float32,
-                     seconds: float = 1.0) -> float:
+                     seconds: float = 1.0, device: str = "cpu") -> float:
     """GFLOP/s of this machine on the model's own shapes: ``tokens`` rows through a (hidden x intermediate) layer.
 
     The defaults are SmolLM2-135M's MLP (576 -> 1536) at a training batch's token count; ``tokens=1`` gives the
     decode shape. It repeats the product for about ``seconds`` after a warm-up and counts 2 FLOPs per
     multiply-add. Training's achieved FLOP/s is stated as a share of this (``robocmd.llm.training``).
     """
-    a = torch.randn(tokens, hidden, dtype=dtype)
-    w = torch.randn(hidden, intermediate, dtype=dtype)
+    a = torch.randn(tokens, hidden, dtype=dtype, device=device)
+    w = torch.randn(hidden, intermediate, dtype=dtype, device=device)
+    sync = torch.cuda.synchronize if device.startswith("cuda") else (lambda: None)   # GPU products run async
     for _ in range(3):
         a @ w
+    sync()
     count, start = 0, time.perf_counter()
     while (elapsed := time.perf_counter() - start) < seconds or count < 3:
         a @ w
         count += 1
+        if count % 100 == 0:
+            sync()
+    sync()
+    elapsed = time.perf_counter() - start
     return 2 * tokens * hidden * intermediate * count / elapsed / 1e9
 
 

@@ -360,7 +360,8 @@ def train(config: TrainConfig, train_records: list[dict], out_dir: Path, callbac
     # Trainer's FLOP count (6 x parameters x tokens) over the time, against this machine's matmul at the
     # model's shapes measured now: a speed that can be compared across CPUs, unlike seconds.
     flops_per_s = float(getattr(trainer.state, "total_flos", 0.0)) / seconds if seconds > 0 else 0.0
-    reference = matmul_reference(dtype=torch.bfloat16 if metrics["precision_used"] == "bf16" else torch.float32)
+    reference = matmul_reference(dtype=torch.bfloat16 if metrics["precision_used"] == "bf16" else torch.float32,
+                                 device="cuda" if torch.cuda.is_available() else "cpu")
     run = {
         **machine_info(), "train_time_s": round(seconds, 1), "tokens": tokens,
         "tokens_per_s": round(tokens / seconds, 1) if seconds > 0 and not resume else None,
