@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
+from fixtures.json_schema import accepts
 
 from robocmd.grounding.clarify import clarify, settle
 from robocmd.grounding.status import absent_question, which_question
@@ -180,32 +181,8 @@ def test_which_question_lists_the_candidates_in_order():
 # ------------------------------------------------------------ the shape: grammars/clarification.schema.json
 
 
-def _accepts(value, schema=SCHEMA) -> bool:
-    """The schema's own verdict, from the keywords it uses ($ref, oneOf, enum, type, required, properties,
-    additionalProperties, items, minLength), so that the file itself is what is tested."""
-    if "$ref" in schema:
-        return _accepts(value, SCHEMA["$defs"][schema["$ref"].rsplit("/", 1)[1]])
-    if "oneOf" in schema:
-        return sum(_accepts(value, s) for s in schema["oneOf"]) == 1
-    if "enum" in schema:
-        return value in schema["enum"]
-    kinds = {"object": dict, "array": list, "string": str, "boolean": bool, "null": type(None), "integer": int,
-             "number": (int, float)}
-    if "type" not in schema:
-        return True
-    if not isinstance(value, kinds[schema["type"]]) or (schema["type"] in ("integer", "number") and isinstance(value, bool)):
-        return False
-    if schema["type"] == "string":
-        return len(value) >= schema.get("minLength", 0)
-    if schema["type"] == "array":
-        return all(_accepts(item, schema["items"]) for item in value)
-    if schema["type"] == "object":
-        if any(key not in value for key in schema.get("required", [])):
-            return False
-        if schema.get("additionalProperties") is False and set(value) - set(schema.get("properties", {})):
-            return False
-        return all(_accepts(v, schema["properties"][k]) for k, v in value.items() if k in schema.get("properties", {}))
-    return True
+def _accepts(value) -> bool:
+    return accepts(value, SCHEMA)
 
 
 def test_every_result_fits_the_schema_and_survives_a_json_round_trip():

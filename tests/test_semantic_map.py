@@ -3,6 +3,7 @@ import json
 
 import pytest
 from conftest import entity_xml, hrc, semantic_map_xml, write_corpus
+from fixtures.json_schema import accepts
 
 from robocmd.corpus.huric import read_corpus
 from robocmd.language.command import GRAMMARS_DIR
@@ -16,23 +17,8 @@ ROOM = {"atom": "livingroom_2", "type": "Living_room", "lexical_references": ["l
         "coordinates": {"x": -4, "y": 0, "z": 1}, "contain_ability": False, "support_ability": False}
 
 
-def _schema_accepts(value, schema=SCHEMA) -> bool:
-    """The schema's own verdict, read from its type / required / properties / additionalProperties /
-    items / minLength fields (all the keywords it uses), so that the file itself is what is tested."""
-    json_type = {"object": dict, "array": list, "string": str, "boolean": bool, "number": (int, float)}[schema["type"]]
-    if not isinstance(value, json_type) or (schema["type"] == "number" and isinstance(value, bool)):
-        return False
-    if schema["type"] == "string":
-        return len(value) >= schema.get("minLength", 0)
-    if schema["type"] == "array":
-        return all(_schema_accepts(item, schema["items"]) for item in value)
-    if schema["type"] == "object":
-        if any(key not in value for key in schema.get("required", [])):
-            return False
-        if schema.get("additionalProperties") is False and set(value) - set(schema["properties"]):
-            return False
-        return all(_schema_accepts(v, schema["properties"][k]) for k, v in value.items())
-    return True
+def _schema_accepts(value) -> bool:
+    return accepts(value, SCHEMA)
 
 
 def _python_accepts(value) -> bool:
