@@ -1,5 +1,4 @@
-output_dir: 
-  /work/main/.dvc/tmp/exps/tmprp44cm89/models/adapters/.smollm2-lora.checkpoints
+output_dir: models/adapters/.smollm2-lora.checkpoints
 per_device_train_batch_size: 8
 num_train_epochs: 1
 max_steps: -1

@@ -99,7 +99,7 @@ METHODS = {"grammar_nlu": _grammar_nlu, "constrained": _constrained, "zero_shot"
            "finetuned": _finetuned, "hybrid": _hybrid, "guided": _guided}
 
 # The method a robot runs unless it names another: guided, the most exact in the 5-fold CV of every method over
-# all 656 commands (EM 0.788, 0.809 with the map; better than each other method, McNemar p < 0.005: README,
+# all 656 commands (metrics/cv.json; better than each other method, McNemar p < 0.005: docs/methods.md,
 # "Which method to run").
 DEFAULT_METHOD = "guided"
 

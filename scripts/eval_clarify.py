@@ -5,8 +5,9 @@
     python scripts/eval_clarify.py --method guided --limit 5                    # another method, a few cases
 
 End to end (default): each case's sentence through CommandParser (params.yaml's settings, grammar_nlu) with the
-case's map; the target element is the predicted one at the gold frame position with the gold element name (else
-one with the same words); a case whose frames have no such element is "not reached" and left out of the rates.
+case's map; the target element is the predicted one with the gold value's words (at the gold frame position and
+element name when there is one there); a case whose frames have no such element is "not reached" and left out of
+the rates.
 Figures, per split group:
 - ambiguous by construction (twin, named, triple with no word that picks): asks (the element is ambiguous or
   absent and the command not executable), guesses (its groundings hold an atom), both named (the question about
@@ -50,13 +51,14 @@ def results_of(cases: list[dict], parser: CommandParser | None) -> list[dict]:
 
 
 def target_ref(case: dict, result: dict) -> dict | None:
+    """The result's entry for the case's element: the same words, at the gold position when there is one there.
+    An element with other words is another element (a parse error: "move the bin ... to the studio" read as one
+    Goal, "the trash bin from the kitchen to the studio"), so the case is not reached."""
     t = case["target"]
-    refs = result.get("references") or []
-    same = [r for r in refs if (r["frame"], r["element"], r["index"]) == (t["frame"], t["element"], t["index"])]
-    if same:
-        return same[0]
     wanted = words(t["value"])
-    return next((r for r in refs if words(r["value"]) == wanted), None)
+    refs = [r for r in result.get("references") or [] if words(r["value"]) == wanted]
+    same = [r for r in refs if (r["frame"], r["element"], r["index"]) == (t["frame"], t["element"], t["index"])]
+    return (same or refs or [None])[0]
 
 
 def atom_of(result: dict, ref: dict) -> str | None:

@@ -76,7 +76,7 @@ def calibration(predictions: list[list[dict]], scores: list[list[dict]], ev: dic
 
 
 def comparison(name_a: str, name_b: str, scores_a: list[dict], scores_b: list[dict], ev: dict) -> dict:
-    """One pair's row of the README's ranking table (B - A on the pooled commands)."""
+    """One pair's row of the ranking table (README, docs/figures.md) (B - A on the pooled commands)."""
     c = compare_scores(scores_a, scores_b, resamples=ev["resamples"], seed=ev["seed"], sources=(name_a, name_b))
     em = c["exact_match"]
     return {"a": name_a, "b": name_b, "n": c["n"], "em_a": round(em["a"], 4), "em_b": round(em["b"], 4),

@@ -15,7 +15,7 @@ from conftest import ROOT
 PACKAGE = ROOT / "robocmd"
 
 # The architecture, bottom up: a module may import its own layer and the layers below, never one above. A layer
-# is a subpackage (or a top-level module); the README's Layout section draws the same picture.
+# is a subpackage (or a top-level module); docs/layout.md draws the same picture.
 LAYERS = [
     {"robocmd.config", "robocmd.files", "robocmd.text"},   # paths and params; atomic writes; words before any method
     {"robocmd.language"},                      # the command language, the map it names, a method's answer
@@ -99,7 +99,7 @@ def test_the_package_has_no_import_cycle():
 
 def layer(module: str) -> int:
     found = [i for i, names in enumerate(LAYERS) for n in names if module == n or module.startswith(n + ".")]
-    assert found, f"{module} is in no layer of LAYERS: place it there (and in the README's Layout)"
+    assert found, f"{module} is in no layer of LAYERS: place it there (and in docs/layout.md)"
     return found[0]
 
 

@@ -184,7 +184,7 @@ def test_commands_beside_the_speech_acts_still_reach_the_method(monkeypatch):
 
 
 def test_the_default_method_is_guided_and_it_asks_for_its_adapter(tmp_path):
-    """The CV's most exact method is the default (README, "Which method to run"); without the decoder's adapter
+    """The CV's most exact method is the default (docs/methods.md, "Which method to run"); without the decoder's adapter
     it says what to pass rather than decode with the bare base model."""
     from robocmd.parser import DEFAULT_METHOD
 

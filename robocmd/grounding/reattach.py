@@ -12,7 +12,7 @@ other readings:
 ``reattach(command, fit)`` keeps the command unless a valid alternative fits the map strictly better
 (``MapFit``: +1 per relation the map bears out, -1 per one it contradicts), and then takes the best, the first
 one on a tie. Without a map nothing changes. Chosen on the 5-fold CV's out-of-fold answers of the 590 train and
-dev commands (README, "Grounded commands"): constrained, finetuned and hybrid each win 6 commands and lose 1;
+dev commands (docs/grounding.md, "Each method reads the map"): constrained, finetuned and hybrid each win 6 commands and lose 1;
 on guided's map answers, which already chose among the grammar's readings by the map, it wins 0 and loses 1,
 so guided does not use it.
 

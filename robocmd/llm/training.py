@@ -69,7 +69,7 @@ class TrainConfig:
     target_modules: str | list[str] = "all-linear"  # "all-linear" or module names, e.g. [q_proj, k_proj, v_proj]
     # optimisation
     learning_rate: float = 1e-3           # LoRA on a 135M model: 2e-4..2e-3
-    epochs: float = 3.0                   # passes over the training commands (see the README training figures)
+    epochs: float = 3.0                   # passes over the training commands (docs/training.md, "The recipe")
     max_steps: int = -1                   # > 0 stops early (tests, benchmarks); -1: epochs decide
     batch_size: int = 8                   # commands per device step
     grad_accum: int = 1                   # steps per optimizer update (effective batch = batch_size * grad_accum)
