@@ -3,6 +3,7 @@
     python scripts/error_taxonomy.py data/cv_pooled/guided_map.jsonl          # the CV's out-of-fold answers
     python scripts/error_taxonomy.py data/cv_pooled/*_map.jsonl --json metrics/details/error_taxonomy.json
     python scripts/error_taxonomy.py data/predictions/guided/dev.jsonl        # the main pipeline's dev answers
+    python scripts/error_taxonomy.py                                          # the ceiling alone
 
 Only commands outside the test split are counted (``--exclude``; the CV's 590 train and dev commands), since
 designs are chosen on them. Prints one markdown table: a row per category, a column per predictions file.
@@ -26,7 +27,7 @@ def method_name(path: Path) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("predictions", nargs="+", type=Path, help="prediction files (id, command) of one method each")
+    ap.add_argument("predictions", nargs="*", type=Path, help="prediction files (id, command) of one method each")
     ap.add_argument("--records", default="data/huric.jsonl", help="the corpus with its gold (stage convert)")
     ap.add_argument("--exclude", default="data/split/test.jsonl", help="commands left out (the test split)")
     ap.add_argument("--json", type=Path, help="also write the figures and each category's command ids here")
@@ -45,16 +46,21 @@ def main() -> None:
                              f"outside {args.exclude}; give predictions of those commands")
         results[method_name(path)] = taxonomy(said, golds, inconsistent)
     names = list(results)
+    if names:
+        print_table(results, names)
+    print(f"Annotation inconsistency over the {bound['commands']} commands: {bound['inconsistent_groups']} groups, "
+          f"{bound['unavoidable_errors']} unavoidable errors, exact-match ceiling {bound['ceiling']:.4f}.")
+    if args.json:
+        args.json.write_text(json.dumps({"ceiling": bound, "methods": results}, indent=2) + "\n")
+
+
+def print_table(results: dict, names: list[str]) -> None:
     print("| error | " + " | ".join(names) + " |")
     print("|---|" + "---:|" * len(names))
     for category in CATEGORIES:
         print(f"| {category} | " + " | ".join(str(results[n]["categories"][category]["errors"]) for n in names) + " |")
     print("| **wrong, of commands** | " + " | ".join(f"{results[n]['errors']} of {results[n]['commands']}"
-                                                     for n in names) + " |")
-    print(f"\nAnnotation inconsistency over the {bound['commands']} commands: {bound['inconsistent_groups']} groups, "
-          f"{bound['unavoidable_errors']} unavoidable errors, exact-match ceiling {bound['ceiling']:.4f}.")
-    if args.json:
-        args.json.write_text(json.dumps({"ceiling": bound, "methods": results}, indent=2) + "\n")
+                                                     for n in names) + " |\n")
 
 
 if __name__ == "__main__":
