@@ -131,7 +131,8 @@ def test_script_prints_the_table(tmp_path):
     corpus.write_text("".join(json.dumps(r) + "\n" for r in records))
     test.write_text(json.dumps({"id": "3"}) + "\n")
     predictions.parent.mkdir()
-    joined = {"frames": [{"frame": "Bringing", "elements": {"Beneficiary": "me", "Theme": "my catalogue on the shelf"}}]}
+    joined = {"frames": [{"frame": "Bringing",
+                          "elements": {"Beneficiary": "me", "Theme": "my catalogue on the shelf"}}]}
     predictions.write_text(json.dumps({"id": "1", "command": records[0]["command"]}) + "\n"
                            + json.dumps({"id": "2", "command": joined}) + "\n")
     out = subprocess.run([sys.executable, "scripts/error_taxonomy.py", str(predictions), "--records", str(corpus),

@@ -156,3 +156,18 @@ def test_padding_free_batches_give_the_padded_loss(tiny_dir, tmp_path):
             losses["trl", padding_free] = float(SFTTrainer.compute_loss(trainer, trainer.model, dict(batch)))
             losses["ours", padding_free] = float(completion_loss(trainer.model, dict(batch)))
     assert max(losses.values()) - min(losses.values()) <= 1e-5 * max(losses.values()), losses
+
+
+def test_adapter_config_lists_target_modules_in_sorted_order(tmp_path):
+    """PEFT writes target_modules in a set's order, which changes from process to process: sorted, the same weights
+    give the same adapter_config.json, so the same DVC hash. A config that names them by a regex is left alone."""
+    from robocmd.llm.training import sort_target_modules
+
+    (tmp_path / "adapter_config.json").write_text(json.dumps({"r": 8, "target_modules": ["v_proj", "k_proj", "q_proj"]}))
+    sort_target_modules(tmp_path)
+    text = (tmp_path / "adapter_config.json").read_text()
+    assert json.loads(text)["target_modules"] == ["k_proj", "q_proj", "v_proj"]
+    assert text == json.dumps({"r": 8, "target_modules": ["k_proj", "q_proj", "v_proj"]}, indent=2, sort_keys=True)
+    (tmp_path / "adapter_config.json").write_text(json.dumps({"target_modules": ".*proj"}))
+    sort_target_modules(tmp_path)
+    assert json.loads((tmp_path / "adapter_config.json").read_text()) == {"target_modules": ".*proj"}

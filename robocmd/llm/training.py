@@ -306,6 +306,20 @@ def is_main_process() -> bool:
     return int(os.environ.get("RANK", "0")) == 0
 
 
+def sort_target_modules(adapter_dir: str | Path) -> None:
+    """Write the adapter config's ``target_modules`` in sorted order.
+
+    PEFT keeps them as a set and writes the set's order, which Python's string hashing changes from one process to
+    the next: the same weights got another adapter_config.json, so another DVC hash, on every run (seen: two runs,
+    bit-identical weights, two hashes).
+    """
+    path = Path(adapter_dir) / "adapter_config.json"
+    config = json.loads(path.read_text())
+    if isinstance(config.get("target_modules"), list):
+        config["target_modules"] = sorted(config["target_modules"])
+        path.write_text(json.dumps(config, indent=2, sort_keys=True))
+
+
 def train(config: TrainConfig, train_records: list[dict], out_dir: Path, callbacks=()) -> dict:
     """Train a LoRA adapter and save it (adapter only) to ``out_dir``; returns the run's figures.
 
@@ -337,6 +351,7 @@ def train(config: TrainConfig, train_records: list[dict], out_dir: Path, callbac
     if trainer.is_world_process_zero():
         with atomic_dir(out_dir) as tmp:
             trainer.model.save_pretrained(tmp)   # a PeftModel: the adapter weights and config only
+            sort_target_modules(tmp)
             (tmp / "train_config.json").write_text(json.dumps(dataclasses.asdict(config), indent=2) + "\n")
         shutil.rmtree(checkpoints, ignore_errors=True)
 
