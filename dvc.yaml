@@ -67,7 +67,6 @@ stages:
     outs:
       - "${adapter}"
       - metrics/details/train.json: {cache: false}   # losses, steps, precision: a committed file, not a metric
-      - metrics/details/train_run.json               # time, tokens/s, memory, threads, CPU: cached, not in git
       - dvclive/metrics.json: {cache: false}
       - dvclive/params.yaml: {cache: false}
     plots:

@@ -18,7 +18,7 @@ stages:
              robocmd/text/normalize.py, robocmd/language/command.py, robocmd/language/semantic_map.py,
              grammars/actions.yaml, grammars/command.lark, data/huric.jsonl, data/split/noncommands_train.jsonl,
              models/base]
-      outs: ["models/cv/${item}", "models/cv/${item}.run.json"]   # the adapter; where and how fast it ran
+      outs: ["models/cv/${item}"]   # the adapter (where and how fast it ran: metrics/runs/cv_train_<i>.json, untracked)
   cv_infer:  # fold i: the lexicon from the other folds, then every method (and each map method with the map) on fold i
     foreach: ${cv.folds}
     do:

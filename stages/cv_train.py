@@ -1,7 +1,7 @@
 """DVC stage `cv_train@<i>` (cv/dvc.yaml): the LoRA adapter of cross-validation fold i.
 
 Trained with the train params on the other folds' commands plus the non-commands' train part, as the main
-pipeline's `train` stage -> models/cv/<i>/ (the adapter, and train.json with its losses; the time, memory and CPU in models/cv/<i>.run.json). A stage of
+pipeline's `train` stage -> models/cv/<i>/ (the adapter, and train.json with its losses; the time, memory and CPU in metrics/runs/cv_train_<i>.json, not tracked). A stage of
 its own, apart from the methods' runs (cv_infer), so that a change to a method reruns the 5 folds' inference
 (minutes), not their training (two hours on the 2-core CPU).
 """
@@ -32,7 +32,7 @@ def main(fold: int) -> None:
     start = time.perf_counter()
     result = train(config, train_records + noncommands, out / "adapter")
     write_json(out / "train.json", result["metrics"])   # in the fold's out: only what is the same on every run
-    write_json(Path(f"models/cv/{fold}.run.json"), {**result["run"], "wall_s": round(time.perf_counter() - start, 1)})
+    write_json(Path(f"metrics/runs/cv_train_{fold}.json"), {**result["run"], "wall_s": round(time.perf_counter() - start, 1)})
 
 
 if __name__ == "__main__":

@@ -5,7 +5,8 @@
 The dev and test splits are never read here. The loss curve is logged with DVCLive (dvclive/), which
 `dvc plots show` and `dvc exp show` read; what the run computed (losses, steps, precision) goes to
 metrics/details/train.json, tracked in git, and where and how fast it ran (time, tokens/s, memory, threads, the
-CPU) to metrics/details/train_run.json, which DVC caches but git does not track: it differs on every machine.
+CPU) to metrics/runs/train.json, which neither git nor DVC tracks: it differs on every run, and a hash of it in
+dvc.lock would change the lock on every machine.
 Under `accelerate launch` (several processes) only rank 0 writes.
 """
 
@@ -58,7 +59,7 @@ def main(out: str) -> None:
     result = train(config, records, Path(out), callbacks=dvclive_callbacks())
     if is_main_process():
         write_json(ROOT / "metrics/details/train.json", result["metrics"])
-        write_json(ROOT / "metrics/details/train_run.json", result["run"])
+        write_json(ROOT / "metrics/runs/train.json", result["run"])
         print(f"train: adapter -> {out}; {result['metrics']}; {result['run']}")
 
 
