@@ -35,8 +35,8 @@ def main() -> None:
     records = read_jsonl(args.records, required=("id", "tokens", "frames", "command"))
     left_out = {r["id"] for r in read_jsonl(args.exclude, required=("id",))} if args.exclude else set()
     kept = [r for r in records if r["id"] not in left_out]
-    inconsistent = unavoidable_ids(kept)
     bound = ceiling(kept)
+    inconsistent = unavoidable_ids(bound["groups"])
     results = {}
     for path in args.predictions:
         said = {p["id"]: p.get("command") for p in read_jsonl(path, required=("id",))}

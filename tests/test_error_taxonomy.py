@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from robocmd.evaluation.inconsistency import alike_key, ceiling, slots, unavoidable_ids
+from robocmd.evaluation.inconsistency import alike_key, ceiling, inconsistent_groups, slots, unavoidable_ids
 from robocmd.evaluation.taxonomy import CATEGORIES, categorize, taxonomy
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -69,7 +69,7 @@ def test_two_readings_of_alike_commands_give_one_unavoidable_error():
     assert figures["inconsistent_groups"] == 1 and figures["commands_in_inconsistent_groups"] == 3
     assert figures["unavoidable_errors"] == 1 and figures["ceiling"] == 0.75
     assert figures["groups"][0]["readings"] == [["1", "3"], ["2"]]
-    assert unavoidable_ids(records) == {"2"}
+    assert unavoidable_ids(inconsistent_groups(records)) == {"2"}
 
 
 def test_ceiling_of_no_records_is_an_error():

@@ -79,12 +79,12 @@ def reading(record: dict, slot_of: dict[int, int]) -> tuple:
     return tuple(frames)
 
 
-def map_relations(record: dict, slot_of: dict[int, int]) -> tuple:
+def map_relations(record: dict, shape: tuple[str, ...], slot_of: dict[int, int]) -> tuple:
     """For each "N <preposition> (D) N" of the shape whose two slots are grounded in the record's map:
-    (slot a, slot b, near?). Unrelated pairs are left out: they decide no attachment."""
+    (slot a, slot b, near?). Unrelated pairs are left out: they decide no attachment. ``shape`` and ``slot_of``
+    are what ``slots(record)`` gives."""
     if not record.get("map"):
         return ()
-    shape = slots(record)[0]
     entities = {e.atom: e for e in SemanticMap.from_json(record["map"]).entities}
     grounded: dict[int, object] = {}
     for link in record.get("groundings", []):
@@ -92,18 +92,18 @@ def map_relations(record: dict, slot_of: dict[int, int]) -> tuple:
         if entity is not None and link["token"] in slot_of:
             grounded.setdefault(slot_of[link["token"]], entity)
     out = []
-    for a in grounded:
+    for a, entity in grounded.items():
         b = a + 2 + (a + 2 < len(shape) and shape[a + 2] == DETERMINER)
         linker = shape[a + 1] if a + 1 < len(shape) else None
         if linker not in (None, SLOT, DETERMINER) and b in grounded and shape[b] == SLOT:
-            out.append((a, b, is_near(grounded[a], grounded[b])))
+            out.append((a, b, is_near(entity, grounded[b])))
     return tuple(sorted(out))
 
 
 def alike_key(record: dict) -> tuple:
     """What a parser reads of a command: its shape of words and the map's near/far among its slots."""
     shape, slot_of = slots(record)
-    return shape, map_relations(record, slot_of)
+    return shape, map_relations(record, shape, slot_of)
 
 
 def inconsistent_groups(records: list[dict]) -> list[dict]:
@@ -112,7 +112,7 @@ def inconsistent_groups(records: list[dict]) -> list[dict]:
     groups: dict[tuple, dict[tuple, list[str]]] = defaultdict(lambda: defaultdict(list))
     for record in records:
         shape, slot_of = slots(record)
-        groups[(shape, map_relations(record, slot_of))][reading(record, slot_of)].append(record["id"])
+        groups[(shape, map_relations(record, shape, slot_of))][reading(record, slot_of)].append(record["id"])
     out = []
     for (shape, _), by_reading in groups.items():
         if len(by_reading) < 2:
@@ -137,6 +137,7 @@ def ceiling(records: list[dict]) -> dict:
             "groups": groups}
 
 
-def unavoidable_ids(records: list[dict]) -> set[str]:
-    """The ids outside their group's most frequent reading (the taxonomy's "annotation inconsistency")."""
-    return {i for g in inconsistent_groups(records) for ids in g["readings"][1:] for i in ids}
+def unavoidable_ids(groups: list[dict]) -> set[str]:
+    """The ids outside their group's most frequent reading (the taxonomy's "annotation inconsistency"), from
+    ``inconsistent_groups`` (or ``ceiling(...)["groups"]``)."""
+    return {i for g in groups for ids in g["readings"][1:] for i in ids}
