@@ -99,3 +99,89 @@ def test_with_a_map_the_reading_the_map_bears_out_wins_and_confidence_breaks_tie
     # a map that names nothing of the command gives no evidence: the confidences decide
     elsewhere = {"entities": [e for e in HOUSE["entities"] if e["atom"] == "couch_1"]}
     assert guided([elsewhere])["command"] == split
+
+
+# ---------------------------------------------------------------- reranking where the two sides disagree
+
+class Readings(Stub):
+    """A grammar side with n-best readings: (command, score) pairs, the first its parse."""
+
+    def __init__(self, readings, confidence=0.5):
+        super().__init__([result(readings[0][0], confidence)])
+        self.readings = readings
+
+    def nbest(self, sentence, semantic_map=None, n=8):
+        return self.readings[:n]
+
+
+class Scorer(Stub):
+    """A decoder whose log-probabilities of replies are fixed per reply text; records what it scored."""
+
+    def __init__(self, reply, logps):
+        super().__init__([reply])
+        self.logps, self.scored = logps, []
+
+    def score(self, sentences, replies):
+        self.scored += replies
+        return [self.logps[r] for r in replies]
+
+
+BRING = {"frames": [{"frame": "Bringing", "elements": {"Theme": "the mug", "Goal": "to the kitchen"}}]}
+
+
+def test_rerank_weighs_the_llm_and_the_grammar_over_every_candidate():
+    """Readings GO (score -1.0) and TAKE (-1.5); the LLM answered BRING, which the grammar did not read, so it
+    scores as the last reading. Log-probabilities GO -5, TAKE -1, BRING -2: GO -5 + 0 = -5, TAKE -1 - 0.5 = -1.5,
+    BRING -2 - 0.5 = -2.5, so TAKE, the grammar's second reading, wins, with half the lower side's confidence."""
+    from robocmd.guided import Rerank
+
+    logps = {canonical_text(GO): -5.0, canonical_text(TAKE): -1.0, canonical_text(BRING): -2.0}
+    decoder = Scorer(result(BRING, 0.8, "constrained"), logps)
+    method = GuidedMethod(Readings([(GO, -1.0), (TAKE, -1.5)], 0.9), decoder, 1.0, 1.0, Rerank(grammar_weight=1.0))
+    out = method.predict_many(["x"])[0]
+    assert out["command"] == TAKE and out["confidence"] == pytest.approx(0.4)
+    assert out["attempts"][-1]["chose"] == "grammar_nlu" and out["attempts"][-1]["rerank"][canonical_text(TAKE)] == -1.5
+    # a heavier grammar weight keeps the grammar's best reading: GO -5, TAKE -1 - 5 = -6, BRING -2 - 5 = -7
+    decoder.scored = []
+    method.rerank = Rerank(grammar_weight=10.0)
+    assert method.predict_many(["x"])[0]["command"] == GO
+    assert sorted(decoder.scored) == sorted(logps)
+
+
+def test_rerank_leaves_agreement_and_abstention_alone():
+    """Nothing is scored where the two agree, or where one side gives no frames (a non-command stays refused)."""
+    from robocmd.guided import Rerank
+
+    agree = GuidedMethod(Readings([(GO, -1.0), (TAKE, -2.0)]), Scorer(result(GO, 0.6, "constrained"), {}),
+                         1.0, 1.0, Rerank())
+    assert agree.predict_many(["x"])[0]["command"] == GO and agree.decoder.scored == []
+    refuse = GuidedMethod(Readings([(NONE, 0.0)], 0.9), Scorer(result(TAKE, 0.1, "constrained"), {}), 1.0, 1.0, Rerank())
+    out = refuse.predict_many(["x"])[0]
+    assert out["command"] == NONE and refuse.decoder.scored == []
+
+
+def test_rerank_fit_weight_reads_the_map():
+    """The mug is on the table: with the map, the one-Theme reading (fit +1) beats the LLM's split (fit -1),
+    though the LLM finds the split likelier; without a map, the LLM's likelier answer wins."""
+    from test_nlu_map import HOUSE
+
+    from robocmd.guided import Rerank
+
+    whole = {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug on the table"}}]}
+    split = {"frames": [{"frame": "Bringing", "elements": {"Theme": "the mug", "Goal": "on the table"}}]}
+    logps = {canonical_text(whole): -3.0, canonical_text(split): -1.0}
+
+    def guided(maps):
+        method = GuidedMethod(Readings([(whole, -1.0)]), Scorer(result(split, 0.9, "constrained"), logps),
+                              1.0, 1.0, Rerank(fit_weight=4.0))
+        return method.predict_many(["take the mug on the table"], maps)[0]["command"]
+
+    assert guided([HOUSE]) == whole and guided(None) == split
+
+
+@pytest.mark.parametrize("bad", [{"readings": 0}, {"grammar_weight": -1.0}, {"fit_weight": -0.5}])
+def test_rerank_rejects_bad_settings(bad):
+    from robocmd.guided import Rerank
+
+    with pytest.raises(ValueError, match="guided.rerank"):
+        Rerank(**bad)

@@ -40,7 +40,7 @@ from pathlib import Path
 from lark import Token, UnexpectedInput
 
 from robocmd.config import LEXICON_FILE
-from robocmd.grounding.map_fit import MapFit
+from robocmd.grounding.map_fit import LOCATIVE, MapFit
 from robocmd.language.command import EMPTY_COMMAND, ActionList, CommandError, canonical_text, load_action_list, validate
 from robocmd.language.results import attempt, result
 from robocmd.nlu.earley import build_parser, first_terminals
@@ -92,9 +92,12 @@ class GrammarNLU:
     # -- parsing
 
     def readings(self, words: list[str], tokens: list[Token], forest) -> list:
-        """The (score, items) readings of a parse forest, best first (robocmd.nlu.forest.Readings)."""
-        return Readings(self.frame_score, self.frame_names, self.element_names, self.params.beam,
-                        words, tokens).readings(forest)
+        """The (score, items) readings of a parse forest, best first (robocmd.nlu.forest.Readings); an
+        existential "there" ("there is a radio next to the bed") is never an element (``_names_there``)."""
+        readings = Readings(self.frame_score, self.frame_names, self.element_names, self.params.beam,
+                            words, tokens).readings(forest)
+        kept = [r for r in readings if not _names_there(words, r[1])]
+        return kept or readings
 
     def _parse(self, words: list[str], tokens: list[Token] | None = None, start: str = "start") -> list:
         """The readings of ``words`` (score, items), best first; [] when the grammar rejects them."""
@@ -150,6 +153,7 @@ class GrammarNLU:
             for element, s, e in elements:
                 values.setdefault(element, []).append(" ".join(words[s:e]))
             frames.append({"frame": name, "elements": values})
+            frames.extend(located_clauses(values))
             first = False
         return {"frames": frames}
 
@@ -197,6 +201,46 @@ class GrammarNLU:
             return [self.predict(s) for s in sentences]
         return [self.predict(s, m) for s, m in zip(sentences, maps, strict=True)]
 
+    def nbest(self, sentence: str, semantic_map=None, n: int = 8) -> list[tuple[dict, float]]:
+        """Up to ``n`` distinct valid commands of the sentence's readings, best first, each with its score (the
+        readings' log score, plus map_weight * fit with a map); those of a partial parse cover its most words.
+        [] where ``predict`` would not parse (a question, no action verb, no reading). The first is
+        ``predict``'s command whenever that one is a parse; the rest are what the grammar would say next
+        (robocmd.guided reranks them)."""
+        words = tokenize(sentence) if isinstance(sentence, str) else []
+        if not words or len(words) > self.params.max_words:
+            return []
+        if sentence.strip().endswith("?") and words[0] in QUESTION_WORDS:
+            return []
+        verb = self.gate.action_verb(words)
+        if verb is not None and self.gate.knows_nothing_after(words, verb):
+            return []
+        fit = MapFit(semantic_map) if semantic_map is not None and self.params.map_weight else None
+        readings = self._parse(words)
+        if not readings:
+            found = self._fallback(words)
+            readings = found[0] if found else []
+        readings = self._rescored(words, readings, fit)
+        if not readings:
+            return []
+        cover = _cover(readings[0])
+        out: list[tuple[dict, float]] = []
+        seen: set[str] = set()
+        for score, items in readings:
+            if _cover((score, items)) != cover:
+                continue
+            try:
+                command = validate(canonical_text(self._command(words, items)), self.actions)
+            except CommandError:
+                continue
+            key = canonical_text(command)
+            if key not in seen and command["frames"]:
+                seen.add(key)
+                out.append((command, score))
+                if len(out) == n:
+                    break
+        return out
+
     def _rescored(self, words: list[str], readings: list, fit: MapFit | None) -> list:
         """The readings re-ranked by score + map_weight * fit (robocmd.grounding.map_fit); as they are without a map.
         Most words covered still comes first (a partial parse's readings differ in coverage)."""
@@ -236,6 +280,36 @@ class GrammarNLU:
         if verb is None:  # a statement's shape, but the grammar reads no statement in it
             return EMPTY_COMMAND, "abstain", "not a command: no action verb", self.gate.abstain_confidence(words)
         return EMPTY_COMMAND, "fallback", "no part of the sentence matches the command grammar", 0.0
+
+
+RELATIVES = frozenset({"that", "which"})
+COPULAS = frozenset({"is", "are", "'s"})
+
+
+def located_clauses(values: dict[str, list[str]]) -> list[dict]:
+    """A Being_located frame for each relative clause that places an element's head, HuRIC's way:
+    "the mug that is on the table" -> {"Theme": "that", "Location": "on the table"}, after the frame that
+    holds it (9 of 9 such clauses in the 590 train and dev commands; the grammar's frames never read one).
+    The Location runs from the locative word to the value's end."""
+    frames = []
+    for value in (v for vs in values.values() for v in vs):
+        w = value.split()
+        for k in range(1, len(w) - 2):
+            if w[k] in RELATIVES and w[k + 1] in COPULAS and w[k + 2] in LOCATIVE:
+                frames.append({"frame": "Being_located", "elements": {"Theme": [w[k]], "Location": [" ".join(w[k + 2:])]}})
+                break
+    return frames
+
+
+def _names_there(words: list[str], items: tuple) -> bool:
+    """Whether a reading makes the "there" of "there is / are / 's" an element of its own. HuRIC never does: its
+    12 commands that open so are all Being_located, the thing as Theme ("there is [a radio] [next to the bed]"),
+    while the grammar's Being_in_category template also reads "[there] is [a radio next to the bed]"."""
+    for k in range(len(words) - 1):
+        if words[k] == "there" and words[k + 1] in COPULAS:
+            if any(item[0] == "frame" and any(s == k and e == k + 1 for _, s, e in item[2]) for item in items):
+                return True
+    return False
 
 
 def _cover(reading: tuple) -> tuple[int, int]:
