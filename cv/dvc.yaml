@@ -32,9 +32,11 @@ stages:
     wdir: ..
     cmd: python stages/cv_report.py
     params: [cv, evaluate]
-    deps: [stages/cv_report.py, stages/_cv.py, stages/_params.py, robocmd, grammars, data/cv]
+    deps: [stages/cv_report.py, stages/_cv.py, stages/_params.py, robocmd, grammars, data/cv, data/huric.jsonl,
+           data/split/test.jsonl]
     outs:
       - metrics/cv.json: {cache: false}
+      - metrics/cv_errors.json: {cache: false}   # the error taxonomy of the out-of-fold answers outside the test split
       - data/cv_pooled   # every method's out-of-fold predictions, one file each: `robocmd compare` reads them
       - plots/cv_reliability.csv: {cache: false}
     plots:

@@ -184,9 +184,34 @@ def cv_pairs(root: Path) -> str:
     return table(["row - column (points)"] + [f"`{n}`" for n in ranking], rows)
 
 
+ERROR_COLUMNS = ("guided_map", "grammar_nlu_map", "constrained_map")  # guided and its two sides, with the map
+
+
+def cv_errors(root: Path) -> str:
+    """guided's errors and its two sides' by category (metrics/cv_errors.json: the CV's out-of-fold answers outside
+    the test split), then the annotation-inconsistency ceiling over those commands."""
+    path = root / "metrics/cv_errors.json"
+    if not path.exists():
+        return "(no metrics/cv_errors.json yet: `.venv/bin/dvc repro cv/dvc.yaml` writes it)"
+    figures = json.loads(path.read_text())
+    methods = {n: figures["methods"][n] for n in ERROR_COLUMNS if n in figures["methods"]}
+    rows = [[category] + [str(m["categories"][category]["errors"]) for m in methods.values()]
+            for category in next(iter(methods.values()))["categories"]]
+    rows.append(["**wrong, of commands**"] + [f"{m['errors']} of {m['commands']}" for m in methods.values()])
+    bound = figures["ceiling"]
+    return (table(["error"] + [f"`{n}`" for n in methods], rows) +
+            f"\n\nAnnotation inconsistency over these {bound['commands']} commands: {_count(bound['inconsistent_groups'], 'group')}"
+            f" of twins annotated two ways, {_count(bound['unavoidable_errors'], 'unavoidable error')}, an exact-match "
+            f"ceiling of {bound['ceiling']:.4f}.")
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" + ("" if n == 1 else "s")
+
+
 TABLES: dict[str, Callable[[Path], str]] = {
     "results": results, "seed_spread": seed_spread, "test_split": test_split, "trust": trust, "map_test": map_test,
-    "cv_methods": cv_methods, "cv_best": cv_best, "cv_pairs": cv_pairs,
+    "cv_methods": cv_methods, "cv_best": cv_best, "cv_pairs": cv_pairs, "cv_errors": cv_errors,
 }
 GROUPS = {"cv": ["cv_methods", "cv_best", "cv_pairs"]}
 

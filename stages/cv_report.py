@@ -10,7 +10,9 @@ For every method (and each with-map run) over the pooled out-of-fold commands (e
 - "comparisons": every pair, paired on the pooled commands (robocmd.evaluation.compare.compare_scores: EM difference,
   its interval, McNemar p, wins), and "ranking": the methods by mean CV exact match.
 Also data/cv_pooled/<method>.jsonl (the pooled predictions, for `robocmd compare A B --reference
-data/huric.jsonl`) and plots/cv_reliability.{csv,png} (the cross-fitted confidences).
+data/huric.jsonl`), plots/cv_reliability.{csv,png} (the cross-fitted confidences), and metrics/cv_errors.json: each
+method's error taxonomy on the commands outside the test split (the 590 where designs are chosen), with the
+annotation-inconsistency ceiling over them (robocmd.evaluation.taxonomy, robocmd.evaluation.inconsistency).
 """
 
 from __future__ import annotations
@@ -22,8 +24,10 @@ from _params import ROOT, section
 
 from robocmd.corpus.jsonl import read_jsonl, write_json, write_jsonl
 from robocmd.evaluation.compare import compare_scores
+from robocmd.evaluation.inconsistency import ceiling, unavoidable_ids
 from robocmd.evaluation.plots import write_reliability
 from robocmd.evaluation.stats import bootstrap_interval, expected_calibration_error
+from robocmd.evaluation.taxonomy import taxonomy
 from robocmd.evaluation.thresholds import cross_fitted_powers, raw_confidence
 from robocmd.language.confidence import calibrated
 
@@ -85,18 +89,34 @@ def comparison(name_a: str, name_b: str, scores_a: list[dict], scores_b: list[di
             "conclusion": em["conclusion"]}
 
 
+def errors(pooled: dict[str, list[dict]]) -> dict:
+    """The error taxonomy (robocmd.evaluation.taxonomy) of each method's out-of-fold answers on the commands outside
+    the test split, where designs are chosen, and the annotation-inconsistency ceiling over them."""
+    test = {r["id"] for r in read_jsonl(ROOT / "data/split/test.jsonl", required=("id",))}
+    kept = [r for r in read_jsonl(ROOT / "data/huric.jsonl", required=("id", "tokens", "frames", "command"))
+            if r["id"] not in test]
+    bound = ceiling(kept)
+    inconsistent, golds = unavoidable_ids(bound["groups"]), {r["id"]: r["command"] for r in kept}
+    methods = {}
+    for name, rows in pooled.items():
+        said = {p["id"]: p.get("command") for p in rows if p["id"] in golds}
+        methods[name] = taxonomy(said, {i: golds[i] for i in said}, inconsistent)
+    return {"ceiling": bound, "methods": methods}
+
+
 def main() -> None:
     cv = cv_params()
     ev = section("evaluate")
     report = {"folds": len(cv.folds), "methods": {}}
-    pooled_scores, fitted_scores = {}, {}
+    pooled_scores, fitted_scores, pooled = {}, {}, {}
     for name in cv.reported():
         predictions = [read_jsonl(ROOT / f"data/cv/{i}/predictions/{name}.jsonl") for i in cv.folds]
         scores = [read_jsonl(ROOT / f"data/cv/{i}/scores/{name}.jsonl") for i in cv.folds]
         calibrated, fitted_scores[name] = calibration(predictions, scores, ev)
         report["methods"][name] = {**figures(scores, ev), **calibrated}
         pooled_scores[name] = [s for fold in scores for s in fold]
-        write_jsonl(ROOT / f"data/cv_pooled/{name}.jsonl", [p for fold in predictions for p in fold])
+        pooled[name] = [p for fold in predictions for p in fold]
+        write_jsonl(ROOT / f"data/cv_pooled/{name}.jsonl", pooled[name])
         em, ece = report["methods"][name]["exact_match"], report["methods"][name]["ece_cross_fitted"]
         print(f"cv {name}: EM {em['mean']:.3f} [{em['low']:.3f}, {em['high']:.3f}] folds {em['folds']}; "
               f"cross-fitted ECE {ece['value']:.3f} [{ece['low']:.3f}, {ece['high']:.3f}]", flush=True)
@@ -104,6 +124,7 @@ def main() -> None:
     report["comparisons"] = [comparison(a, b, pooled_scores[a], pooled_scores[b], ev)
                              for a, b in combinations(report["ranking"], 2)]
     write_json(ROOT / "metrics/cv.json", report)
+    write_json(ROOT / "metrics/cv_errors.json", errors(pooled))
     write_reliability({m: [s for fold in rows for s in fold] for m, rows in fitted_scores.items()},
                       ROOT / "plots/cv_reliability.csv", ev["calibration_bins"])
 
