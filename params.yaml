@@ -127,10 +127,6 @@ infer:
     grammar: {alpha: 0.5, min_verb_count: 1, min_slot_count: 1, beam: 24, head_weight: 1.0, max_words: 60, memo_size: 4096, map_weight: 3.0}
     grammar_power: 2.6     # = infer.grammar_nlu.confidence_power: the two confidences are compared calibrated
     llm_power: 2.0         # = infer.constrained.confidence_power
-    # where the two sides disagree: the grammar's best readings and the LLM's answer, scored by LLM log-probability
-    # + grammar_weight * grammar score + fit_weight * map fit (robocmd/guided.py Rerank; null = off). Chosen on
-    # the CV's out-of-fold answers for the train and dev commands (docs/methods.md, "guided")
-    rerank: {readings: 8, grammar_weight: 1.0, fit_weight: 4.0}
     base_model: models/base
     batch_size: 33
     max_new_tokens: 80

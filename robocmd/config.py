@@ -38,7 +38,7 @@ BASE_MODEL_DIR = "models/base"         # stage base_model's output: every LLM me
 LEXICON_FILE = "data/lexicon.json"     # stage lexicon's output (params.yaml lexicon.output; a test keeps them equal)
 ADAPTER_DIR = "models/adapters/smollm2-lora"  # stage train's output (dvc.yaml vars: adapter; a test keeps them equal)
 PARSER_OPTIONS = ("confidence_power", "min_confidence")  # CommandParser's own options; the rest are the method's
-GUIDED_OPTIONS = ("lexicon", "grammar", "grammar_power", "llm_power", "rerank")  # guided's own, beside its decoder's LLMOptions
+GUIDED_OPTIONS = ("lexicon", "grammar", "grammar_power", "llm_power")  # guided's own, beside its decoder's LLMOptions
 LLM_METHODS = ("zero_shot", "finetuned", "hybrid", "constrained", "guided")
 # the artefacts each method loads, as stage infer receives them from dvc.yaml (the CLI's defaults with a params file)
 ARTEFACTS = {"grammar_nlu": ("lexicon",), "zero_shot": ("base_model",), "finetuned": ("base_model", "adapter"),

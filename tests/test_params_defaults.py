@@ -40,12 +40,6 @@ def test_grammar_settings_build_the_nluparams_defaults(method):
     assert nlu_params(PARAMS, method) == NLUParams()
 
 
-def test_guided_rerank_builds_the_rerank_defaults():
-    from robocmd.guided import Rerank
-
-    assert Rerank(**PARAMS["infer"]["guided"]["rerank"]) == Rerank()
-
-
 def test_a_changed_value_is_seen():
     """The equality above can fail: one changed value gives another object."""
     from robocmd.llm.methods import LLMOptions

@@ -194,15 +194,6 @@ class ConstrainedDecoder:
             starts.append(seq)
         return [*starts, whole]
 
-    def score(self, sentences: list[str], replies: list[str]) -> list[float]:
-        """The model's log-probability of each reply (a command's text) to its sentence, unconstrained
-        (robocmd.decoding.score): how robocmd.guided weighs the grammar's readings."""
-        from robocmd.decoding.score import reply_logprobs
-        from robocmd.llm.prompts import chat_messages
-
-        return reply_logprobs(self.model, self.tokenizer, [chat_messages(s) for s in sentences], replies,
-                              batch_size=self.options.batch_size, share_prefix=self.options.share_prefix)
-
     def predict_many(self, sentences: list[str], drafts: list[str] | None = None) -> list[dict]:
         """Per sentence ``{"output", "command", "attempts", "confidence"}`` (``drafts``: see ``generate``)."""
         self.stats["commands"] += len(sentences)

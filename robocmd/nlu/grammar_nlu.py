@@ -201,46 +201,6 @@ class GrammarNLU:
             return [self.predict(s) for s in sentences]
         return [self.predict(s, m) for s, m in zip(sentences, maps, strict=True)]
 
-    def nbest(self, sentence: str, semantic_map=None, n: int = 8) -> list[tuple[dict, float]]:
-        """Up to ``n`` distinct valid commands of the sentence's readings, best first, each with its score (the
-        readings' log score, plus map_weight * fit with a map); those of a partial parse cover its most words.
-        [] where ``predict`` would not parse (a question, no action verb, no reading). The first is
-        ``predict``'s command whenever that one is a parse; the rest are what the grammar would say next
-        (robocmd.guided reranks them)."""
-        words = tokenize(sentence) if isinstance(sentence, str) else []
-        if not words or len(words) > self.params.max_words:
-            return []
-        if sentence.strip().endswith("?") and words[0] in QUESTION_WORDS:
-            return []
-        verb = self.gate.action_verb(words)
-        if verb is not None and self.gate.knows_nothing_after(words, verb):
-            return []
-        fit = MapFit(semantic_map) if semantic_map is not None and self.params.map_weight else None
-        readings = self._parse(words)
-        if not readings:
-            found = self._fallback(words)
-            readings = found[0] if found else []
-        readings = self._rescored(words, readings, fit)
-        if not readings:
-            return []
-        cover = _cover(readings[0])
-        out: list[tuple[dict, float]] = []
-        seen: set[str] = set()
-        for score, items in readings:
-            if _cover((score, items)) != cover:
-                continue
-            try:
-                command = validate(canonical_text(self._command(words, items)), self.actions)
-            except CommandError:
-                continue
-            key = canonical_text(command)
-            if key not in seen and command["frames"]:
-                seen.add(key)
-                out.append((command, score))
-                if len(out) == n:
-                    break
-        return out
-
     def _rescored(self, words: list[str], readings: list, fit: MapFit | None) -> list:
         """The readings re-ranked by score + map_weight * fit (robocmd.grounding.map_fit); as they are without a map.
         Most words covered still comes first (a partial parse's readings differ in coverage)."""
@@ -302,9 +262,9 @@ def located_clauses(values: dict[str, list[str]]) -> list[dict]:
 
 
 def _names_there(words: list[str], items: tuple) -> bool:
-    """Whether a reading makes the "there" of "there is / are / 's" an element of its own. HuRIC never does: its
-    12 commands that open so are all Being_located, the thing as Theme ("there is [a radio] [next to the bed]"),
-    while the grammar's Being_in_category template also reads "[there] is [a radio next to the bed]"."""
+    """Whether a reading makes the "there" of "there is / are / 's" an element of its own. HuRIC never does: the
+    11 train and dev commands that open so are all Being_located, the thing as Theme ("there is [a radio] [next to
+    the bed]"), while the grammar's Being_in_category template also reads "[there] is [a radio next to the bed]"."""
     for k in range(len(words) - 1):
         if words[k] == "there" and words[k + 1] in COPULAS:
             if any(item[0] == "frame" and any(s == k and e == k + 1 for _, s, e in item[2]) for item in items):
