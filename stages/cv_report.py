@@ -100,7 +100,8 @@ def errors(pooled: dict[str, list[dict]]) -> dict:
     methods = {}
     for name, rows in pooled.items():
         said = {p["id"]: p.get("command") for p in rows if p["id"] in golds}
-        methods[name] = taxonomy(said, {i: golds[i] for i in said}, inconsistent)
+        if said:  # a reduced run's sample may fall in the test split whole
+            methods[name] = taxonomy(said, {i: golds[i] for i in said}, inconsistent)
     return {"ceiling": bound, "methods": methods}
 
 

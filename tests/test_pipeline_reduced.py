@@ -140,6 +140,10 @@ def test_cross_validation_reduced(reproduced):
         fitted = cv["methods"][name]["ece_cross_fitted"]
         assert len(cv["methods"][name]["powers"]) == 2 and 0 <= fitted["low"] <= fitted["high"] <= 1
     assert (project / "plots/cv_reliability.png").stat().st_size > 0
+    errors = json.loads((project / "metrics/cv_errors.json").read_text())  # the taxonomy outside the test split
+    assert set(errors["methods"]) <= set(names) and errors["ceiling"]["commands"] > 0
+    for name, counts in errors["methods"].items():
+        assert counts["errors"] == sum(c["errors"] for c in counts["categories"].values()), name
     for method, figures in cv["methods"].items():
         assert figures["n"] == 20, method  # the two test folds partition the 20 commands
         em = figures["exact_match"]
