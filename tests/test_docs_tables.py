@@ -66,7 +66,12 @@ def test_a_moved_figure_is_caught(project):
 
 def test_a_hand_edit_is_caught(project):
     page = project / "README.md"
-    page.write_text(page.read_text().replace("0.803 [0.771, 0.832]", "0.810 [0.771, 0.832]", 1))
+    text = page.read_text()
+    row = next(line for line in text[text.index("<!-- table results"):].splitlines() if line.startswith("| `"))
+    figure = row.split(" | ")[1]  # the first method's first figure, whatever the metrics say today
+    edited = row.replace(figure, "0.999" + figure[5:], 1)
+    assert edited != row
+    page.write_text(text.replace(row, edited, 1))
     assert "README.md: table results" in docs_tables.stale(project)
 
 
