@@ -16,8 +16,7 @@ import json
 from pathlib import Path
 
 from robocmd.corpus.jsonl import read_jsonl
-from robocmd.evaluation.inconsistency import ceiling, unavoidable_ids
-from robocmd.evaluation.taxonomy import CATEGORIES, taxonomy
+from robocmd.evaluation.taxonomy import CATEGORIES, error_report
 
 
 def method_name(path: Path) -> str:
@@ -35,23 +34,21 @@ def main() -> None:
     records = read_jsonl(args.records, required=("id", "tokens", "frames", "command"))
     left_out = {r["id"] for r in read_jsonl(args.exclude, required=("id",))} if args.exclude else set()
     kept = [r for r in records if r["id"] not in left_out]
-    bound = ceiling(kept)
-    inconsistent = unavoidable_ids(bound["groups"])
-    results = {}
+    answers = {method_name(path): {p["id"]: p.get("command") for p in read_jsonl(path, required=("id",))}
+               for path in args.predictions}
+    report = error_report(kept, answers)
+    bound, results = report["ceiling"], report["methods"]
     for path in args.predictions:
-        said = {p["id"]: p.get("command") for p in read_jsonl(path, required=("id",))}
-        golds = {r["id"]: r["command"] for r in kept if r["id"] in said}
-        if not golds:
+        if method_name(path) not in results:
             raise SystemExit(f"{path}: none of its ids is among the {len(kept)} commands of {args.records} "
                              f"outside {args.exclude}; give predictions of those commands")
-        results[method_name(path)] = taxonomy(said, golds, inconsistent)
     names = list(results)
     if names:
         print_table(results, names)
     print(f"Annotation inconsistency over the {bound['commands']} commands: {bound['inconsistent_groups']} groups, "
           f"{bound['unavoidable_errors']} unavoidable errors, exact-match ceiling {bound['ceiling']:.4f}.")
     if args.json:
-        args.json.write_text(json.dumps({"ceiling": bound, "methods": results}, indent=2) + "\n")
+        args.json.write_text(json.dumps(report, indent=2) + "\n")
 
 
 def print_table(results: dict, names: list[str]) -> None:

@@ -24,10 +24,9 @@ from _params import ROOT, section
 
 from robocmd.corpus.jsonl import read_jsonl, write_json, write_jsonl
 from robocmd.evaluation.compare import compare_scores
-from robocmd.evaluation.inconsistency import ceiling, unavoidable_ids
 from robocmd.evaluation.plots import write_reliability
 from robocmd.evaluation.stats import bootstrap_interval, expected_calibration_error
-from robocmd.evaluation.taxonomy import taxonomy
+from robocmd.evaluation.taxonomy import error_report
 from robocmd.evaluation.thresholds import cross_fitted_powers, raw_confidence
 from robocmd.language.confidence import calibrated
 
@@ -95,14 +94,8 @@ def errors(pooled: dict[str, list[dict]]) -> dict:
     test = {r["id"] for r in read_jsonl(ROOT / "data/split/test.jsonl", required=("id",))}
     kept = [r for r in read_jsonl(ROOT / "data/huric.jsonl", required=("id", "tokens", "frames", "command"))
             if r["id"] not in test]
-    bound = ceiling(kept)
-    inconsistent, golds = unavoidable_ids(bound["groups"]), {r["id"]: r["command"] for r in kept}
-    methods = {}
-    for name, rows in pooled.items():
-        said = {p["id"]: p.get("command") for p in rows if p["id"] in golds}
-        if said:  # a reduced run's sample may fall in the test split whole
-            methods[name] = taxonomy(said, {i: golds[i] for i in said}, inconsistent)
-    return {"ceiling": bound, "methods": methods}
+    # a reduced run's sample may fall in the test split whole: error_report leaves such a method out
+    return error_report(kept, {name: {p["id"]: p.get("command") for p in rows} for name, rows in pooled.items()})
 
 
 def main() -> None:

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from collections import Counter
 
+from robocmd.evaluation.inconsistency import ceiling, unavoidable_ids
 from robocmd.evaluation.metrics import exact_match, normalize
 from robocmd.language.command import element_values, is_valid
 
@@ -108,3 +109,19 @@ def taxonomy(predictions: dict[str, dict | None], golds: dict[str, dict], incons
     return {"commands": len(golds), "errors": errors, "exact_match": round(1 - errors / len(golds), 4),
             "categories": {c: {"errors": counts[c], "share": round(counts[c] / errors, 3) if errors else 0.0,
                                "ids": examples.get(c, [])} for c in CATEGORIES}}
+
+
+def error_report(records: list[dict], answers: dict[str, dict[str, dict | None]]) -> dict:
+    """{"ceiling": the annotation-inconsistency figures of ``records``, "methods": each method's ``taxonomy``}.
+
+    ``records``: the commands counted (the corpus without its test split); ``answers``: per method, id -> predicted
+    command. Each method is counted on its ids among the records; a method with none of them is left out.
+    """
+    bound = ceiling(records)
+    inconsistent, golds = unavoidable_ids(bound["groups"]), {r["id"]: r["command"] for r in records}
+    methods = {}
+    for name, said in answers.items():
+        counted = {i: golds[i] for i in said if i in golds}
+        if counted:
+            methods[name] = taxonomy(said, counted, inconsistent)
+    return {"ceiling": bound, "methods": methods}
