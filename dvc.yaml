@@ -62,7 +62,9 @@ stages:
            robocmd/language/__init__.py, robocmd/llm/__init__.py, robocmd/text/__init__.py, robocmd/config.py,
            robocmd/files.py, robocmd/text/wrappers.py, robocmd/text/word_classes.py, robocmd/text/verb_forms.py,
            robocmd/text/normalize.py, robocmd/language/command.py, robocmd/language/semantic_map.py,
-           grammars/actions.yaml, grammars/command.lark, data/split/train.jsonl, data/split/noncommands_train.jsonl,
+           robocmd/grounding/__init__.py, robocmd/grounding/map_note.py, robocmd/grounding/names.py,
+           robocmd/grounding/map_index.py, robocmd/grounding/mention.py, robocmd/grounding/words.py,
+           robocmd/grounding/relations.py, grammars/actions.yaml, grammars/command.lark, data/split/train.jsonl, data/split/noncommands_train.jsonl,
            models/base]
     outs:
       - "${adapter}"

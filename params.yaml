@@ -40,6 +40,8 @@ train:  # LoRA SFT with TRL (robocmd/llm/training.py: TrainConfig documents ever
                                  # and the model learned a bias for {"frames": []} instead of telling them apart
   padding_free: true             # a batch is one row of its examples, each attending to itself only: no pad tokens
   noncommands_per_epoch: 300     # non-commands drawn afresh each epoch from the 783 of the train part (null: all)
+  map_prompt: 0.0                # share of the examples trained with the map line after the command (robocmd/grounding/
+                                 # map_note.py); the adapter then reads a command's map when it is given one
   gradient_checkpointing: false  # GPU memory saver; slower, so off on CPU
   quantize_4bit: false           # QLoRA (NF4, bitsandbytes, CUDA only): see params/llama3-8b.yaml
   optim: adamw_torch

@@ -21,6 +21,7 @@ below either method; this selector scored above both.
 from __future__ import annotations
 
 from robocmd.grounding.map_fit import MapFit
+from robocmd.grounding.map_note import map_notes
 from robocmd.language.command import canonical_text
 from robocmd.language.confidence import calibrated
 from robocmd.language.results import attempt, is_failure, result
@@ -43,10 +44,12 @@ class GuidedMethod:
 
     def predict_many(self, sentences: list[str], maps: list | None = None) -> list[dict]:
         """``maps``: one semantic map (or None) per sentence, for the grammar's side, where the map chooses
-        between readings (robocmd.grounding.map_fit); the decoder reads the words alone, as it was trained."""
+        between readings (robocmd.grounding.map_fit); the decoder reads the words alone, as it was trained, or
+        with the map line when its adapter was trained with it (robocmd.llm.methods.trained_with_map)."""
         parses = self.nlu.predict_many(sentences, maps)
         drafts = [p["output"] for p in parses] if self.decoder.options.draft_hint else None
-        replies = self.decoder.predict_many(sentences, drafts=drafts)
+        notes = map_notes(sentences, maps) if maps and getattr(self.decoder, "map_prompt", False) else None
+        replies = self.decoder.predict_many(sentences, drafts=drafts, notes=notes)
         return [self._select(p, r, m) for p, r, m in zip(parses, replies, maps or [None] * len(sentences))]
 
     def _select(self, parse: dict, reply: dict, semantic_map=None) -> dict:

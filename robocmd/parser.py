@@ -53,6 +53,7 @@ from pathlib import Path
 
 from robocmd.grounding.clarify import clarify, settle
 from robocmd.grounding.map_fit import MapFit
+from robocmd.grounding.map_note import map_notes
 from robocmd.grounding.reattach import reattach
 from robocmd.language.command import EMPTY_COMMAND, canonical_text, is_valid
 from robocmd.language.confidence import calibrated
@@ -242,6 +243,8 @@ class CommandParser:
             # a method that reads maps gets them only when there is one: without a map, the call of old
             reads_maps = uses_map(self.method)
             extra = {"maps": given} if any(m is not None for m in given) and reads_maps else {}
+            if any(m is not None for m in given) and getattr(self.method, "map_prompt", False):
+                extra["notes"] = map_notes(seen, given)  # an adapter trained with the map in its prompts
             try:
                 outputs = self.method.predict_many(seen, **extra)
             except Exception as err:  # a method bug must not reach the robot as an exception

@@ -114,7 +114,7 @@ class ConstrainedDecoder:
 
     def __init__(self, model, tokenizer, options=None, max_frames: int = MAX_FRAMES, mask_threads: int = MASK_THREADS,
                  drafter=None):
-        from robocmd.llm.methods import LLMOptions
+        from robocmd.llm.methods import LLMOptions, trained_with_map
         from robocmd.llm.prompts import chat_messages
 
         self.options = options or LLMOptions()
@@ -128,9 +128,11 @@ class ConstrainedDecoder:
         if self.options.share_prefix:
             warm_prefix(model, tokenizer, [chat_messages("a"), chat_messages("b")])
         self.stats = {"commands": 0, "steps": 0, "forced_tokens": 0, "mask_seconds": 0.0}
+        self.map_prompt = trained_with_map(self.options.adapter)  # the parser then passes map lines as ``notes``
 
     def generate(self, sentences: list[str], constrained: bool = True, fast_forward: bool | None = None,
-                 drafts: list[str] | None = None, speculative: bool | None = None):
+                 drafts: list[str] | None = None, speculative: bool | None = None,
+                 notes: list[str | None] | None = None):
         """Generations for the sentences (input order), under their grammars unless ``constrained=False``,
         and the constraint of each batch. With ``speculative`` (default: the options'), every drafter is
         checked by speculative decoding (robocmd.decoding.generate): ``drafts``, the reply text expected per sentence
@@ -155,7 +157,9 @@ class ConstrainedDecoder:
             drafts = None
         elif constrained:
             copies = [CommandCopies(self._copies(s), words(s), self.lltok, fallback=self.memory) for s in sentences]
-        generations = generate(self.model, self.tokenizer, [chat_messages(s) for s in sentences], o.decoding,
+        notes = notes or [None] * len(sentences)
+        generations = generate(self.model, self.tokenizer, [chat_messages(s, n) for s, n in zip(sentences, notes)],
+                               o.decoding,
                                batch_size=o.batch_size, constraint_for_batch=constraint_for if constrained else None,
                                share_prefix=o.share_prefix,
                                fast_forward=o.fast_forward if fast_forward is None else fast_forward,
@@ -194,12 +198,13 @@ class ConstrainedDecoder:
             starts.append(seq)
         return [*starts, whole]
 
-    def predict_many(self, sentences: list[str], drafts: list[str] | None = None) -> list[dict]:
-        """Per sentence ``{"output", "command", "attempts", "confidence"}`` (``drafts``: see ``generate``)."""
+    def predict_many(self, sentences: list[str], drafts: list[str] | None = None,
+                     notes: list[str | None] | None = None) -> list[dict]:
+        """Per sentence ``{"output", "command", "attempts", "confidence"}`` (``drafts``, ``notes``: see ``generate``)."""
         self.stats["commands"] += len(sentences)
         if drafts is None and self.drafter is not None and self.options.speculative:
             drafts = [d["output"] for d in self.drafter.predict_many(sentences)]
-        generations, where = self.generate(sentences, drafts=drafts)
+        generations, where = self.generate(sentences, drafts=drafts, notes=notes)
         results = []
         for g, (c, r) in zip(generations, where):
             body = [t for t in g.tokens if t != self.lltok.eos_token]

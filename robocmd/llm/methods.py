@@ -122,6 +122,15 @@ def load_llm(options: LLMOptions, with_adapter: bool):
     return model, tokenizer
 
 
+def trained_with_map(adapter: str | Path | None) -> bool:
+    """Whether the adapter was trained with the map in its prompts (train.map_prompt > 0, its train_config.json):
+    then a command that comes with a map is asked with the map line (robocmd.grounding.map_note), as trained."""
+    config = Path(adapter) / "train_config.json" if adapter else None
+    if config is None or not config.is_file():
+        return False
+    return float(json.loads(config.read_text(encoding="utf-8")).get("map_prompt", 0.0)) > 0
+
+
 def _attempt(kind: str, round_: int, generation, error: str | None, notes=()) -> dict:
     return attempt(kind, generation.text if generation else None, error, round=round_,
                    notes=list(notes), new_tokens=generation.new_tokens if generation else 0,
@@ -149,6 +158,7 @@ class LLMMethod:
         # ``generator(conversations, processor_for_batch=None) -> [Generation]``; tests pass a scripted one.
         self.generator = generator or self._generate
         self.stats = {"commands": 0, "generate_seconds": 0.0, "feedback_rounds": 0}
+        self.map_prompt = trained_with_map(options.adapter)  # the parser then passes map lines as ``notes``
         if model is not None and options.share_prefix:
             warm_prefix(model, tokenizer, [chat_messages("a"), chat_messages("b")])
 
@@ -175,9 +185,11 @@ class LLMMethod:
         self.stats["commands"] += len(sentences)
         return [" ".join(str(s).split())[:MAX_SENTENCE_CHARS] for s in sentences]
 
-    def predict_many(self, sentences: list[str]) -> list[dict]:
+    def predict_many(self, sentences: list[str], notes: list[str | None] | None = None) -> list[dict]:
+        """``notes``: a line after each command (the map line, when ``map_prompt``), or None for none."""
         sentences = self._prepared(sentences)
-        generations, failure = self._run([chat_messages(s) for s in sentences], desc=self.name)
+        notes = notes or [None] * len(sentences)
+        generations, failure = self._run([chat_messages(s, n) for s, n in zip(sentences, notes)], desc=self.name)
         results = []
         for g in generations:
             if g is None:
@@ -209,8 +221,9 @@ class HybridMethod(LLMMethod):
 
         return lambda idx: command_grammar.make_constraint(self.tokenizer, [sentences[i] for i in idx])
 
-    def predict_many(self, sentences: list[str]) -> list[dict]:
+    def predict_many(self, sentences: list[str], notes: list[str | None] | None = None) -> list[dict]:
         sentences = self._prepared(sentences)
+        notes = notes or [None] * len(sentences)
         rounds = self.options.max_feedback_rounds
         attempts: list[list[dict]] = [[] for _ in sentences]
         commands: list[dict | None] = [None] * len(sentences)
@@ -231,12 +244,12 @@ class HybridMethod(LLMMethod):
                 break
             if round_ == 0:
                 # round 0 asks for every command, so batch indices are sentence indices
-                conversations = [chat_messages(s) for s in sentences]
+                conversations = [chat_messages(s, n) for s, n in zip(sentences, notes)]
                 kwargs, desc = {"constraint_for_batch": processor}, "hybrid"
             else:
                 self.stats["feedback_rounds"] += len(todo)
-                conversations = [feedback_messages(sentences[i], replies[i] or "", errors[i] or "", self.actions)
-                                 for i in todo]
+                conversations = [feedback_messages(sentences[i], replies[i] or "", errors[i] or "", self.actions,
+                                                   notes[i]) for i in todo]
                 kwargs, desc = ({"round_": round_} if self.options.feedback_temperature > 0 else {},
                                 f"hybrid feedback {round_}")
             generations, failure = self._run(conversations, desc=desc, **kwargs)

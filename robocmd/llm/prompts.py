@@ -24,11 +24,18 @@ from robocmd.language.command import ActionList, canonical_text, load_action_lis
 SYSTEM_PROMPT = "You are a home robot. Answer with the command's frames as compact JSON."
 
 
-def chat_messages(sentence: str) -> list[dict]:
-    """The system and user turns for one command (no assistant turn)."""
+def chat_messages(sentence: str, note: str | None = None) -> list[dict]:
+    """The system and user turns for one command (no assistant turn); ``note``, a line after the command: the
+    map in the prompt (robocmd.grounding.map_note), for an adapter trained with it (``train.map_prompt``).
+
+    Example:
+        >>> chat_messages("go to the kitchen", "Map: kitchen")[1]["content"]
+        'go to the kitchen\\nMap: kitchen'
+    """
+    text = " ".join(sentence.split())
     return [
         {"role": "system", "content": SYSTEM_PROMPT},
-        {"role": "user", "content": " ".join(sentence.split())},
+        {"role": "user", "content": text if note is None else f"{text}\n{' '.join(note.split())}"},
     ]
 
 
@@ -40,7 +47,8 @@ def target_text(command: dict) -> str:
 MAX_PREVIOUS_REPLY_CHARS = 600  # a runaway reply is cut: the LLM needs its start and the error, not all of it
 
 
-def feedback_messages(sentence: str, reply: str, error: str, actions: ActionList | None = None) -> list[dict]:
+def feedback_messages(sentence: str, reply: str, error: str, actions: ActionList | None = None,
+                      note: str | None = None) -> list[dict]:
     """The re-prompt after an invalid reply: the first two turns, the reply, and what was wrong with it.
 
     Example:
@@ -51,7 +59,7 @@ def feedback_messages(sentence: str, reply: str, error: str, actions: ActionList
     actions = actions or load_action_list()
     allowed = ", ".join(f"{frame}({', '.join(elements)})" for frame, elements in actions.element_rules.items())
     reply = " ".join(str(reply).split())[:MAX_PREVIOUS_REPLY_CHARS] or "(nothing)"
-    return chat_messages(sentence) + [
+    return chat_messages(sentence, note) + [
         {"role": "assistant", "content": reply},
         {"role": "user", "content": f"That is not a valid command: {error}. Allowed frames(elements): "
                                     f"{allowed}. Answer again with the JSON only."},
