@@ -66,6 +66,12 @@ infer:
     head_weight: 1.0    # weight of P(element | frame, head word); 0 = off (chosen by 5-fold CV on train)
     max_words: 60       # longer inputs -> {"frames": []} with a reason
     memo_size: 4096     # per-sentence result cache
+    pool_prepositions: [Path]  # an element whose prepositions in one frame open it in every frame that has it opened by
+                               # one: "by", "via" open Motion's Paths, so an Arriving Path too. Chosen on the CV's out-of-fold
+                               # train+dev answers (scripts/analysis/replay_guided.py): guided_map +1, none lost; every
+                               # element ([]: all) lost 3 Goals ("follow the person in front of you")
+    lone_words: true    # a word training saw only as a whole one-word element ("quickly", a Manner) does not end a noun
+                        # phrase ("walk to the stairs quickly"): guided_map +2, none lost (CV, as above)
     map_weight: 3.0     # with the robot's map: weight of the readings' map consistency (robocmd/grounding/map_fit.py); 0 = off.
                         # 5-fold CV on train (scripts/cv_nlu.py --map): EM 0.736 at 0, 0.750 at 1, 0.761 at 3 and 4, 0.755 at 6
     confidence_power: 2.6    # calibration: confidence = raw ** power, fitted on dev commands (scripts/tune_confidence.py)
@@ -126,7 +132,8 @@ infer:
   guided:  # grammar_nlu + constrained (robocmd/guided.py): the grammar's parse is the decoder's draft, the surer answer wins
     # grammar_nlu's side: infer.grammar_nlu's settings (tests/test_params_defaults.py keeps them equal); the lexicon and
     # the adapter are passed by dvc.yaml (stage infer_guided)
-    grammar: {alpha: 0.5, min_verb_count: 1, min_slot_count: 1, beam: 24, head_weight: 1.0, max_words: 60, memo_size: 4096, map_weight: 3.0}
+    grammar: {alpha: 0.5, min_verb_count: 1, min_slot_count: 1, beam: 24, head_weight: 1.0, max_words: 60, memo_size: 4096,
+              pool_prepositions: [Path], lone_words: true, map_weight: 3.0}
     grammar_power: 2.6     # = infer.grammar_nlu.confidence_power: the two confidences are compared calibrated
     llm_power: 2.0         # = infer.constrained.confidence_power
     base_model: models/base

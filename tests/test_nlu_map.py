@@ -23,7 +23,8 @@ def entity(atom, kind, refs, xyz):
 # the mug on the table (distance 1), the couch far from both (distance 5 from the mug), the kitchen far too
 HOUSE = {"entities": [entity("mug_1", "Mug", ["mug"], (1, 1, 0)), entity("table_1", "Table", ["table"], (1, 2, 0)),
                       entity("couch_1", "Couch", ["couch", "sofa"], (6, 1, 0)),
-                      entity("kitchen_1", "Kitchen", ["kitchen"], (1, 1.5, 0))]}
+                      entity("kitchen_1", "Kitchen", ["kitchen"], (1, 1.5, 0)),
+                      entity("daniele_1", "Person", ["person", "daniele"], (9, 9, 0))]}
 
 
 def frames(*frames):
@@ -46,6 +47,10 @@ def frames(*frames):
     (frames(("Bringing", {"Theme": "the mug on the table", "Goal": "on the couch"})), 2),
     (frames(("Taking", {"Theme": "the mug on the table on the couch"})), 0),        # +1 table, -1 couch
     (frames(("Taking", {"Theme": "it"}), ("Placing", {"Theme": "it", "Goal": "on the table"})), 0),  # pronouns: no evidence
+    # a thing is brought TO a person as its Beneficiary, never as a Goal (train split: 0 of 47 Bringing)
+    (frames(("Bringing", {"Theme": "the mug", "Goal": "to daniele"})), -1),
+    (frames(("Bringing", {"Theme": "the mug", "Beneficiary": "to daniele"})), 0),
+    (frames(("Motion", {"Goal": "to daniele"})), 0),                                # nothing moved: "go to daniele"
 ])
 def test_map_fit_by_hand(command, expected):
     assert MapFit(HOUSE)(command) == expected

@@ -1,11 +1,16 @@
 """grammar_nlu's readings, HuRIC's way: a relative clause that places its head is a Being_located frame of its own;
-an existential "there" is never an element."""
+an existential "there" is never an element; a Path opens with any Path's preposition; a word seen only as a
+whole element ends no noun phrase."""
 
 from __future__ import annotations
 
 import pytest
 
-from robocmd.nlu.grammar_nlu import _names_there, located_clauses
+from test_nlu import rec
+
+from robocmd.nlu.grammar import element_prepositions, lone_word_counts
+from robocmd.nlu.grammar_nlu import GrammarNLU, NLUParams, _names_there, located_clauses
+from robocmd.nlu.lexicon import build_lexicon
 
 
 @pytest.mark.parametrize("values, expected", [
@@ -36,3 +41,34 @@ def test_an_existential_there_is_never_an_element(elements, named):
     items = (("frame", "Being_located", tuple(elements), None),)
     assert _names_there(WORDS, items) is named
     assert _names_there("go there".split(), (("frame", "Motion", (("Goal", 1, 2),), None),)) is False
+
+
+# Motion's Paths open with "by"; Arriving's only with "through"; "quickly" was only ever a whole Manner
+PATHS = [
+    rec("go by the stairs", ("Motion", "go", [("Path", "by the stairs")])),
+    rec("go to the kitchen", ("Motion", "go", [("Goal", "to the kitchen")])),
+    rec("walk to the door quickly", ("Motion", "walk", [("Goal", "to the door"), ("Manner", "quickly")])),
+    rec("walk to the sofa", ("Motion", "walk", [("Goal", "to the sofa")])),
+    rec("walk to the bed", ("Motion", "walk", [("Goal", "to the bed")])),
+    rec("enter the house through the garage", ("Arriving", "enter", [("Goal", "the house"), ("Path", "through the garage")])),
+    rec("enter the kitchen", ("Arriving", "enter", [("Goal", "the kitchen")])),
+    rec("enter the bedroom", ("Arriving", "enter", [("Goal", "the bedroom")])),
+]
+
+
+def parse(sentence: str, **params) -> dict:
+    return GrammarNLU(build_lexicon(PATHS), NLUParams(**params)).predict(sentence)["command"]
+
+
+def test_a_path_opens_with_the_prepositions_of_paths_in_other_frames():
+    pooled = {"frames": [{"frame": "Arriving", "elements": {"Goal": "the house", "Path": "by the back door"}}]}
+    assert parse("enter the house by the back door") == pooled
+    assert parse("enter the house by the back door", pool_prepositions=()) != pooled   # "by" opened no Arriving Path
+    assert element_prepositions(build_lexicon(PATHS))["Path"] == {"by", "through"}
+
+
+def test_a_word_seen_only_as_a_whole_element_does_not_end_a_noun_phrase():
+    split = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the stairs", "Manner": "quickly"}}]}
+    assert parse("walk to the stairs quickly") == split
+    assert parse("walk to the stairs quickly", lone_words=False) != split
+    assert lone_word_counts(build_lexicon(PATHS)) == {"quickly": 1}

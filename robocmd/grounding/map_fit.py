@@ -11,6 +11,9 @@ the wine glass"); the map can. In HuRIC's gold commands (issue #19, train split)
 - a Goal names one far from the Theme (140 of 143 beyond NEAR_DISTANCE): nothing is brought where it
   already is. Exempt: a room (the map places a room at one point of a large area) and a region of a
   landmark ("to the left of the television", "to the side of the bathtub": a few steps may do).
+- a thing is brought to a person as its Beneficiary, not its Goal: of the train and dev commands' elements that
+  name a person of the map, 46 are a Bringing's Beneficiary and none a Goal of a frame that moves a thing, so
+  a Goal that names a person counts -1 when the frame moves a Theme ("take the screwdriver to daniele").
 
 ``MapFit(map)(command)`` counts, over these relations, +1 for each that the map bears out and -1 for each
 it contradicts; a relation whose words name no entity of the map counts 0 (no evidence, no penalty).
@@ -27,7 +30,7 @@ from __future__ import annotations
 
 from robocmd.grounding.mention import read_mention
 from robocmd.grounding.names import EntityNames
-from robocmd.grounding.words import PREPOSITIONS, ROOM_TYPES, is_room  # noqa: F401  (is_room: read from here too)
+from robocmd.grounding.words import PREPOSITIONS, ROOM_TYPES, is_person, is_room  # noqa: F401  (is_room: read from here too)
 from robocmd.grounding.words import words as _words
 from robocmd.language.command import element_values
 from robocmd.language.semantic_map import Entity, SemanticMap
@@ -87,6 +90,9 @@ class MapFit:
         for thing in MOVED_ROLES:
             for obj, _ in heads.get(thing, []):
                 for goal, region in heads.get("Goal", []):
+                    if any(is_person(g) for g in goal):  # a person is whom it is brought to, not where
+                        total += _vote(False)
+                        continue
                     if region or any(is_room(g) for g in goal):
                         continue
                     near = self._near(obj, goal)

@@ -45,18 +45,48 @@ def rule_names(actions: ActionList) -> tuple[dict[str, str], dict[str, str]]:
     return frames, elements
 
 
-def grammar_text(lexicon: dict, actions: ActionList, min_verb_count: int = 1, min_slot_count: int = 1) -> str:
+def grammar_text(lexicon: dict, actions: ActionList, min_verb_count: int = 1, min_slot_count: int = 1,
+                 pool_prepositions: tuple[str, ...] = (), lone_words: bool = False) -> str:
     """The whole grammar: grammars/nlu.lark (package data), then the rules generated from the lexicon."""
     return (GRAMMARS_DIR / "nlu.lark").read_text(encoding="utf-8") + "\n" + lexicon_rules(
-        lexicon, actions, min_verb_count, min_slot_count)
+        lexicon, actions, min_verb_count, min_slot_count, pool_prepositions, lone_words)
 
 
-def lexicon_rules(lexicon: dict, actions: ActionList, min_verb_count: int = 1, min_slot_count: int = 1) -> str:
+def element_prepositions(lexicon: dict) -> dict[str, set[str]]:
+    """Per element name, the prepositions that open it in any frame of training ("Path": by, through, via)."""
+    found: dict[str, set[str]] = {}
+    for elements in lexicon["slots"].values():
+        for element, sigs in elements.items():
+            for sig in sigs:
+                base = sig.split("+")[0]
+                if base.startswith("pp:") and re.fullmatch(r"[a-z]+", base[3:]):
+                    found.setdefault(element, set()).add(base[3:])
+    return found
+
+
+def lone_word_counts(lexicon: dict) -> dict[str, int]:
+    """Per word, how often training saw it as a whole one-word element ("quickly" as a Manner)."""
+    counts: dict[str, int] = {}
+    for elements in lexicon["slots"].values():
+        for sigs in elements.values():
+            for sig, n in sigs.items():
+                if sig.startswith("w:"):
+                    counts[sig[2:]] = counts.get(sig[2:], 0) + n
+    return counts
+
+
+def lexicon_rules(lexicon: dict, actions: ActionList, min_verb_count: int = 1, min_slot_count: int = 1,
+                  pool_prepositions: tuple[str, ...] = (), lone_words: bool = False) -> str:
     """The generated part of the grammar: frame templates, verbs and slots (Lark text).
 
     ``min_verb_count``: a verb evokes a frame when training saw it this often; ``min_slot_count``:
-    an element signature becomes a slot when seen this often.
+    an element signature becomes a slot when seen this often. ``pool_prepositions``: the elements that, where
+    training saw one opened by a preposition in this frame, may be opened by any preposition that opens it in
+    another frame (a Path: an Arriving Path "by the back door" when only Motion's Paths were opened by "by").
+    ``lone_words``: a word training saw only as a whole one-word element ("quickly") is not a noun, so it
+    does not end a noun phrase ("to the stairs quickly").
     """
+    pooled = {e: p for e, p in element_prepositions(lexicon).items() if e in pool_prepositions}
     frames = [f for f in sorted(lexicon["frames"]) if f in actions.element_rules]
     keywords: set[str] = set()
     lines, frame_alts = [], []
@@ -100,6 +130,8 @@ def lexicon_rules(lexicon: dict, actions: ActionList, min_verb_count: int = 1, m
                     continue
                 if alt not in alts:
                     alts.append(alt)
+            if el_preps:  # pooled: the element's prepositions in the other frames too, in a fixed order
+                el_preps += sorted(pooled.get(element, set()) - set(el_preps))
             if el_preps:  # one terminal for the prepositions that open this element
                 term = f"PREP_{f.upper()}__{_key(element).upper()}"
                 lines.append(f"{term}: " + " | ".join(_lit(p) for p in el_preps))
@@ -129,7 +161,9 @@ def lexicon_rules(lexicon: dict, actions: ActionList, min_verb_count: int = 1, m
         frame_alts.append(f"frame__{f}")
     closed = PREPOSITIONS | PRONOUNS | {"and", "or", "the", "a", "an", "is", "are", "left", "right", "front", "top",
                                          "back", "side", "close"}
-    nouns = sorted(w for w in keywords if w in lexicon["span_words"] and w not in closed and re.fullmatch(r"[a-z]+", w))
+    lone = lone_word_counts(lexicon) if lone_words else {}
+    nouns = sorted(w for w in keywords if lexicon["span_words"].get(w, 0) > lone.get(w, 0) and w not in closed
+                   and re.fullmatch(r"[a-z]+", w))
     lines.append("NOUN: " + " | ".join(_lit(w) for w in NOUN_KEYWORDS + [w for w in nouns if w not in NOUN_KEYWORDS]))
     lines.append("frame: " + (" | ".join(frame_alts) if frame_alts else '"frame__never__"'))
     return "\n".join(lines) + "\n"

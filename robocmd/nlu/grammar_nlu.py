@@ -64,7 +64,13 @@ class NLUParams:
     max_words: int = 60         # longer inputs are refused with a reason (HuRIC's longest is ~40)
     head_weight: float = 1.0    # weight of log P(element | frame, head word) / uniform in the score; 0 = off; 0 .. 2
     memo_size: int = 4096       # sentences whose result is kept (a repeated command is not parsed again); 0 = off
+    pool_prepositions: tuple[str, ...] = ("Path",)  # elements whose prepositions in one frame open them in the
+                                # others too (robocmd.nlu.grammar.lexicon_rules); () = none. Chosen on the CV
+    lone_words: bool = True     # a word seen only as a whole one-word element ("quickly") is no noun; chosen on the CV
     map_weight: float = 3.0     # weight of the map consistency (robocmd.grounding.map_fit) when a map is given; 0 = ignore the map; 1 .. 5
+
+    def __post_init__(self):  # params.yaml gives a list
+        object.__setattr__(self, "pool_prepositions", tuple(self.pool_prepositions))
 
 
 class GrammarNLU:
@@ -74,7 +80,8 @@ class GrammarNLU:
         self.params = params or NLUParams()
         self.actions = actions or load_action_list()
         self.lexicon = lexicon
-        self.grammar_text = grammar_text(lexicon, self.actions, self.params.min_verb_count, self.params.min_slot_count)
+        self.grammar_text = grammar_text(lexicon, self.actions, self.params.min_verb_count, self.params.min_slot_count,
+                                         self.params.pool_prepositions, self.params.lone_words)
         self.parser, self.pruner = build_parser(self.grammar_text)
         self.tagger = WordTagger(self.parser.terminals)
         self.frame_names, self.element_names = rule_names(self.actions)

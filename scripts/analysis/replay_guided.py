@@ -1,0 +1,99 @@
+"""Replay guided (with the map, or --no-map without) on the CV's folds with today's grammar and the decoder replies the CV stored.
+
+    .venv/bin/python scripts/analysis/replay_guided.py [--no-map] [SETTING=VALUE ...]   # after dvc repro cv/dvc.yaml
+
+SETTING=VALUE: a grammar setting of infer.guided.grammar to try in place of params.yaml's (lone_words=true).
+
+A change to the grammar side (robocmd/nlu) moves guided's answers only through the grammar's parse and its
+confidence: the decoder's reply is the same (the parse is only its draft, and speculative decoding keeps the
+greedy output), so its stored reply (the `constrained` attempt of data/cv/<i>/predictions/guided_map.jsonl,
+with the calibrated confidence guided compared) stands in for the model. Each fold's grammar reads its own
+lexicon (data/cv/<i>/lexicon.json, counted on the other folds). Prints, over the train and dev commands (out of
+fold), how many guided_map and grammar_nlu's own parse get right, as stored and as replayed; the replay of an
+unchanged grammar must give the stored figures.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from robocmd.corpus.jsonl import read_jsonl
+from robocmd.evaluation.metrics import exact_match
+from robocmd.guided import GuidedMethod
+from robocmd.language.command import validate
+from robocmd.language.semantic_map import SemanticMap
+from robocmd.nlu.grammar_nlu import load_grammar_nlu
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+class StoredReplies:
+    """The constrained decoder of one fold, answering with the replies the CV stored."""
+
+    class options:  # noqa: N801 -- GuidedMethod reads decoder.options.draft_hint
+        draft_hint = False
+
+    def __init__(self, rows: list[dict], llm_power: float):
+        self.replies = {}
+        for row in rows:
+            reply = next(a for a in row["attempts"] if a["kind"] == "constrained")
+            select = next(a for a in row["attempts"] if a["kind"] == "select")
+            calibrated = select["confidences"]["constrained"]
+            self.replies[row["stripped"] if "stripped" in row else row["normalized"]] = {
+                "output": reply["output"], "command": validate(reply["output"]), "attempts": [reply],
+                "confidence": calibrated ** (1 / llm_power)}  # side_confidence raises it back to the power
+
+    def predict_many(self, sentences, drafts=None, notes=None):
+        return [self.replies[s] for s in sentences]
+
+
+def main() -> None:
+    import sys
+
+    params = yaml.safe_load((ROOT / "params.yaml").read_text())
+    guided = params["infer"]["guided"]
+    with_map = "--no-map" not in sys.argv
+    name = "guided_map" if with_map else "guided"
+    for setting in [a for a in sys.argv[1:] if a != "--no-map"]:  # grammar settings to try: attach_weight=1.0 lone_words=true pool_prepositions=Path
+        key, value = setting.split("=")
+        guided["grammar"][key] = yaml.safe_load(value) if key != "pool_prepositions" else value.split(",")
+    test = {r["id"] for r in read_jsonl(ROOT / "data/split/test.jsonl", required=("id",))}
+    gold = {r["id"]: r for r in read_jsonl(ROOT / "data/huric.jsonl", required=("id", "command"))}
+    counts = {f"{name} stored": 0, f"{name} replayed": 0, f"grammar_nlu{name[6:]} stored": 0,
+              f"grammar_nlu{name[6:]} replayed": 0}
+    changed = []
+    for fold in params["cv"]["folds"]:
+        rows = read_jsonl(ROOT / f"data/cv/{fold}/predictions/{name}.jsonl", required=("id", "attempts"))
+        stored_nlu = {r["id"]: r["command"] for r in read_jsonl(ROOT / f"data/cv/{fold}/predictions/grammar_nlu{name[6:]}.jsonl",
+                                                                required=("id",))}
+        nlu = load_grammar_nlu(ROOT / f"data/cv/{fold}/lexicon.json", **guided["grammar"])
+        method = GuidedMethod(nlu, StoredReplies(rows, guided["llm_power"]), guided["grammar_power"],
+                              guided["llm_power"])
+        sentences = [r.get("stripped", r["normalized"]) for r in rows]
+        maps = [SemanticMap.from_json(gold[r["id"]]["map"]) if with_map else None for r in rows]
+        replayed = method.predict_many(sentences, maps)
+        parses = nlu.predict_many(sentences, maps)
+        for row, new, parse in zip(rows, replayed, parses):
+            if row["id"] in test:
+                continue
+            reference = gold[row["id"]]["command"]
+            frames = lambda c: {"frames": c["frames"]}  # noqa: E731
+            old_right = exact_match(frames(row["command"]), reference)
+            new_right = exact_match(frames(new["command"]), reference)
+            counts[f"{name} stored"] += old_right
+            counts[f"{name} replayed"] += new_right
+            counts[f"grammar_nlu{name[6:]} stored"] += exact_match(frames(stored_nlu[row["id"]]), reference)
+            counts[f"grammar_nlu{name[6:]} replayed"] += exact_match(frames(parse["command"]), reference)
+            if old_right != new_right:
+                changed.append((row["id"], "won" if new_right else "lost", row["sentence"]))
+    total = sum(1 for r in gold if r not in test)
+    for name, right in counts.items():
+        print(f"{name}: {right} of {total}")
+    for cid, how, sentence in changed:
+        print(f"  {how} {cid}: {sentence}")
+
+
+if __name__ == "__main__":
+    main()
