@@ -72,3 +72,12 @@ def test_a_word_seen_only_as_a_whole_element_does_not_end_a_noun_phrase():
     assert parse("walk to the stairs quickly") == split
     assert parse("walk to the stairs quickly", lone_words=False) != split
     assert lone_word_counts(build_lexicon(PATHS)) == {"quickly": 1}
+
+
+def test_the_s_of_let_s_fills_the_addressee_element_as_you_does():
+    lexicon = build_lexicon([*PATHS, rec("can you go to the sofa", ("Motion", "go", [("Theme", "you"), ("Goal", "to the sofa")]))])
+    nlu = GrammarNLU(lexicon, NLUParams())
+    assert nlu.predict("can you go to the kitchen")["command"]["frames"][0]["elements"]["Theme"] == "you"
+    assert nlu.predict("let 's go to the kitchen")["command"] == {
+        "frames": [{"frame": "Motion", "elements": {"Theme": "'s", "Goal": "to the kitchen"}}]}
+    assert "Theme" not in nlu.predict("go to the kitchen")["command"]["frames"][0]["elements"]

@@ -147,16 +147,18 @@ class GrammarNLU:
         return posterior_share([s for s, _ in readings], [self._command(words, i) == best for _, i in readings], covered)
 
     def _command(self, words: list[str], items: tuple) -> dict:
-        frames, you_seen, first = [], any(i[0] == "you" for i in items), True
+        # the addressee's word: "you" ("can you take ..."), or the "'s" of "let 's go", which HuRIC annotates alike
+        addressee = next((words[i[1]] for i in items if i[0] == "you"), None)
+        frames, first = [], True
         for item in items:
             if item[0] != "frame":
                 continue
             _, name, elements, _ = item
             values: dict[str, list[str]] = {}
-            if first and you_seen:
+            if first and addressee:
                 counts = self.lexicon["addressee"].get(name, {})
                 if counts:
-                    values[max(sorted(counts), key=counts.get)] = ["you"]
+                    values[max(sorted(counts), key=counts.get)] = [addressee]
             for element, s, e in elements:
                 values.setdefault(element, []).append(" ".join(words[s:e]))
             frames.append({"frame": name, "elements": values})
