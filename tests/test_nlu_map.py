@@ -24,7 +24,9 @@ def entity(atom, kind, refs, xyz):
 HOUSE = {"entities": [entity("mug_1", "Mug", ["mug"], (1, 1, 0)), entity("table_1", "Table", ["table"], (1, 2, 0)),
                       entity("couch_1", "Couch", ["couch", "sofa"], (6, 1, 0)),
                       entity("kitchen_1", "Kitchen", ["kitchen"], (1, 1.5, 0)),
-                      entity("daniele_1", "Person", ["person", "daniele"], (9, 9, 0))]}
+                      entity("daniele_1", "Person", ["person", "daniele"], (9, 9, 0)),
+                      {**entity("cabinet_1", "Cabinet", ["cabinet"], (4, 4, 0)), "contain_ability": True},
+                      entity("blinds_1", "Blinds", ["blinds"], (5, 5, 0))]}
 
 
 def frames(*frames):
@@ -51,6 +53,12 @@ def frames(*frames):
     (frames(("Bringing", {"Theme": "the mug", "Goal": "to daniele"})), -1),
     (frames(("Bringing", {"Theme": "the mug", "Beneficiary": "to daniele"})), 0),
     (frames(("Motion", {"Goal": "to daniele"})), 0),                                # nothing moved: "go to daniele"
+    # what holds things is a Containing_object, an opening or cover a Container_portal (the map's contain_ability)
+    (frames(("Closure", {"Containing_object": "the cabinet"})), 1),
+    (frames(("Closure", {"Container_portal": "the cabinet"})), -1),
+    (frames(("Closure", {"Container_portal": "the blinds"})), 1),
+    (frames(("Closure", {"Containing_object": "the blinds"})), -1),
+    (frames(("Closure", {"Containing_object": "the fridge"})), 0),                  # not in the map: no evidence
 ])
 def test_map_fit_by_hand(command, expected):
     assert MapFit(HOUSE)(command) == expected

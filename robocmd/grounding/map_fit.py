@@ -13,7 +13,9 @@ the wine glass"); the map can. In HuRIC's gold commands (issue #19, train split)
   landmark ("to the left of the television", "to the side of the bathtub": a few steps may do).
 - a thing is brought to a person as its Beneficiary, not its Goal: of the train and dev commands' elements that
   name a person of the map, 46 are a Bringing's Beneficiary and none a Goal of a frame that moves a thing, so
-  a Goal that names a person counts -1 when the frame moves a Theme ("take the screwdriver to daniele").
+  a Goal that names a person counts -1 when the frame moves a Theme ("take the screwdriver to daniele");
+- a Containing_object names a thing that can contain others, a Container_portal one that cannot (the map's
+  contain_ability): 9 of 9 and 6 of 6 of the train and dev commands ("close the cabinet", "close the blinds").
 
 ``MapFit(map)(command)`` counts, over these relations, +1 for each that the map bears out and -1 for each
 it contradicts; a relation whose words name no entity of the map counts 0 (no evidence, no penalty).
@@ -37,6 +39,9 @@ from robocmd.language.semantic_map import Entity, SemanticMap
 
 # (the element of the thing, the elements that say where it is now: near it)
 NEAR_ROLES = (("Theme", ("Source", "Location")), ("Sought_entity", ("Ground",)))
+# an element that names what can hold things (True: "close the cabinet") or an opening or cover that cannot
+# ("close the blinds"): train and dev commands, 9 of 9 Containing_objects and 6 of 6 Container_portals
+CONTAINER_ROLES = {"Containing_object": True, "Container_portal": False}
 # the elements of a thing that is moved, whose Goal is where it is not yet (far from it); not Attaching's
 # Item ("connect the microwave to the socket": attached, so near)
 MOVED_ROLES = ("Theme", "Cotheme")
@@ -82,6 +87,8 @@ class MapFit:
             for value in element_values(raw):
                 head, region, landmarks = self._read(value)
                 heads.setdefault(role, []).append((head, region))
+                if role in CONTAINER_ROLES and head:
+                    total += _vote(any(e.contain_ability for e in head) == CONTAINER_ROLES[role])
                 # every locative phrase inside a value names something near its head ("the mug on the table")
                 total += sum(_vote(self._near(head, landmark)) for landmark in landmarks)
         for thing, located in NEAR_ROLES:
