@@ -10,8 +10,9 @@
    (scripts/tune_confidence.py), so that the two are on one scale. When both agree, that is the
    answer, with the higher of the two confidences.
 4. with the robot's semantic map, grammar_nlu reads the command with it (the map chooses between its
-   readings, robocmd.grounding.map_fit), and when the two answers differ, the one the map bears out better
-   (robocmd.grounding.map_fit.MapFit) wins; the confidences decide only a tie.
+   readings, robocmd.grounding.map_fit), and when the two answers differ in their elements but not in their
+   number of frames, the one the map bears out better (robocmd.grounding.map_fit.MapFit) wins; the
+   confidences decide a tie, and answers with more or fewer frames.
 
 Designs tried on dev (docs/methods.md, "guided"): stacking, the grammar's parse in the prompt of an
 adapter trained on cross-fitted parses, copied the parse on 56 of 59 dev commands and scored
@@ -49,7 +50,7 @@ class GuidedMethod:
         parses = self.nlu.predict_many(sentences, maps)
         drafts = [p["output"] for p in parses] if self.decoder.options.draft_hint else None
         notes = map_notes(sentences, maps) if maps and getattr(self.decoder, "map_prompt", False) else None
-        replies = self.decoder.predict_many(sentences, drafts=drafts, notes=notes)
+        replies = self.decoder.predict_many(sentences, drafts=drafts, **({"notes": notes} if notes else {}))
         return [self._select(p, r, m) for p, r, m in zip(parses, replies, maps or [None] * len(sentences))]
 
     def _select(self, parse: dict, reply: dict, semantic_map=None) -> dict:
@@ -59,8 +60,11 @@ class GuidedMethod:
         chose = "grammar_nlu" if confidences["grammar_nlu"] > confidences["constrained"] else "constrained"
         fits = None
         if semantic_map is not None and not agree and not is_failure(parse) and not is_failure(reply) \
-                and parse["command"]["frames"] and reply["command"]["frames"]:
-            # chosen on dev with maps (docs/grounding.md): 47 of 59 against 46 for confidence alone
+                and parse["command"]["frames"] and reply["command"]["frames"] \
+                and len(parse["command"]["frames"]) == len(reply["command"]["frames"]):
+            # chosen on dev with maps (docs/grounding.md): 47 of 59 against 46 for confidence alone. The fit is a
+            # sum over frames, so only answers with as many frames compare: on the CV's out-of-fold train+dev
+            # answers 2 won, 0 lost (scripts/analysis/replay_guided.py)
             fit = MapFit(semantic_map)
             fits = {"grammar_nlu": fit(parse["command"]), "constrained": fit(reply["command"])}
             if fits["grammar_nlu"] != fits["constrained"]:

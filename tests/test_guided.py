@@ -99,3 +99,16 @@ def test_with_a_map_the_reading_the_map_bears_out_wins_and_confidence_breaks_tie
     # a map that names nothing of the command gives no evidence: the confidences decide
     elsewhere = {"entities": [e for e in HOUSE["entities"] if e["atom"] == "couch_1"]}
     assert guided([elsewhere])["command"] == split
+
+
+def test_the_map_compares_only_answers_with_as_many_frames():
+    """The fit is a sum over frames: the LLM's two frames (the mug on the table +1, a Source near it +1) against
+    the grammar's one (+1) is no evidence, so the surer grammar wins; with one frame each, the map decides."""
+    from test_nlu_map import HOUSE
+
+    one = {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug on the table"}}]}
+    two = {"frames": [{"frame": "Taking", "elements": {"Theme": "the mug on the table"}},
+                      {"frame": "Taking", "elements": {"Theme": "the mug", "Source": "from the table"}}]}
+    method = GuidedMethod(Stub([result(one, 0.9)]), Stub([result(two, 0.5, "constrained")]), 1.0, 1.0)
+    out = method.predict_many(["take the mug on the table"], [HOUSE])[0]
+    assert out["command"] == one and "map_fit" not in out["attempts"][-1]
