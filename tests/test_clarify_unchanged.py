@@ -1,9 +1,12 @@
 """No figure moves unseen (issue 28): on the test split, what grammar_nlu answers with and without the map, and what
-the grounder names on the gold spans, are those of commit 80d467c. It was c2a7290's (before issue 28) until the
-grammar's two HuRIC rules (issue 30), which moved one record of the test split: 2184, "there is ...", same answer,
-confidence 0.914 -> 0.990 (a reading with "there" as an element is gone).
+the grounder names on the gold spans, are those of commit d279f13. It was c2a7290's (before issue 28) until the
+grammar's two HuRIC rules (issue 30, 80d467c: one record moved, 2184, confidence only), then 80d467c's until the
+grammar and map-fit changes of d279f13 (issue 30), which moved 10 records of the test split: without the map 3341
+("let 's go ...": Theme "'s") and 3529 (Angle "by 60 degrees", no longer "... quickly"); with the map also 2640,
+2660 and 3369 (Closure: Containing_object or Container_portal by the map's contain_ability) and, with or without it, the confidence
+alone of 2195, 3051, 3112, 3353, 3354 and 3493. The gold-span groundings did not move.
 
-The fixture (tests/fixtures/grounded_test_split_80d467c.json) is scripts/dump_grounded.py's output of that
+The fixture (tests/fixtures/grounded_test_split_d279f13.json) is scripts/dump_grounded.py's output of that
 commit on data/split/test.jsonl: every key of every result without a map, the keys a result had with a map
 (output, command with its groundings, confidence, attempts, ...), and the gold-span groundings. The parser part
 needs the pipeline's lexicon as it was then (its hash is in the fixture); a changed lexicon changes frames for
@@ -22,7 +25,7 @@ from robocmd.corpus.huric import gold_command
 from robocmd.corpus.jsonl import read_jsonl
 from robocmd.grounding.ground import ground
 
-FIXTURE = json.loads((ROOT / "tests/fixtures/grounded_test_split_80d467c.json").read_text(encoding="utf-8"))
+FIXTURE = json.loads((ROOT / "tests/fixtures/grounded_test_split_d279f13.json").read_text(encoding="utf-8"))
 TEST = ROOT / "data/split/test.jsonl"
 LEXICON = ROOT / "data/lexicon.json"
 OLD_KEYS = ("output", "command", "confidence", "attempts", "normalized", "stripped", "raw_confidence", "speech_act")
