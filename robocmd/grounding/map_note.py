@@ -27,6 +27,8 @@ paid for in each training step and each generation:
 
 from __future__ import annotations
 
+import random
+
 from robocmd.grounding.map_index import index_of
 from robocmd.grounding.names import EntityNames
 from robocmd.grounding.words import is_person, is_room, words
@@ -84,3 +86,27 @@ def map_note(sentence: str, semantic_map: SemanticMap) -> str:
 def map_notes(sentences: list[str], maps: list[SemanticMap | None]) -> list[str | None]:
     """The map line of each sentence that comes with a map, None for one without."""
     return [None if m is None else map_note(s, m) for s, m in zip(sentences, maps)]
+
+
+def sampled_map_notes(records: list[dict], sentences: list[str], share: float, seed: int) -> list[str | None]:
+    """Training's map lines (train.map_prompt): for a seeded ``share`` of the examples, None for the rest.
+
+    A command's line is read from its own map. A non-command has none, so it borrows the map of a command
+    drawn at random: at inference a robot sends its map with every sentence, commands or not, and a model
+    that saw the map line with commands only would learn "a map line means a command".
+    """
+    pool = [r["map"] for r in records if r.get("frames") and r.get("map")]
+    if not pool:
+        raise ValueError("train.map_prompt > 0, but no training command has a map (the `map` field of data/huric.jsonl)")
+    parsed: dict[int, SemanticMap] = {}  # one reading per map object: the examples repeat records
+    maps: list[SemanticMap | None] = []
+    for i, record in enumerate(records):
+        rng = random.Random(f"{seed}/map/{i}")
+        if rng.random() >= share:
+            maps.append(None)
+            continue
+        raw = record.get("map") or pool[rng.randrange(len(pool))]
+        if id(raw) not in parsed:
+            parsed[id(raw)] = SemanticMap.from_json(raw)
+        maps.append(parsed[id(raw)])
+    return map_notes(sentences, maps)

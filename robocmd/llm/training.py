@@ -47,6 +47,7 @@ import torch
 from robocmd.config import BASE_MODEL_DIR
 from robocmd.corpus.huric import gold_command
 from robocmd.files import atomic_dir
+from robocmd.grounding.map_note import sampled_map_notes
 from robocmd.llm.models import configure_threads, resolve_dtype
 from robocmd.llm.prompts import chat_messages, target_text
 from robocmd.text.normalize import normalize
@@ -88,10 +89,8 @@ class TrainConfig:
     padding_free: bool = True             # a batch is one row of its examples end to end, each attending only to
                                           # itself (position ids restart per example): no pad tokens are computed
     noncommands_per_epoch: int | None = 300   # non-commands drawn afresh each epoch (seeded); None: all of them
-    map_prompt: float = 0.0               # share of the examples whose prompt holds the map line (robocmd.grounding.
-                                          # map_note; drawn per example, seeded); 0 = never. Between 0 and 1 the
-                                          # adapter reads commands with and without a map. Inference reads it from
-                                          # the adapter's train_config.json: the prompt is always the trained one
+    map_prompt: float = 0.0               # share of the examples with the map line (robocmd.grounding.map_note),
+                                          # seeded; 0 = never. Inference reads it from the adapter's train_config.json
     gradient_checkpointing: bool = False  # recompute activations in backward: less memory, ~30 % slower
     quantize_4bit: bool = False           # QLoRA: NF4 base weights via bitsandbytes (CUDA only)
     optim: str = "adamw_torch"            # or "paged_adamw_8bit" (CUDA, bitsandbytes) for big models
@@ -137,7 +136,7 @@ def sft_examples(records: list[dict], map_prompt: float = 0.0, seed: int = 42) -
     method's input does at inference (robocmd.parser); a record with no frames (a non-command) gets the
     target ``{"frames":[]}``. Stripping drops only words HuRIC never annotates, so the target is unchanged.
     With ``map_prompt`` > 0, that share of the examples (drawn per position, seeded) gets the map line
-    (``map_notes``). Without ``map_prompt``, the examples are those of the runs before it, text for text.
+    (robocmd.grounding.map_note.sampled_map_notes). Without ``map_prompt``, the examples are those of the runs before it, text for text.
 
     Example:
         >>> ex = sft_examples([{"sentence": "go to the kitchen", "frames": [{"frame": "Motion",
@@ -148,37 +147,10 @@ def sft_examples(records: list[dict], map_prompt: float = 0.0, seed: int = 42) -
         'go to the kitchen'
     """
     sentences = [" ".join(strip_wrappers(normalize(r["sentence"]).words)) for r in records]
-    notes = map_notes(records, sentences, map_prompt, seed) if map_prompt > 0 else [None] * len(records)
+    notes = sampled_map_notes(records, sentences, map_prompt, seed) if map_prompt > 0 else [None] * len(records)
     return [{"prompt": chat_messages(sentence, note),
              "completion": [{"role": "assistant", "content": target_text(gold_command(r))}]}
             for r, sentence, note in zip(records, sentences, notes)]
-
-
-def map_notes(records: list[dict], sentences: list[str], share: float, seed: int) -> list[str | None]:
-    """The map line of each example, for a seeded ``share`` of them (None for the rest).
-
-    A command's line is read from its own map. A non-command has none, so it borrows the map of a command
-    drawn at random: at inference a robot sends its map with every sentence, commands or not, and a model
-    that saw the map line with commands only would learn "a map line means a command".
-    """
-    from robocmd.grounding.map_note import map_note
-    from robocmd.language.semantic_map import SemanticMap
-
-    pool = [r["map"] for r in records if r.get("frames") and r.get("map")]
-    if not pool:
-        raise ValueError("train.map_prompt > 0, but no training command has a map (the `map` field of data/huric.jsonl)")
-    parsed: dict[int, SemanticMap] = {}
-    notes: list[str | None] = []
-    for i, (record, sentence) in enumerate(zip(records, sentences)):
-        rng = random.Random(f"{seed}/map/{i}")
-        if rng.random() >= share:
-            notes.append(None)
-            continue
-        raw = record.get("map") or pool[rng.randrange(len(pool))]
-        if id(raw) not in parsed:
-            parsed[id(raw)] = SemanticMap.from_json(raw)
-        notes.append(map_note(sentence, parsed[id(raw)]))
-    return notes
 
 
 def resolved_precision(precision: str) -> str:
