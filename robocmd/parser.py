@@ -242,8 +242,9 @@ class CommandParser:
             given = [parsed_maps[i] for i, _ in todo]
             # a method that reads maps gets them only when there is one: without a map, the call of old
             reads_maps = uses_map(self.method)
-            extra = {"maps": given} if any(m is not None for m in given) and reads_maps else {}
-            if any(m is not None for m in given) and getattr(self.method, "map_prompt", False):
+            has_maps = any(m is not None for m in given)
+            extra = {"maps": given} if has_maps and reads_maps else {}
+            if has_maps and getattr(self.method, "map_prompt", False):
                 extra["notes"] = map_notes(seen, given)  # an adapter trained with the map in its prompts
             try:
                 outputs = self.method.predict_many(seen, **extra)

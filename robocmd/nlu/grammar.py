@@ -130,9 +130,8 @@ def lexicon_rules(lexicon: dict, actions: ActionList, min_verb_count: int = 1, m
                     continue
                 if alt not in alts:
                     alts.append(alt)
-            if el_preps:  # pooled: the element's prepositions in the other frames too, in a fixed order
-                el_preps += sorted(pooled.get(element, set()) - set(el_preps))
-            if el_preps:  # one terminal for the prepositions that open this element
+            if el_preps:  # one terminal for the prepositions that open this element (pooled: those of the
+                el_preps += sorted(pooled.get(element, set()) - set(el_preps))  # other frames too, in a fixed order)
                 term = f"PREP_{f.upper()}__{_key(element).upper()}"
                 lines.append(f"{term}: " + " | ".join(_lit(p) for p in el_preps))
                 lines.append(f"pp__{f}__{_key(element)}: {term} ptail? np")

@@ -29,6 +29,11 @@ from robocmd.nlu.grammar_nlu import load_grammar_nlu
 ROOT = Path(__file__).resolve().parents[2]
 
 
+def frames(command: dict) -> dict:
+    """A command as exact match compares it with the gold: its frames, without groundings."""
+    return {"frames": command["frames"]}
+
+
 class StoredReplies:
     """The constrained decoder of one fold, answering with the replies the CV stored."""
 
@@ -79,7 +84,6 @@ def main() -> None:
             if row["id"] in test:
                 continue
             reference = gold[row["id"]]["command"]
-            frames = lambda c: {"frames": c["frames"]}  # noqa: E731
             old_right = exact_match(frames(row["command"]), reference)
             new_right = exact_match(frames(new["command"]), reference)
             counts[f"{name} stored"] += old_right
