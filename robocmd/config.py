@@ -44,7 +44,8 @@ LLM_METHODS = ("zero_shot", "finetuned", "hybrid", "constrained", "guided")
 ARTEFACTS = {"grammar_nlu": ("lexicon",), "zero_shot": ("base_model",), "finetuned": ("base_model", "adapter"),
              "hybrid": ("base_model", "adapter"), "constrained": ("base_model", "adapter"),
              "guided": ("lexicon", "base_model", "adapter")}
-PATH_OPTIONS = ("base_model", "adapter", "lexicon", "draft_lexicon")  # relative to the params file's folder
+# relative to the params file's folder
+PATH_OPTIONS = ("base_model", "adapter", "lexicon", "draft_lexicon", "frames_lexicon")
 
 
 class ConfigError(ValueError):

@@ -12,7 +12,8 @@
 4. with the robot's semantic map, grammar_nlu reads the command with it (the map chooses between its
    readings, robocmd.grounding.map_fit), and when the two answers differ in their elements but not in their
    number of frames, the one the map bears out better (robocmd.grounding.map_fit.MapFit) wins; the
-   confidences decide a tie, and answers with more or fewer frames.
+   confidences decide a tie, and answers with more or fewer frames. Where the decoder says "no command" to a
+   description of things the map holds ("the fridge is on your right side"), the grammar's description wins.
 
 Designs tried on dev (docs/methods.md, "guided"): stacking, the grammar's parse in the prompt of an
 adapter trained on cross-fitted parses, copied the parse on 56 of 59 dev commands and scored
@@ -26,6 +27,16 @@ from robocmd.grounding.map_note import map_notes
 from robocmd.language.command import canonical_text
 from robocmd.language.confidence import calibrated
 from robocmd.language.results import attempt, is_failure, result
+
+# the frames of a statement about the robot's surroundings ("the fridge is on your right", "this is a bathroom")
+DESCRIPTIONS = frozenset({"Being_located", "Being_in_category"})
+
+
+def describes_surroundings(command: dict, semantic_map) -> bool:
+    """Whether every frame of the command is a description and one of its elements names a thing of the map."""
+    frames = command["frames"]
+    return (bool(frames) and all(f["frame"] in DESCRIPTIONS for f in frames)
+            and MapFit(semantic_map).names_something(command))
 
 
 def side_confidence(answer: dict, power: float) -> float:
@@ -59,7 +70,13 @@ class GuidedMethod:
         agree = not is_failure(parse) and parse["command"] == reply["command"]
         chose = "grammar_nlu" if confidences["grammar_nlu"] > confidences["constrained"] else "constrained"
         fits = None
-        if semantic_map is not None and not agree and not is_failure(parse) and not is_failure(reply) \
+        if semantic_map is not None and not is_failure(parse) and not is_failure(reply) \
+                and not reply["command"]["frames"] and describes_surroundings(parse["command"], semantic_map):
+            # the decoder read a description of the robot's surroundings as no command; HuRIC annotates it as one, and
+            # the non-commands keep it out (data/noncommands/README.md). Of the 1,305 non-commands, the grammar reads 2
+            # as descriptions alone ("my birthday is in june"), neither naming a thing a map holds
+            chose = "grammar_nlu"
+        elif semantic_map is not None and not agree and not is_failure(parse) and not is_failure(reply) \
                 and parse["command"]["frames"] and reply["command"]["frames"] \
                 and len(parse["command"]["frames"]) == len(reply["command"]["frames"]):
             # chosen on dev with maps (docs/grounding.md): 47 of 59 against 46 for confidence alone. The fit is a

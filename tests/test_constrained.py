@@ -152,6 +152,22 @@ def test_grammar_bounds_frames(tokenizer):
     assert not accepts(tokenizer, "go", '{"frames":[' + ",".join([frame] * 4) + "]}")
 
 
+def test_licensed_frames_are_the_only_frames_the_grammar_names(tokenizer):
+    """frames=[...]: the frames listed (robocmd.nlu.lexicon.licensed_frames), their elements as before, and the empty
+    command; an unknown frame name is an error, not a grammar that silently names nothing."""
+    sentence, licensed = "take the book to the kitchen", ["Bringing", "Taking"]
+    assert accepts(tokenizer, sentence, '{"frames":[{"frame":"Taking","elements":{"Theme":"the book"}}]}',
+                   frames=licensed)
+    assert accepts(tokenizer, sentence, '{"frames":[{"frame":"Bringing","elements":{"Theme":"the book",'
+                                        '"Goal":"to the kitchen"}}]}', frames=licensed)
+    assert accepts(tokenizer, sentence, '{"frames":[]}', frames=licensed)
+    motion = '{"frames":[{"frame":"Motion","elements":{"Goal":"to the kitchen"}}]}'
+    assert accepts(tokenizer, sentence, motion) and not accepts(tokenizer, sentence, motion, frames=licensed)
+    assert accepts(tokenizer, sentence, motion, frames=[])  # none licensed: every frame
+    with pytest.raises(ValueError, match="Fetch"):
+        build_grammar(sentence, frames=["Fetch"])
+
+
 def test_a_command_without_words_for_any_element_still_has_the_empty_command(tokenizer):
     assert accepts(tokenizer, "hello", '{"frames":[]}')
     assert accepts(tokenizer, "", '{"frames":[]}')
@@ -366,6 +382,16 @@ def test_draft_lexicon_makes_the_grammar_parse_the_draft(tokenizer, tiny_model):
         LLMOptions.of("finetuned", {"draft_lexicon": "data/lexicon.json"})
 
 
+def test_frames_of_bounds_the_frames_the_reply_names(tokenizer, tiny_model):
+    """A random model under the grammar of only Taking: every reply names Taking or no frame, though "go to the
+    kitchen" offers Motion's words; and frames_lexicon is refused where no grammar constrains the reply."""
+    decoder = ConstrainedDecoder(tiny_model, tokenizer, options(max_new_tokens=40), frames_of=lambda s: ["Taking"])
+    for reply in decoder.predict_many(["go to the kitchen", "take the cup", "the kitchen"]):
+        assert {f["frame"] for f in reply["command"]["frames"]} <= {"Taking"}
+    with pytest.raises(ValueError, match="frames_lexicon"):
+        LLMOptions.of("finetuned", {"frames_lexicon": "data/lexicon.json"})
+
+
 def test_ll_tokenizer_is_llguidances_view_of_the_tokenizer(tokenizer):
     """Built from the tokenizer's JSON without llguidance.hf's copy: the same vocabulary and tokenization."""
     import llguidance.hf
@@ -393,3 +419,4 @@ def test_a_value_start_drafts_the_words_after_the_previous_value(tokenizer, tiny
     assert after(head + 'the box","Source":"').startswith("from the table")    # after "the box"
     assert after(head + 'the box","Source":"from the table","Goal":"').startswith("to the kitchen")
     assert after(head + "the box").startswith(" from the table")                # inside a value: the next words
+

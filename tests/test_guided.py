@@ -112,3 +112,22 @@ def test_the_map_compares_only_answers_with_as_many_frames():
     method = GuidedMethod(Stub([result(one, 0.9)]), Stub([result(two, 0.5, "constrained")]), 1.0, 1.0)
     out = method.predict_many(["take the mug on the table"], [HOUSE])[0]
     assert out["command"] == one and "map_fit" not in out["attempts"][-1]
+
+
+def test_with_a_map_a_description_of_its_things_is_a_command_though_the_decoder_said_none():
+    """"the mug is on the table": the decoder answers no command, surer than the grammar's Being_located; HuRIC
+    annotates a statement about the surroundings as a command, so with a map that holds the mug, the description
+    wins. Not without a map, not where the map holds nothing it names, and not for an action's frame."""
+    from test_nlu_map import HOUSE
+
+    located = {"frames": [{"frame": "Being_located", "elements": {"Theme": "the mug", "Location": "on the table"}}]}
+    birthday = {"frames": [{"frame": "Being_located", "elements": {"Theme": "my birthday", "Location": "in june"}}]}
+
+    def guided(parse, maps):
+        method = GuidedMethod(Stub([result(parse, 0.5)]), Stub([result(NONE, 0.9, "constrained")]), 1.0, 1.0)
+        return method.predict_many(["x"], maps)[0]["command"]
+
+    assert guided(located, [HOUSE]) == located
+    assert guided(located, None) == NONE
+    assert guided(birthday, [HOUSE]) == NONE
+    assert guided(TAKE, [HOUSE]) == NONE  # an action: the surer "no" stands ("the mug" is on the map)

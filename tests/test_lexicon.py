@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 
 from robocmd.nlu.lexicon import (
-    add_prior_verbs, build_lexicon, head_word, load_lexicon, load_prior_verbs, prepositions_view, save_lexicon, signature,
+    add_prior_verbs, build_lexicon, head_word, licensed_frames, load_lexicon, load_prior_verbs, prepositions_view,
+    save_lexicon, signature,
 )
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -161,3 +162,13 @@ def test_the_shipped_prior_verbs_load_and_a_bad_line_names_itself(tmp_path):
     bad.write_text("Motion\tdrive\nMotion drive\n", encoding="utf-8")
     with pytest.raises(ValueError, match=r"bad.tsv:2: expected 'frame<TAB>verb'"):
         load_prior_verbs(bad)
+
+
+def test_licensed_frames_are_those_of_the_verbs_found():
+    lexicon = {"verbs": {"take": {"Bringing": 3, "Taking": 5}, "go": {"Motion": 9}, "pick up": {"Taking": 1},
+                         "look for": {"Searching": 2}}}
+    assert licensed_frames(lexicon, ["take", "the", "cup"]) == ["Bringing", "Taking"]
+    assert licensed_frames(lexicon, ["pick", "up", "the", "cup", "and", "go"]) == ["Motion", "Taking"]
+    assert licensed_frames(lexicon, ["look", "at", "the", "cup"]) == []   # a multi-word verb needs all its words
+    assert licensed_frames(lexicon, ["retake", "it"]) == []               # whole words only
+    assert licensed_frames(lexicon, ["take", "it"], min_verb_count=4) == ["Taking"]

@@ -50,8 +50,11 @@ def _rule(name: str) -> str:
 
 
 def build_grammar(sentence: str, actions: ActionList | None = None, max_frames: int = MAX_FRAMES,
-                  max_list: int = MAX_LIST) -> str:
+                  max_list: int = MAX_LIST, frames: list[str] | None = None) -> str:
     """The Lark grammar (llguidance dialect) of the commands whose values are spans of ``sentence``.
+
+    ``frames``: the frames it may name (robocmd.nlu.lexicon.licensed_frames); None or empty: every frame of the
+    action list.
 
     Elements of a frame come in action-list order, each at most once: with allowed elements
     e1..ek, ``fK_i`` derives every ordered, comma-separated subset whose first element is e_i
@@ -62,13 +65,17 @@ def build_grammar(sentence: str, actions: ActionList | None = None, max_frames: 
     actions = actions or load_action_list()
     ws = words(sentence)
     lines = ['start: command', 'command: "{\\"frames\\":[" frames? "]}"']
-    frames = "frame"
+    unknown = sorted(set(frames or ()) - set(actions.element_rules))
+    if unknown:
+        raise ValueError(f"build_grammar: frames {unknown} are not in the action list")
+    rules = [(frame, allowed) for frame, allowed in actions.element_rules.items() if not frames or frame in frames]
+    listed = "frame"
     for _ in range(max_frames - 1):
-        frames = f'frame ("," {frames})?'
-    lines.append(f"frames: {frames}")
-    lines.append("frame: " + " | ".join(f"f{n}" for n in range(len(actions.frames))))
+        listed = f'frame ("," {listed})?'
+    lines.append(f"frames: {listed}")
+    lines.append("frame: " + " | ".join(f"f{n}" for n in range(len(rules))))
     used: set[str] = set()
-    for n, (frame, allowed) in enumerate(actions.element_rules.items()):
+    for n, (frame, allowed) in enumerate(rules):
         head = quoted('{"frame":' + quoted(frame) + ',"elements":{')
         if not ws or not allowed:  # no words: frames without elements, and the empty command
             lines.append(f'f{n}: {head} "}}}}"')
@@ -252,10 +259,13 @@ class GrammarConstraint:
 
 
 def make_constraint(tokenizer, sentences: list[str], max_frames: int = MAX_FRAMES,
-                    mask_threads: int = MASK_THREADS) -> GrammarConstraint:
-    """The constraint of one batch for ``robocmd.decoding.generate.generate``: row i under the grammar of sentences[i].
+                    mask_threads: int = MASK_THREADS, frames: list[list[str] | None] | None = None) -> GrammarConstraint:
+    """The constraint of one batch for ``robocmd.decoding.generate.generate``: row i under the grammar of sentences[i]
+    (naming only the frames of ``frames[i]``, when given).
 
     Example: generate(model, tok, convs, constraint_for_batch=lambda idx: make_constraint(tok, [s[i] for i in idx]))
     """
-    return GrammarConstraint(ll_tokenizer(tokenizer), [build_grammar(s, max_frames=max_frames) for s in sentences],
+    frames = frames or [None] * len(sentences)
+    return GrammarConstraint(ll_tokenizer(tokenizer),
+                             [build_grammar(s, max_frames=max_frames, frames=f) for s, f in zip(sentences, frames)],
                              mask_threads=mask_threads)

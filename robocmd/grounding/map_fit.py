@@ -80,6 +80,11 @@ class MapFit:
     def __call__(self, command: dict) -> int:
         return sum(self._frame(frame["elements"]) for frame in command["frames"])
 
+    def names_something(self, command: dict) -> bool:
+        """Whether some element of the command names an entity of the map ("the fridge", "the bathroom")."""
+        return any(self._read(value)[0] for frame in command["frames"] for raw in frame["elements"].values()
+                   for value in element_values(raw))
+
     def _frame(self, elements: dict) -> int:
         total = 0
         heads: dict[str, list[tuple[list[Entity], bool]]] = {}

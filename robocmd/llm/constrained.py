@@ -113,7 +113,7 @@ class ConstrainedDecoder:
     """
 
     def __init__(self, model, tokenizer, options=None, max_frames: int = MAX_FRAMES, mask_threads: int = MASK_THREADS,
-                 drafter=None):
+                 drafter=None, frames_of=None):
         from robocmd.llm.methods import LLMOptions, trained_with_map
         from robocmd.llm.prompts import chat_messages
 
@@ -123,6 +123,7 @@ class ConstrainedDecoder:
         self.model, self.tokenizer = model, tokenizer
         self.max_frames, self.mask_threads = max_frames, mask_threads
         self.drafter = drafter  # a method whose outputs are the drafts (options.draft_lexicon: grammar_nlu), or None
+        self.frames_of = frames_of  # sentence -> the frames its grammar may name ([]: all), or None: all, always
         self.memory = ReplyMemory(RECENT_REPLIES)  # the last replies, drafts of the command language's structure
         self.lltok = ll_tokenizer(tokenizer)  # the ~0.6 s build happens once, at load
         if self.options.share_prefix:
@@ -145,7 +146,8 @@ class ConstrainedDecoder:
         rows: dict[int, int] = {}                # sentence index -> its row in that batch
 
         def constraint_for(idx: list[int]) -> GrammarConstraint:
-            c = make_constraint(self.tokenizer, [sentences[i] for i in idx], self.max_frames, self.mask_threads)
+            frames = [self.frames_of(sentences[i]) for i in idx] if self.frames_of else None
+            c = make_constraint(self.tokenizer, [sentences[i] for i in idx], self.max_frames, self.mask_threads, frames)
             for r, i in enumerate(idx):
                 made[i], rows[i] = c, r
             return c
@@ -231,5 +233,12 @@ def load_constrained(**options) -> ConstrainedDecoder:
         from robocmd.nlu.grammar_nlu import load_grammar_nlu
 
         drafter = load_grammar_nlu(opts.draft_lexicon)
+    frames_of = None
+    if opts.frames_lexicon:
+        from robocmd.nlu.lexicon import licensed_frames, load_lexicon
+        from robocmd.nlu.tagger import tokenize
+
+        lexicon = load_lexicon(opts.frames_lexicon)
+        frames_of = lambda sentence: licensed_frames(lexicon, tokenize(sentence))  # noqa: E731
     model, tokenizer = load_llm(opts, with_adapter=bool(opts.adapter))
-    return ConstrainedDecoder(model, tokenizer, opts, drafter=drafter)
+    return ConstrainedDecoder(model, tokenizer, opts, drafter=drafter, frames_of=frames_of)

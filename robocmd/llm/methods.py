@@ -71,6 +71,10 @@ class LLMOptions:
                                            # a draft parse): the same greedy output, fewer forward passes (robocmd.decoding.generate)
     draft_lexicon: str | None = None       # constrained: grammar_nlu's parse with this lexicon is the draft too (one
                                            # command at a time: a fraction of the passes); the output stays the LLM's
+    frames_lexicon: str | None = None      # constrained: the grammar names only the frames that this lexicon's verbs
+                                           # in the command evoke (every frame where none is there). CV, 590 train
+                                           # and dev: constrained_map +8, 0 lost; off in the pipeline, where
+                                           # constrained is the LLM side alone (docs/methods.md)
     progress: bool | None = None           # progress bar; None = only for runs of 32+ commands
     # hybrid only
     max_feedback_rounds: int = 2           # feedback re-prompts after the first reply; 0..3
@@ -90,6 +94,8 @@ class LLMOptions:
                                    or opts.feedback_temperature != cls.feedback_temperature):
             raise ValueError(f"{method}: max_feedback_rounds, constrained_first and feedback_temperature are options "
                              "of hybrid only")
+        if opts.frames_lexicon and method != "constrained":  # guided's decoder is loaded as constrained
+            raise ValueError(f"{method}: frames_lexicon is an option of the grammar-constrained decoder only")
         if opts.draft_lexicon and method != "constrained":
             raise ValueError(f"{method}: draft_lexicon is an option of constrained only (guided drafts with its own parse)")
         if opts.max_feedback_rounds < 0:

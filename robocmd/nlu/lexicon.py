@@ -206,3 +206,18 @@ def load_lexicon(path: str | Path) -> dict:
     if lexicon.get("version") != LEXICON_VERSION:
         raise ValueError(f"{path}: lexicon version {lexicon.get('version')}, expected {LEXICON_VERSION}; rerun `dvc repro lexicon`")
     return lexicon
+
+
+def licensed_frames(lexicon: dict, words: list[str], min_verb_count: int = 1) -> list[str]:
+    """The frames that the lexicon's verbs found in ``words`` (lower-cased, as robocmd.nlu.tagger.tokenize gives
+    them) evoke, sorted; [] when no verb of the lexicon is there.
+
+    Example: licensed_frames({"verbs": {"take": {"Bringing": 3, "Taking": 5}, "go": {"Motion": 9}}},
+                             ["take", "the", "cup"]) == ["Bringing", "Taking"]
+    """
+    found: set[str] = set()
+    text = f" {' '.join(words)} "
+    for verb, frames in lexicon["verbs"].items():
+        if f" {verb} " in text:
+            found.update(f for f, count in frames.items() if count >= min_verb_count)
+    return sorted(found)
