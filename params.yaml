@@ -127,6 +127,8 @@ infer:
     speculative: true        # drafts the model checks in one pass (forced text, the command's words, the last replies):
                              # the same greedy output in fewer passes. A robot may add draft_lexicon: data/lexicon.json
                              # (grammar_nlu's parse as a draft too: docs/speed.md); this stage loads one artefact
+    # frames_lexicon: data/lexicon.json would let the grammar name only the frames the lexicon's verbs in the command
+    # evoke (CV, 590 train and dev: constrained_map +8, 0 lost); off, so that constrained stays the LLM side alone
     confidence_power: 2.0
     min_confidence: 0.0
   guided:  # grammar_nlu + constrained (robocmd/guided.py): the grammar's parse is the decoder's draft, the surer answer wins
