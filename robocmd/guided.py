@@ -27,15 +27,13 @@ from robocmd.grounding.map_note import map_notes
 from robocmd.language.command import canonical_text
 from robocmd.language.confidence import calibrated
 from robocmd.language.results import attempt, is_failure, result
-
-# the frames of a statement about the robot's surroundings ("the fridge is on your right", "this is a bathroom")
-DESCRIPTIONS = frozenset({"Being_located", "Being_in_category"})
+from robocmd.nlu.trust import STATEMENT_FRAMES  # a statement of the scene: Being_located, Being_in_category
 
 
 def describes_surroundings(command: dict, semantic_map) -> bool:
     """Whether every frame of the command is a description and one of its elements names a thing of the map."""
     frames = command["frames"]
-    return (bool(frames) and all(f["frame"] in DESCRIPTIONS for f in frames)
+    return (bool(frames) and all(f["frame"] in STATEMENT_FRAMES for f in frames)
             and MapFit(semantic_map).names_something(command))
 
 

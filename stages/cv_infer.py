@@ -39,7 +39,8 @@ def main(fold: int) -> None:
         options = section(f"infer.{method}")
         models = {**({"lexicon": str(lexicon)} if method in NEEDS_LEXICON else {}),
                   **({"adapter": str(adapter)} if method in NEEDS_ADAPTER else {}),
-                  # a lexicon that drafts or licenses frames is the fold's too, never the pipeline's (counted on the train split, this fold's commands among them)
+                  # a lexicon that drafts or licenses frames is the fold's too, never the pipeline's (counted on the
+                  # train split, this fold's commands among them)
                   **{key: str(lexicon) for key in ("draft_lexicon", "frames_lexicon") if options.get(key)}}
         parser = CommandParser(method, strict=True, **{**options, **models})
         for name, with_maps in [(method, None)] + ([(f"{method}_map", maps)] if method in params.map_methods else []):
