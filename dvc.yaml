@@ -44,7 +44,9 @@ stages:
     deps: [stages/lexicon.py, stages/_params.py, robocmd/nlu/lexicon.py, robocmd/corpus/jsonl.py, robocmd/__init__.py,
            robocmd/corpus/__init__.py, robocmd/nlu/__init__.py, robocmd/text/__init__.py, robocmd/config.py,
            robocmd/files.py, robocmd/text/wrappers.py, robocmd/text/word_classes.py, robocmd/text/verb_forms.py,
-           robocmd/text/normalize.py, "${lexicon.train}", "${lexicon.prior_verbs}"]
+           robocmd/text/normalize.py, robocmd/language/__init__.py, robocmd/language/command.py,
+           robocmd/language/semantic_map.py, grammars/actions.yaml, grammars/command.lark,
+           "${lexicon.train}", "${lexicon.prior_verbs}"]
     outs: ["${lexicon.output}"]
 
   base_model:  # base.model (embedded GGUF, hub id or local dir) -> a plain safetensors model directory

@@ -37,6 +37,33 @@ def describes_surroundings(command: dict, semantic_map) -> bool:
             and MapFit(semantic_map).names_something(command))
 
 
+def _values(value) -> list[str]:
+    return value if isinstance(value, list) else [value]
+
+
+def extends(longer: dict, shorter: dict) -> bool:
+    """Whether ``longer`` has ``shorter``'s frames in order, each with all of its elements, every value the same or
+    grown around it, and more words than it: an element more, or a value longer ("straight to the kitchen").
+
+    Example: extends({"frames": [{"frame": "Motion", "elements": {"Goal": "to it", "Manner": "slowly"}}]},
+                     {"frames": [{"frame": "Motion", "elements": {"Goal": "to it"}}]}) is True
+    """
+    ours, theirs = longer["frames"], shorter["frames"]
+    if not theirs or [f["frame"] for f in ours] != [f["frame"] for f in theirs]:
+        return False
+    grew = False
+    for mine, other in zip(ours, theirs):
+        if not set(other["elements"]) <= set(mine["elements"]):
+            return False
+        for element, value in other["elements"].items():
+            have, had = _values(mine["elements"][element]), _values(value)
+            if len(have) != len(had) or any(f" {b} " not in f" {a} " for a, b in zip(have, had)):
+                return False
+            grew |= have != had
+        grew |= set(mine["elements"]) != set(other["elements"])
+    return grew
+
+
 def side_confidence(answer: dict, power: float) -> float:
     """One side's confidence on the shared (calibrated) scale; a failed output has none: 0."""
     confidence = calibrated(answer.get("confidence"), power)
@@ -84,6 +111,12 @@ class GuidedMethod:
             fits = {"grammar_nlu": fit(parse["command"]), "constrained": fit(reply["command"])}
             if fits["grammar_nlu"] != fits["constrained"]:
                 chose = max(fits, key=fits.get)
+        if chose == "constrained" and not is_failure(parse) and not any(a.get("error") for a in parse["attempts"]) \
+                and extends(parse["command"], reply["command"]):
+            # the decoder dropped words that the grammar's whole parse reads into its elements ("go quickly to the
+            # corner": no Manner); HuRIC annotates every word of a span. Out of fold on the 590 train and dev
+            # commands, with the map: 3 commands changed, 2 won, 0 lost (scripts/analysis/replay_guided.py)
+            chose = "grammar_nlu"
         winner = parse if chose == "grammar_nlu" else reply
         # each side's trace is kept under its method's name: a grammar no-parse is not a failure of guided
         attempts = [attempt("grammar_nlu", parse["output"],

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from robocmd.guided import GuidedMethod, side_confidence
+from robocmd.guided import GuidedMethod, extends, side_confidence
 from robocmd.language.command import canonical_text
 from robocmd.language.results import is_failure
 from robocmd.llm.methods import LLMOptions
@@ -131,3 +131,31 @@ def test_with_a_map_a_description_of_its_things_is_a_command_though_the_decoder_
     assert guided(located, None) == NONE
     assert guided(birthday, [HOUSE]) == NONE
     assert guided(TAKE, [HOUSE]) == NONE  # an action: the surer "no" stands ("the mug" is on the map)
+
+
+GO_QUICKLY = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen", "Manner": "quickly"}}]}
+
+
+def test_the_whole_parse_wins_where_the_decoder_dropped_words_it_reads():
+    """"go quickly to the kitchen": the decoder (0.9) left out "quickly", the grammar's whole parse (0.5 ** 2) read it;
+    the grammar's. A partial parse (an error on its attempt) or a parse that drops a word of the reply does not."""
+    out, _ = run(result(GO_QUICKLY, 0.5), result(GO, 0.9, "constrained"))
+    assert out["command"] == GO_QUICKLY and out["attempts"][-1]["chose"] == "grammar_nlu"
+    partial = result(GO_QUICKLY, 0.5)
+    partial["attempts"][0]["error"] = "parsed only words 1..4 of 5"
+    assert run(partial, result(GO, 0.9, "constrained"))[0]["command"] == GO
+    assert run(result(GO, 0.5), result(GO_QUICKLY, 0.9, "constrained"))[0]["command"] == GO_QUICKLY
+
+
+@pytest.mark.parametrize("longer, shorter, expected", [
+    (GO_QUICKLY, GO, True),                                                            # an element more
+    ({"frames": [{"frame": "Motion", "elements": {"Goal": "straight to the kitchen"}}]}, GO, True),  # a value grown
+    (GO, GO, False),                                                                   # nothing more
+    (GO, GO_QUICKLY, False),                                                           # fewer elements
+    ({"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchenette"}}]}, GO, False),  # not whole words
+    ({"frames": [{"frame": "Arriving", "elements": {"Goal": "to the kitchen", "Manner": "quickly"}}]}, GO, False),
+    (GO_QUICKLY, NONE, False),                                                         # the reply has no frames
+    ({"frames": [*GO["frames"], *TAKE["frames"]]}, GO, False),                         # a frame more
+])
+def test_extends(longer, shorter, expected):
+    assert extends(longer, shorter) is expected

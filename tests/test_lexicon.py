@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 from robocmd.nlu.lexicon import (
-    add_prior_verbs, build_lexicon, head_word, licensed_frames, load_lexicon, load_prior_verbs, prepositions_view,
-    save_lexicon, signature,
+    add_prior_signatures, add_prior_verbs, build_lexicon, head_word, licensed_frames, load_lexicon, load_prior_verbs,
+    prepositions_view, save_lexicon, signature, training_lexicon,
 )
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -153,6 +153,24 @@ def test_prior_verbs_fill_only_what_training_never_saw(tmp_path):
     assert out["verbs"] == {"drive": {"Motion": 1}, "go": {"Motion": 1}, "grab": {"Taking": 1}, "take": {"Taking": 1}}
     assert out["prior_verbs"] == ["drive", "grab"]      # "take" keeps its training counts; no frame "Flying" to add
     assert out["frames"] == lexicon["frames"] and "prior_verbs" not in lexicon   # pure
+
+
+def test_prior_signatures_fill_the_action_lists_elements_of_the_trained_frames():
+    lexicon = build_lexicon([record("1", ["go", "to", "the", "kitchen", "slowly"],
+                                    [("Motion", [1], [("Goal", [2, 3, 4]), ("Manner", [5])])])])
+    elements_of = {"Motion": ["Goal", "Manner", "Path"], "Cotheme": ["Manner"]}
+    out = add_prior_signatures(lexicon, elements_of, {"Manner": ["w:slowly", "w:closely"], "Path": ["pp:via"],
+                                                      "Angle": ["pp:by"]})
+    assert out["slots"]["Motion"] == {"Goal": {"pp:to": 1}, "Manner": {"w:closely": 1, "w:slowly": 1},
+                                      "Path": {"pp:via": 1}}
+    assert "Cotheme" not in out["slots"]   # a frame training never saw gets nothing; Motion has no Angle
+    assert out["prior_signatures"] == ["Motion.Manner w:closely", "Motion.Path pp:via"]   # "slowly" was seen
+    assert "prior_signatures" not in lexicon and "Path" not in lexicon["slots"]["Motion"]   # pure
+
+
+def test_the_stages_lexicon_has_the_prior_signatures():
+    lexicon = training_lexicon([record("1", ["follow", "me"], [("Cotheme", [1], [("Cotheme", [2])])])])
+    assert lexicon["slots"]["Cotheme"]["Manner"]["w:closely"] == 1 and "Cotheme.Path pp:via" in lexicon["prior_signatures"]
 
 
 def test_the_shipped_prior_verbs_load_and_a_bad_line_names_itself(tmp_path):

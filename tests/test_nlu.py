@@ -10,8 +10,9 @@ from pathlib import Path
 import pytest
 
 from robocmd.language.results import is_failure
-from robocmd.nlu.grammar_nlu import GrammarNLU, NLUParams, load_grammar_nlu, tokenize
-from robocmd.nlu.lexicon import build_lexicon
+from robocmd.language.command import load_action_list
+from robocmd.nlu.grammar_nlu import GrammarNLU, NLUParams, load_grammar_nlu, separate_located_statement, tokenize
+from robocmd.nlu.lexicon import add_prior_signatures, build_lexicon
 from robocmd.nlu.trust import posterior_share
 
 HURIC = Path(os.environ.get("HURIC_DIR") or Path(__file__).resolve().parents[2] / "shared" / "huric" / "en")
@@ -356,3 +357,56 @@ def test_confidence_falls_with_ambiguity(nlu2):
     r = nlu2.predict("take the cup to the sink")
     assert frames(r) == [("Bringing", {"Theme": "the cup", "Goal": "to the sink"})]
     assert 0.5 < r["confidence"] < 1.0
+
+
+PRIOR_EXTRA = [
+    rec("escort the guest", ("Cotheme", "escort", [("Cotheme", "the guest")])),
+    rec("reach the porch through the garage", ("Arriving", "reach", [("Goal", "the porch"), ("Path", "through the garage")])),
+    rec("reach the den through the hall", ("Arriving", "reach", [("Goal", "the den"), ("Path", "through the hall")])),
+    rec("reach the shed through the yard", ("Arriving", "reach", [("Goal", "the shed"), ("Path", "through the yard")])),
+    rec("locate the keys it should be in the den", ("Locating", "locate", [("Sought_entity", "the keys")]),
+        ("Being_located", "be", [("Theme", "it"), ("Location", "in the den")])),
+]
+
+
+@pytest.fixture(scope="module")
+def nlu_priors() -> GrammarNLU:
+    """The hand-written lexicon with the prior signatures that robocmd.nlu.lexicon.training_lexicon adds."""
+    return GrammarNLU(add_prior_signatures(build_lexicon(TRAIN + PRIOR_EXTRA), load_action_list().element_rules))
+
+
+@pytest.mark.parametrize("sentence, expected", [
+    # training never saw these words or prepositions open an element: the prior signatures
+    ("escort the man closely", [("Cotheme", {"Cotheme": "the man", "Manner": "closely"})]),
+    ("veer left by 90 degrees", [("Change_direction", {"Direction": "left", "Angle": "by 90 degrees"})]),
+    ("reach the attic via the stairs", [("Arriving", {"Goal": "the attic", "Path": "via the stairs"})]),
+    # a statement of where the thing is, joined without "and"; "they" as its subject
+    ("locate the phone they should be on the shelf", [("Locating", {"Sought_entity": "the phone"}),
+                                                      ("Being_located", {"Theme": "they", "Location": "on the shelf"})]),
+    # "me" where training had no element for it (Locating), and where it had (Bringing's Beneficiary)
+    ("locate me the keys", [("Locating", {"Sought_entity": "the keys"})]),
+    ("carry me the plate", [("Bringing", {"Theme": "the plate", "Beneficiary": "me"})]),
+    ("i really need you to carry the cup to the sink",
+     [("Bringing", {"Agent": "you", "Theme": "the cup", "Goal": "to the sink"})]),
+])
+def test_prior_signatures_and_conventions(nlu_priors, sentence, expected):
+    result = nlu_priors.predict(sentence)
+    assert result["attempts"][0]["error"] is None
+    assert [(f, dict(sorted(e.items()))) for f, e in frames(result)] == [(f, dict(sorted(e.items()))) for f, e in expected]
+
+
+def test_without_the_prior_an_unseen_adverb_joins_the_noun_phrase():
+    nlu = GrammarNLU(build_lexicon(TRAIN + PRIOR_EXTRA))
+    assert frames(nlu.predict("escort the man closely")) == [("Cotheme", {"Cotheme": "the man closely"})]
+    assert frames(nlu.predict("reach the attic via the stairs")) == [("Arriving", {"Goal": "the attic via the stairs"})]
+
+
+@pytest.mark.parametrize("words, expected", [
+    ("search for the scissors they should be in the drawer", "search for the scissors , they be in the drawer"),
+    ("bring my aspirin it is in the bathroom", "bring my aspirin , it is in the bathroom"),
+    ("take it and put it on the table", "take it and put it on the table"),   # "it" is no subject here
+    ("take the cup , it is on the table", "take the cup , it is on the table"),  # already a clause of its own
+    ("it is on the table", "it is on the table"),                                # nothing before it
+])
+def test_separate_located_statement(words, expected):
+    assert separate_located_statement(words.split()) == expected.split()

@@ -141,8 +141,8 @@ def lexicon_rules(lexicon: dict, actions: ActionList, min_verb_count: int = 1, m
             if alts:
                 lines.append(f"{rule}: " + " | ".join(alts))
                 slot_rules.append(rule)
-            if pre:  # an element before the verb is always a noun phrase ("the bed is ...")
-                lines.append(f"pre{rule}: np")
+            if pre:  # an element before the verb is a noun phrase ("the bed is ...") or one of its words ("carefully")
+                lines.append(f"pre{rule}: " + " | ".join(["np"] + [a for a in alts if a.startswith('"')]))
                 pre_rules.append(f"pre{rule}")
         # frame__F: head__F slots__F?  (head: [pre__F] verb__F; slots: a left-recursive list, so
         # Earley predicts two items per frame at a clause start, not one per optional combination)

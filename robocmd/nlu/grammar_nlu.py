@@ -7,7 +7,8 @@ This module is the method: it puts the parts together, in the order one sentence
    lexicon nor the shape of a HuRIC statement ("there are ...", "this is ...") is not a
    command: an abstention, ``{"frames": []}`` as the answer, without parsing. So is one whose
    action verb is followed only by words neither the lexicon nor the grammar knows ("take care").
-1. ``tokenize``, then ``WordTagger`` (robocmd/nlu/tagger.py): every word carries the set of
+1. ``tokenize`` (and ``separate_located_statement``: a "," before "it should be on the table" joined to the
+   command without "and"), then ``WordTagger`` (robocmd/nlu/tagger.py): every word carries the set of
    grammar terminals it matches (a word may be "on" and PREP and PREP_BRINGING__GOAL), and
    each base noun phrase becomes one NP token, so Earley runs over phrases.
 2. Lark Earley over those tokens (robocmd/nlu/earley.py), on the grammar of
@@ -159,7 +160,13 @@ class GrammarNLU:
                 counts = self.lexicon["addressee"].get(name, {})
                 if counts:
                     values[max(sorted(counts), key=counts.get)] = [addressee]
+            heads = self.lexicon["heads"].get(name, {})
             for element, s, e in elements:
+                if words[s:e] == ["me"] and "me" not in heads:
+                    # the "me" of "find me the knife": HuRIC annotates it only in frames that have an element for
+                    # it (Bringing's Beneficiary, Giving's Recipient, Cotheme); a frame whose training never had
+                    # "me" in an element leaves it out (Locating: 4 of 4 "find me" in the 590 train and dev commands)
+                    continue
                 values.setdefault(element, []).append(" ".join(words[s:e]))
             frames.append({"frame": name, "elements": values})
             frames.extend(located_clauses(values))
@@ -234,6 +241,7 @@ class GrammarNLU:
         if verb is not None and self.gate.knows_nothing_after(words, verb):
             return (EMPTY_COMMAND, "abstain", f"not a command: no word after {verb!r} is one the grammar knows",
                     UNSEEN_VERB_CONFIDENCE)
+        words = separate_located_statement(words)
         readings = self._rescored(words, self._parse(words), fit)
         if readings:
             return self._command(words, readings[0][1]), "grammar", None, self._confidence(words, readings)
@@ -253,6 +261,26 @@ class GrammarNLU:
 
 RELATIVES = frozenset({"that", "which"})
 COPULAS = frozenset({"is", "are", "'s"})
+SUBJECTS = frozenset({"it", "they"})
+MODALS = frozenset({"should", "must", "might", "may", "could", "will"})
+
+
+def separate_located_statement(words: list[str]) -> list[str]:
+    """``words`` with a "," before a trailing statement of where a thing is, which HuRIC's speakers join to the
+    command without "and" ("find the black pen it should be on the nightstand"), and without its modal, which fills
+    no element; the grammar then reads the statement as a clause of its own (a Being_located frame, as HuRIC
+    annotates 3 of 3 such statements in the 590 train and dev commands). Only the first such statement: a pronoun
+    subject, an optional modal, a copula, a locative word.
+
+    Example: separate_located_statement("search for the scissors they should be in the drawer".split())
+             == "search for the scissors , they be in the drawer".split()
+    """
+    for k in range(1, len(words) - 2):
+        if words[k] in SUBJECTS and words[k - 1] not in ("and", ",", "then"):
+            j = k + 1 + (words[k + 1] in MODALS)
+            if j + 1 < len(words) and words[j] in COPULAS | {"be"} and words[j + 1] in LOCATIVE:
+                return [*words[:k], ",", words[k], *words[j:]]
+    return words
 
 
 def located_clauses(values: dict[str, list[str]]) -> list[dict]:

@@ -15,6 +15,9 @@ What it records, all as plain counts so that ``data/lexicon.json`` can be read b
 - ``span_words``: the words seen inside element spans (a verb seen there may also be a noun).
 - ``heads``: frame -> head word (``head_word``) -> {element: count}: which element a phrase
   with this head filled ("to me" -> Beneficiary, "to the kitchen" -> Goal).
+- ``prior_verbs``, ``prior_signatures``: what ``training_lexicon`` added with a count of 1 beyond
+  training's counts (FrameNet's verbs of a frame; ``PRIOR_SIGNATURES``, closed-class words that open
+  an element: "closely" a Manner, "via" a Path).
 
 Example:
     >>> lex = build_lexicon([{"id": "1", "tokens": [], "frames": [{"frame": "Motion",
@@ -31,6 +34,7 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 from robocmd.files import atomic_write
+from robocmd.language.command import load_action_list
 from robocmd.text.wrappers import strip_record
 
 LEXICON_VERSION = 3  # 2: signatures name the inner preposition (np+on); 3: heads
@@ -167,10 +171,47 @@ def add_prior_verbs(lexicon: dict, prior: dict[str, list[str]]) -> dict:
     return {**lexicon, "verbs": dict(sorted({**lexicon["verbs"], **added}.items())), "prior_verbs": sorted(added)}
 
 
+# Closed-class words and prepositions that open an element in any frame the action list gives that element, as
+# English uses them (FrameNet's Manner, Direction, Path and Angle). Training sees most of them once or never:
+# "follow the man closely", "turn left by 90 degrees" and "enter the building via the backstairs" each occur once
+# in HuRIC, so out of fold the grammar read "closely" into the noun phrase and "by 90 degrees" as no element.
+PRIOR_SIGNATURES = {
+    "Manner": [f"w:{w}" for w in "slowly quickly carefully closely gently quietly softly rapidly calmly".split()],
+    "Direction": [f"w:{w}" for w in "forward forwards backward backwards back ahead".split()],
+    "Path": [f"pp:{p}" for p in "via through by along across past".split()],
+    "Angle": ["pp:by"],
+}
+
+
+def add_prior_signatures(lexicon: dict, elements_of: dict[str, list[str]],
+                         prior: dict[str, list[str]] = PRIOR_SIGNATURES) -> dict:
+    """The lexicon with each prior signature of an element, for each frame of training whose elements
+    (``elements_of``: the action list's ELEMENT_RULES) include it, with a count of 1 where training never saw
+    it (pure). A signature seen in training keeps its count. ``prior_signatures`` lists what was added.
+
+    Example: add_prior_signatures({"frames": {"Cotheme": 3}, "slots": {"Cotheme": {"Cotheme": {"np": 3}}}},
+                                  {"Cotheme": ["Cotheme", "Manner"]}, {"Manner": ["w:closely"]})["slots"]
+             == {"Cotheme": {"Cotheme": {"np": 3}, "Manner": {"w:closely": 1}}}
+    """
+    slots = {f: {e: dict(sigs) for e, sigs in es.items()} for f, es in lexicon["slots"].items()}
+    added = []
+    for frame in lexicon["frames"]:
+        for element in (e for e in elements_of.get(frame, ()) if e in prior):
+            sigs = slots.setdefault(frame, {}).setdefault(element, {})
+            for sig in prior[element]:
+                if sig not in sigs:
+                    sigs[sig] = 1
+                    added.append(f"{frame}.{element} {sig}")
+    slots = {f: {e: dict(sorted(c.items())) for e, c in sorted(es.items())} for f, es in sorted(slots.items())}
+    return {**lexicon, "slots": slots, "prior_signatures": added}
+
+
 def training_lexicon(records: list[dict], prior_verbs: str | Path | None = None) -> dict:
     """The lexicon of the stages (lexicon, cv_infer): training records counted on the surface the parser gives the
-    method (without wrapper words), plus the prior verbs of ``prior_verbs`` (a frame<TAB>verb file) when given."""
+    method (without wrapper words), plus the prior verbs of ``prior_verbs`` (a frame<TAB>verb file) when given,
+    and the prior signatures (``PRIOR_SIGNATURES``) of the frames' elements."""
     lexicon = build_lexicon([strip_record(r) for r in records])
+    lexicon = add_prior_signatures(lexicon, load_action_list().element_rules)
     return add_prior_verbs(lexicon, load_prior_verbs(prior_verbs)) if prior_verbs else lexicon
 
 
