@@ -24,7 +24,7 @@ from __future__ import annotations
 
 from robocmd.grounding.map_fit import MapFit
 from robocmd.grounding.map_note import map_notes
-from robocmd.language.command import canonical_text
+from robocmd.language.command import canonical_text, element_values
 from robocmd.language.confidence import calibrated
 from robocmd.language.results import attempt, is_failure, result
 from robocmd.nlu.trust import STATEMENT_FRAMES  # a statement of the scene: Being_located, Being_in_category
@@ -35,10 +35,6 @@ def describes_surroundings(command: dict, semantic_map) -> bool:
     frames = command["frames"]
     return (bool(frames) and all(f["frame"] in STATEMENT_FRAMES for f in frames)
             and MapFit(semantic_map).names_something(command))
-
-
-def _values(value) -> list[str]:
-    return value if isinstance(value, list) else [value]
 
 
 def extends(longer: dict, shorter: dict) -> bool:
@@ -56,7 +52,7 @@ def extends(longer: dict, shorter: dict) -> bool:
         if not set(other["elements"]) <= set(mine["elements"]):
             return False
         for element, value in other["elements"].items():
-            have, had = _values(mine["elements"][element]), _values(value)
+            have, had = element_values(mine["elements"][element]), element_values(value)
             if len(have) != len(had) or any(f" {b} " not in f" {a} " for a, b in zip(have, had)):
                 return False
             grew |= have != had
