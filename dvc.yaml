@@ -45,7 +45,8 @@ stages:
            robocmd/corpus/__init__.py, robocmd/nlu/__init__.py, robocmd/text/__init__.py, robocmd/config.py,
            robocmd/files.py, robocmd/text/wrappers.py, robocmd/text/word_classes.py, robocmd/text/verb_forms.py,
            robocmd/text/normalize.py, robocmd/language/__init__.py, robocmd/language/command.py,
-           robocmd/language/semantic_map.py, grammars/actions.yaml, grammars/command.lark,
+           robocmd/language/semantic_map.py, robocmd/grounding/__init__.py, robocmd/grounding/type_vocabulary.py,
+           robocmd/grounding/words.py, grammars/actions.yaml, grammars/command.lark,
            "${lexicon.train}", "${lexicon.prior_verbs}"]
     outs: ["${lexicon.output}"]
 
@@ -66,7 +67,8 @@ stages:
            robocmd/text/normalize.py, robocmd/language/command.py, robocmd/language/semantic_map.py,
            robocmd/grounding/__init__.py, robocmd/grounding/map_note.py, robocmd/grounding/names.py,
            robocmd/grounding/map_index.py, robocmd/grounding/mention.py, robocmd/grounding/words.py,
-           robocmd/grounding/relations.py, grammars/actions.yaml, grammars/command.lark, data/split/train.jsonl, data/split/noncommands_train.jsonl,
+           robocmd/grounding/relations.py, robocmd/grounding/determiners.py, robocmd/grounding/meaning.py,
+           robocmd/grounding/wordnet.py, grammars/actions.yaml, grammars/command.lark, data/split/train.jsonl, data/split/noncommands_train.jsonl,
            models/base]
     outs:
       - "${adapter}"
@@ -81,7 +83,7 @@ stages:
     do:
       cmd: python stages/infer.py ${key} ${item.option}=${item.model}
       params: ["infer.${key}"]
-      deps: [stages/infer.py, stages/_params.py, robocmd, grammars, data/split, "${item.model}"]
+      deps: [stages/infer.py, stages/_params.py, robocmd, grammars, data/split, data/lexicon.json, "${item.model}"]
       outs: ["data/predictions/${key}"]
 
   infer_guided:  # guided = grammar_nlu + constrained: it reads the lexicon and the adapter (robocmd/guided.py)

@@ -148,6 +148,11 @@ infer:
     dtype: float32
     speculative: true
     draft_hint: true       # the grammar's parse as the decoder's draft (speculative decoding: same output, fewer passes)
+    gate:                  # the decoder only where it can change the answer (robocmd/decoder_gate.py); enabled: false = on every command
+      enabled: false
+      min_confidence: null         # a whole parse at or above it (the grammar's calibrated confidence) stands alone
+      min_map_fit: 0               # ... unless the map contradicts it (a fit below this)
+      min_abstain_confidence: null # the grammar's abstention (no action verb, a question) at or above it stands alone
     confidence_power: 0.65 # of guided's own confidence (robocmd/guided.py: the sides' mean, or half the winner's), fitted on dev
     min_confidence: 0.0
 
@@ -155,6 +160,14 @@ evaluate:
   resamples: 2000   # bootstrap resamples of the 95 % intervals (seeded)
   seed: 0
   calibration_bins: 10
+
+trust:  # act or ask (robocmd/policy.py, docs/trust.md): the CV calibrates the reading sets (stage cv_report)
+  epsilon: 0.05        # the target miss rate: the right reading is in the set with probability >= 1 - epsilon
+  methods: [guided_map]  # the CV's runs whose act-or-ask figures metrics/cv.json reports (cross-fitted)
+  policy:              # what CommandParser.from_params (and so the CLI) gives a method; enabled: false = act as before
+    guided:
+      enabled: false
+      threshold: null  # split conformal at epsilon on the CV's 590 train and dev commands (cv_report: shipped_threshold)
 
 cv:  # k-fold cross-validation over all 656 commands (cv/dvc.yaml; not part of the default `dvc repro`)
   folds: [0, 1, 2, 3, 4]   # the fold ids; k = their number (5). Reduced CI runs: [0, 1]

@@ -18,7 +18,8 @@ stages:
              robocmd/text/normalize.py, robocmd/language/command.py, robocmd/language/semantic_map.py,
              robocmd/grounding/__init__.py, robocmd/grounding/map_note.py, robocmd/grounding/names.py,
              robocmd/grounding/map_index.py, robocmd/grounding/mention.py, robocmd/grounding/words.py,
-             robocmd/grounding/relations.py,
+             robocmd/grounding/relations.py, robocmd/grounding/determiners.py, robocmd/grounding/meaning.py,
+             robocmd/grounding/wordnet.py,
              grammars/actions.yaml, grammars/command.lark, data/huric.jsonl, data/split/noncommands_train.jsonl,
              models/base]
       outs: ["models/cv/${item}"]   # the adapter (where and how fast it ran: metrics/runs/cv_train_<i>.json, untracked)
@@ -34,13 +35,17 @@ stages:
   cv_report:  # per method: mean over folds, per-fold values, 95 % interval; cross-fitted calibration; every pair compared
     wdir: ..
     cmd: python stages/cv_report.py
-    params: [cv, evaluate]
-    deps: [stages/cv_report.py, stages/_cv.py, stages/_params.py, robocmd, grammars, data/cv, data/huric.jsonl,
-           data/split/test.jsonl]
+    params: [cv, evaluate, trust.epsilon, trust.methods]
+    deps: [stages/cv_report.py, stages/_cv.py, stages/_params.py, stages/_trust.py, robocmd, grammars, data/cv,
+           data/huric.jsonl, data/split/test.jsonl]
     outs:
       - metrics/cv.json: {cache: false}
       - metrics/cv_errors.json: {cache: false}   # the error taxonomy of the out-of-fold answers outside the test split
       - data/cv_pooled   # every method's out-of-fold predictions, one file each: `robocmd compare` reads them
       - plots/cv_reliability.csv: {cache: false}
+      - plots/cv_trust_risk.csv: {cache: false}      # act or ask: error among acted against the share acted
+      - plots/cv_trust_epsilon.csv: {cache: false}   # help rate and task success against trust.epsilon
     plots:
       - plots/cv_reliability.png: {cache: false}   # accuracy against cross-fitted confidence, per method
+      - plots/cv_trust_risk.png: {cache: false}
+      - plots/cv_trust_epsilon.png: {cache: false}

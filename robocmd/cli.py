@@ -166,7 +166,7 @@ def _map_json(value):
 
 def _clarify(args) -> int:
     """`robocmd clarify`: the result after an answer; exit 2 when the result or the answer is not one to take."""
-    from robocmd.grounding.clarify import clarify
+    from robocmd.policy import is_reading_question, take_any_answer
 
     try:
         text = args.result.read_text(encoding="utf-8").strip().splitlines()
@@ -183,10 +183,12 @@ def _clarify(args) -> int:
             return 2
     elif isinstance(result, dict) and "map" in result:
         semantic_map = result["map"]
+    elif isinstance(result, dict) and is_reading_question(result):
+        semantic_map = None  # which reading: the answer picks one without the map (grounding it needs the map)
     else:
         print("robocmd clarify: no map: give --map (the map the question was asked with)", file=sys.stderr)
         return 2
-    answered = clarify(result, " ".join(args.answer), semantic_map)
+    answered = take_any_answer(result, " ".join(args.answer), semantic_map)
     if answered.get("error"):
         print(f"robocmd clarify: {args.result}: {answered['error']}", file=sys.stderr)
         return 2

@@ -37,8 +37,8 @@ PARAMS_FILE = Path("params.yaml")      # the pipeline's params, in the project r
 BASE_MODEL_DIR = "models/base"         # stage base_model's output: every LLM method's and the training's base model
 LEXICON_FILE = "data/lexicon.json"     # stage lexicon's output (params.yaml lexicon.output; a test keeps them equal)
 ADAPTER_DIR = "models/adapters/smollm2-lora"  # stage train's output (dvc.yaml vars: adapter; a test keeps them equal)
-PARSER_OPTIONS = ("confidence_power", "min_confidence")  # CommandParser's own options; the rest are the method's
-GUIDED_OPTIONS = ("lexicon", "grammar", "grammar_power", "llm_power")  # guided's own, beside its decoder's LLMOptions
+PARSER_OPTIONS = ("confidence_power", "min_confidence", "policy")  # CommandParser's own options; the rest are the method's
+GUIDED_OPTIONS = ("lexicon", "grammar", "grammar_power", "llm_power", "gate")  # guided's own, beside its decoder's LLMOptions
 LLM_METHODS = ("zero_shot", "finetuned", "hybrid", "constrained", "guided")
 # the artefacts each method loads, as stage infer receives them from dvc.yaml (the CLI's defaults with a params file)
 ARTEFACTS = {"grammar_nlu": ("lexicon",), "zero_shot": ("base_model",), "finetuned": ("base_model", "adapter"),
@@ -184,7 +184,8 @@ def parser_options(method: str, params: dict, overrides: Iterable[str] = (), fol
     """The keyword arguments of ``CommandParser(method, ...)``: ``infer.<method>``, then ``overrides``.
 
     ``artefacts``: fill in what the pipeline built where the method loads it and the section does not say:
-    the lexicon (``lexicon.output``), the adapter (ADAPTER_DIR) and the base model (BASE_MODEL_DIR).
+    the lexicon (``lexicon.output``), the adapter (ADAPTER_DIR) and the base model (BASE_MODEL_DIR); and the
+    act-or-ask policy a robot gets (``trust.policy.<method>``, robocmd.policy), which the pipeline's stages do not.
     ``folder``: the params file's folder; relative paths written in the file (PATH_OPTIONS) are relative to it.
     ``overrides``: ``KEY=VALUE`` strings relative to the method's section (``beam=16``; guided: ``grammar.beam=16``;
     ``adapter=DIR``, relative to the current directory); new keys are allowed: the method's typed options
@@ -196,6 +197,9 @@ def parser_options(method: str, params: dict, overrides: Iterable[str] = (), fol
                     "base_model": BASE_MODEL_DIR}
         for name in ARTEFACTS.get(method, ()):
             options.setdefault(name, pipeline[name])
+        policy = section(params, "trust.policy").get(method)
+        if policy:
+            options.setdefault("policy", policy)
     if folder is not None:
         for name in PATH_OPTIONS:
             if isinstance(options.get(name), str) and not Path(options[name]).is_absolute():

@@ -22,6 +22,7 @@ below either method; this selector scored above both.
 
 from __future__ import annotations
 
+from robocmd.decoder_gate import DecoderGate
 from robocmd.grounding.map_fit import MapFit
 from robocmd.grounding.map_note import map_notes
 from robocmd.language.command import canonical_text, element_values
@@ -60,6 +61,13 @@ def extends(longer: dict, shorter: dict) -> bool:
     return grew
 
 
+def _alternatives(parse: dict, power: float) -> dict:
+    """The grammar's other readings (robocmd.nlu.grammar_nlu), their confidences on the calibrated scale, for the trace."""
+    found = [dict(a, confidence=round(calibrated(a["confidence"], power), 6))
+             for step in parse.get("attempts") or [] for a in step.get("alternatives") or []]
+    return {"alternatives": found} if found else {}
+
+
 def side_confidence(answer: dict, power: float) -> float:
     """One side's confidence on the shared (calibrated) scale; a failed output has none: 0."""
     confidence = calibrated(answer.get("confidence"), power)
@@ -69,21 +77,41 @@ def side_confidence(answer: dict, power: float) -> float:
 class GuidedMethod:
     """grammar_nlu and the constrained decoder, with the grammar's parse as the draft; the surer answer wins."""
 
-    def __init__(self, nlu, decoder, grammar_power: float = 1.0, llm_power: float = 1.0):
+    def __init__(self, nlu, decoder, grammar_power: float = 1.0, llm_power: float = 1.0,
+                 gate: DecoderGate | None = None):
         if grammar_power <= 0 or llm_power <= 0:
             raise ValueError(f"guided: confidence powers must be > 0, got {grammar_power}, {llm_power}")
         self.nlu, self.decoder = nlu, decoder
         self.grammar_power, self.llm_power = grammar_power, llm_power
+        self.gate = gate or DecoderGate()
 
     def predict_many(self, sentences: list[str], maps: list | None = None) -> list[dict]:
         """``maps``: one semantic map (or None) per sentence, for the grammar's side, where the map chooses
         between readings (robocmd.grounding.map_fit); the decoder reads the words alone, as it was trained, or
-        with the map line when its adapter was trained with it (robocmd.llm.methods.trained_with_map)."""
-        parses = self.nlu.predict_many(sentences, maps)
-        drafts = [p["output"] for p in parses] if self.decoder.options.draft_hint else None
-        notes = map_notes(sentences, maps) if maps and getattr(self.decoder, "map_prompt", False) else None
-        replies = self.decoder.predict_many(sentences, drafts=drafts, **({"notes": notes} if notes else {}))
-        return [self._select(p, r, m) for p, r, m in zip(parses, replies, maps or [None] * len(sentences))]
+        with the map line when its adapter was trained with it (robocmd.llm.methods.trained_with_map).
+        Only the commands the gate (robocmd.decoder_gate) does not answer reach the decoder, in one batch call;
+        the answers come back in input order."""
+        maps = maps or [None] * len(sentences)
+        parses = self.nlu.predict_many(sentences, maps if any(m is not None for m in maps) else None)
+        answers: list[dict | None] = [None] * len(sentences)
+        for i, (parse, semantic_map) in enumerate(zip(parses, maps)):
+            confidence = side_confidence(parse, self.grammar_power)
+            why = self.gate.reason(parse, confidence, semantic_map)
+            if why is not None:
+                answers[i] = result(parse["output"], parse["command"],
+                                    [*parse["attempts"], attempt("gate", parse["output"], None, reason=why,
+                                                                 **_alternatives(parse, self.grammar_power))],
+                                    confidence)
+        todo = [i for i, a in enumerate(answers) if a is None]
+        if todo:
+            asked = [sentences[i] for i in todo]
+            drafts = [parses[i]["output"] for i in todo] if self.decoder.options.draft_hint else None
+            notes = map_notes(asked, [maps[i] for i in todo]) if getattr(self.decoder, "map_prompt", False) \
+                and any(maps[i] is not None for i in todo) else None
+            replies = self.decoder.predict_many(asked, drafts=drafts, **({"notes": notes} if notes else {}))
+            for i, reply in zip(todo, replies):
+                answers[i] = self._select(parses[i], reply, maps[i])
+        return answers  # type: ignore[return-value]
 
     def _select(self, parse: dict, reply: dict, semantic_map=None) -> dict:
         confidences = {"grammar_nlu": side_confidence(parse, self.grammar_power),
@@ -117,7 +145,7 @@ class GuidedMethod:
         # each side's trace is kept under its method's name: a grammar no-parse is not a failure of guided
         attempts = [attempt("grammar_nlu", parse["output"],
                             "; ".join(a["error"] for a in parse["attempts"] if a.get("error")) or None,
-                            confidence=confidences["grammar_nlu"]),
+                            confidence=confidences["grammar_nlu"], **_alternatives(parse, self.grammar_power)),
                     *reply["attempts"],
                     attempt("select", canonical_text(winner["command"]), None, chose=chose, agree=agree,
                             confidences=confidences, **({"map_fit": fits} if fits else {}))]
@@ -132,10 +160,12 @@ class GuidedMethod:
 
 
 def load_guided(lexicon: str = "data/lexicon.json", grammar: dict | None = None, grammar_power: float = 1.0,
-                llm_power: float = 1.0, **options) -> GuidedMethod:
+                llm_power: float = 1.0, gate: dict | None = None, **options) -> GuidedMethod:
     """The parser registry's entry point (params.yaml ``infer.guided``): ``lexicon`` and ``grammar`` (NLUParams
-    fields) for grammar_nlu, ``grammar_power``/``llm_power`` the two methods' dev-fitted confidence powers, and
+    fields) for grammar_nlu, ``grammar_power``/``llm_power`` the two methods' dev-fitted confidence powers,
+    ``gate`` the DecoderGate's settings (robocmd.decoder_gate; None: the decoder on every command), and
     the rest robocmd.llm.methods.LLMOptions for the constrained decoder (adapter, batch_size, draft_hint, ...)."""
+    decoder_gate = DecoderGate.of(gate)  # before the models load: a typo fails at once
     from robocmd.llm.constrained import load_constrained
     from robocmd.nlu.grammar_nlu import load_grammar_nlu
 
@@ -144,4 +174,4 @@ def load_guided(lexicon: str = "data/lexicon.json", grammar: dict | None = None,
                          "models/adapters/smollm2-lora), or use CommandParser.from_params('guided', 'params.yaml')")
 
     return GuidedMethod(load_grammar_nlu(lexicon, **(grammar or {})), load_constrained(**options),
-                        grammar_power, llm_power)
+                        grammar_power, llm_power, decoder_gate)

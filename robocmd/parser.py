@@ -51,14 +51,19 @@ import inspect
 from collections.abc import Iterable
 from pathlib import Path
 
-from robocmd.grounding.clarify import clarify, settle
+from robocmd.grounding.clarify import settle
 from robocmd.grounding.map_fit import MapFit
+from robocmd.grounding.map_index import use_vocabulary
 from robocmd.grounding.map_note import map_notes
 from robocmd.grounding.reattach import reattach
+from robocmd.grounding.type_vocabulary import read_type_vocabulary
 from robocmd.language.command import EMPTY_COMMAND, canonical_text, is_valid
 from robocmd.language.confidence import calibrated
 from robocmd.language.results import Result, attempt, refused, result
 from robocmd.language.semantic_map import MapError, SemanticMap
+from robocmd.nlu.lexicon import load_lexicon
+from robocmd.policy import ActOrAsk, take_any_answer
+from robocmd.policy import apply as apply_policy
 from robocmd.text.normalize import normalize
 from robocmd.text.speech_act import classify, explanation
 from robocmd.text.wrappers import commas, strip_wrappers
@@ -120,6 +125,15 @@ def not_asked(act) -> Result:
     return {**answer, "speech_act": act.kind}  # type: ignore[typeddict-item]
 
 
+def _type_vocabulary(source: str | Path | dict | None) -> dict[str, set[str]] | None:
+    """The type vocabulary of a lexicon file or dict (robocmd.grounding.type_vocabulary), or None."""
+    if source is None:
+        return None
+    if not isinstance(source, dict):
+        source = load_lexicon(source)
+    return read_type_vocabulary(source) or None
+
+
 def uses_map(method) -> bool:
     """Whether a method's ``predict_many`` takes the semantic maps (``maps=``) to choose its answer."""
     try:
@@ -150,11 +164,14 @@ class CommandParser:
     answering ``{"frames": []}`` (robots at run time). ``speech_act``: answer prohibitions, reports,
     questions about actions and mentions before the method (module docstring); False leaves every
     input to the method. ``wrappers``: strip the wrapper words before the method (module docstring).
+    ``type_vocabulary``: the lexicon file (or its dict) whose ``type_vocabulary`` the grounding step matches words
+    the map does not list with (robocmd.grounding.type_vocabulary); by default the method's own ``lexicon``, and
+    ``from_params`` gives the pipeline's; None and no lexicon: WordNet alone (docs/grounding.md).
     """
 
     def __init__(self, method: str = DEFAULT_METHOD, max_chars: int = MAX_CHARS, min_confidence: float = 0.0,
                  strict: bool = False, confidence_power: float = 1.0, speech_act: bool = True, wrappers: bool = True,
-                 **options):
+                 type_vocabulary: str | Path | dict | None = None, policy: dict | None = None, **options):
         if not 0.0 <= min_confidence <= 1.0:
             raise ValueError(f"min_confidence must be between 0 and 1, got {min_confidence}")
         if not confidence_power > 0:
@@ -166,7 +183,9 @@ class CommandParser:
         self.strict = strict
         self.speech_act = bool(speech_act)
         self.wrappers = bool(wrappers)
+        self.policy = ActOrAsk.of(policy)  # before the model loads: a typo fails at once
         self.method = load_method(method, **options)
+        self.type_vocabulary = _type_vocabulary(type_vocabulary or options.get("lexicon"))
 
     @classmethod
     def from_params(cls, method: str = DEFAULT_METHOD, params: str | Path = "params.yaml", overrides: Iterable[str] = (),
@@ -180,8 +199,12 @@ class CommandParser:
         from robocmd import config
 
         path = Path(params)
-        found = config.parser_options(method, config.load(path), overrides, folder=path.parent, artefacts=True)
-        return cls(method, **{**found, **options})
+        loaded = config.load(path)
+        found = config.parser_options(method, loaded, overrides, folder=path.parent, artefacts=True)
+        # every method grounds with the pipeline's type vocabulary (the lexicon stage's), when it was made
+        lexicon = path.parent / ((loaded.get("lexicon") or {}).get("output") or config.LEXICON_FILE)
+        vocabulary = {"type_vocabulary": str(lexicon)} if lexicon.is_file() else {}
+        return cls(method, **{**vocabulary, **found, **options})
 
     def parse(self, text: str, semantic_map: SemanticMap | dict | str | None = None) -> dict:
         """The command (frames, and groundings with a map). With a map, a robot that acts on it must first
@@ -195,7 +218,8 @@ class CommandParser:
 
         Example: parser.clarify(parser.predict_many(["take the mug"], [robot_map])[0], "the second one", robot_map)
         """
-        return clarify(result, answer, semantic_map)
+        return take_any_answer(result, answer, semantic_map,
+                               reparse=lambda words: self.predict_many([words], [semantic_map])[0])
 
     def parse_many(self, texts: list[str], maps: list | None = None) -> list[dict]:
         return [r["command"] for r in self.predict_many(texts, maps)]
@@ -223,6 +247,7 @@ class CommandParser:
                     results[i] = refused(f"semantic map: {read[id(maps[i])]}")
                     continue
                 parsed_maps[i] = read[id(maps[i])]
+                use_vocabulary(parsed_maps[i], self.type_vocabulary)  # the grounder's and the map fit's matching
             if len(text) > 10 * self.max_chars:  # not worth normalizing: refuse on the raw length
                 results[i] = refused(f"command longer than {self.max_chars} characters")
                 continue
@@ -261,6 +286,8 @@ class CommandParser:
             if semantic_map is not None:  # after the check: the grounder reads a valid command's values
                 # groundings (as ever), references, clarification, executable (robocmd.grounding.clarify)
                 results[i] = {**results[i], **settle(results[i]["command"], results[i].get("normalized", ""), semantic_map)}
+        if self.policy.active:  # act or ask (robocmd.policy): after the grounding, whose question it may defer
+            results = [apply_policy(r, self.policy) for r in results]
         return results  # type: ignore[return-value]
 
     def _checked(self, out: dict) -> dict:

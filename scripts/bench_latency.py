@@ -4,6 +4,7 @@
     python scripts/bench_latency.py --methods constrained,constrained+lexicon,guided --input data/split/dev.jsonl
     python scripts/bench_latency.py --adapter A --methods constrained --n 50 --set merge_adapter=false
     python scripts/bench_latency.py --methods constrained --input data/split/dev.jsonl --cold 0 --map   # with maps
+    python scripts/bench_latency.py --methods guided,guided-ungated,constrained --input data/split/dev.jsonl --cold 0
 
 For each method, with its params.yaml ``infer.<method>`` options (then ``--set KEY=VALUE``):
 - cold start: a fresh ``python`` subprocess, from its start to the first parsed command
@@ -16,7 +17,8 @@ For each method, with its params.yaml ``infer.<method>`` options (then ``--set K
 - throughput: ``predict_many`` over the first ``--batch`` training commands at once, in the
   method's own batch_size, as commands per second.
 ``constrained+lexicon`` is constrained with ``draft_lexicon`` (grammar_nlu's parse as one more draft);
-guided runs constrained with that draft, and selects. Use dev or training commands, never test (the
+guided runs constrained with that draft, and selects; ``guided-ungated`` is guided with its decoder gate off
+(robocmd/decoder_gate.py: the decoder on every command), so that the two are measured side by side in one run. Use dev or training commands, never test (the
 lexicon was counted on train, so it drafts training commands too well: dev is the fair input).
 Every figure carries its machine: the first line printed names the CPU, its features and the threads, with two
 references measured in the same run (robocmd.machine): the model's matmul throughput at its own shapes (GFLOP/s)
@@ -128,10 +130,12 @@ def main(argv: list[str] | None = None) -> None:
     reference = machine_reference(params, sentences[0])
     print(json.dumps(reference), flush=True)
     for name in args.methods.split(","):
-        method = "constrained" if name == "constrained+lexicon" else name
+        method = {"constrained+lexicon": "constrained", "guided-ungated": "guided"}.get(name, name)
         options = options_for(method, params, args.adapter, args.set, args.lexicon)
         if name == "constrained+lexicon":  # grammar_nlu's parse as one more draft
             options["draft_lexicon"] = args.lexicon
+        if name == "guided-ungated":  # the decoder on every command, as before the gate
+            options["gate"] = {**options.get("gate", {}), "enabled": False}
         cold = cold_start(method, options, sentences[0], args.cold) if args.cold else None
         parser = CommandParser(method, **options)
         for s in WARM_UP:  # first-call allocations

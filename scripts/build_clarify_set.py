@@ -14,12 +14,15 @@ and, when the grounder names it on the gold spans of the unchanged map:
   Location or Ground ("take the box from the table") lies within NEAR_DISTANCE of it; then ``grounded``
   (the twin is far from everything, so no such landmark is near it). When such a landmark is elsewhere in the
   sentence (gold: "take the cover" + Goal "on the bed"), a method may attach it to the element: ``attachment``,
-  in neither rate; Each element is tagged ``bare`` (its
+  in neither rate; when the element's determiners decide among the two ("find a cup", "take the plates": an
+  indefinite, a plural, a superlative; robocmd.grounding.determiners), ``determiner``, in neither rate either
+  (scripts/build_determiner_set.py measures those); each element is tagged ``bare`` (its
   words are the head phrase alone: "the vase") or ``modified``;
 - ``named``: the same twin, which has one more name, an adjective before its first name ("red mug"), so that
   a name tells the two apart;
 - ``triple``: two twins side by side, far away, and a new landmark between them, for "still several";
-- ``absent``: the map without the gold entity and every entity the head phrase names: nothing fits.
+- ``absent``: the map without the gold entity and every entity the head phrase names, listed or by meaning (with
+  data/lexicon.json's type vocabulary, as the parser): nothing fits.
 
 Answers (``follow_ups``; ``expect``: the atom it should ground, "cancel", "again" (asked again, fewer candidates),
 "none" (fits none, asked again), "located" (an absent thing placed) or "error"):
@@ -47,15 +50,22 @@ from pathlib import Path
 
 from robocmd.corpus.huric import gold_command
 from robocmd.corpus.jsonl import read_jsonl
+from robocmd.grounding.determiners import quantity
 from robocmd.grounding.ground import WHERE_ROLES, ground
+from robocmd.grounding.map_index import use_vocabulary
 from robocmd.grounding.mention import read_mention
 from robocmd.grounding.names import EntityNames
 from robocmd.grounding.relations import NEAR_DISTANCE, distance
 from robocmd.grounding.status import NOT_THINGS
+from robocmd.grounding.type_vocabulary import read_type_vocabulary
 from robocmd.grounding.words import ROBOT_WORDS, SPEAKER_WORDS, entity_names, is_person, is_room
 from robocmd.language.command import element_values
 from robocmd.language.semantic_map import SemanticMap
 
+# the type vocabulary the parser grounds with (the lexicon stage's, counted on train): an absent thing is one no
+# entity names by it either
+LEXICON = Path("data/lexicon.json")
+VOCABULARY = read_type_vocabulary(json.loads(LEXICON.read_text(encoding="utf-8"))) if LEXICON.is_file() else None
 ADJECTIVES = ("red", "blue", "old", "small", "big", "green", "white", "black")
 CANCELS = ("never mind", "forget it", "no", "cancel that", "no thanks, forget it", "stop", "nevermind",
            "forget about it", "don't bother")
@@ -111,6 +121,8 @@ def _twins(base, record, semantic_map, entity, element, i, shape, rng) -> list[d
     # a landmark near the original elsewhere in the sentence ("take the cover | on the bed", gold: a Goal) may
     # pick it in a method's reading: neither ambiguous nor picked by construction, so left out of both
     expect = "grounded" if picked else "attachment" if _near_in_sentence(record, semantic_map, entity) else "ambiguous"
+    if expect == "ambiguous" and _words_decide(semantic_map, base["target"]["value"]):
+        expect = "determiner"  # "find a cup", "take the plates": the words say which, or how many (issue 40)
     follow = _answers(semantic_map, entity, twin, rng) if expect == "ambiguous" else []
     adjective = rng.choice([a for a in ADJECTIVES if a not in " ".join(entity_names(entity))])
     first = (entity.lexical_references or [entity.type.lower()])[0]
@@ -170,8 +182,16 @@ def _answers(semantic_map: SemanticMap, entity, twin: dict, rng) -> list[dict]:
 
 
 def _absent(base, record, semantic_map: SemanticMap, entity, mention, rng) -> dict:
-    gone = {id(e) for e in EntityNames(semantic_map, {}).named(mention.head)[0]} | {id(entity)}
-    gone |= {id(e) for e in semantic_map.entities if entity_names(e) & entity_names(entity)}
+    gone = {id(entity)} | {id(e) for e in semantic_map.entities if entity_names(e) & entity_names(entity)}
+    # every entity the head names, listed or by meaning (robocmd.grounding.meaning): once the listed ones are gone
+    # a synonym, a kind of it or a word of its type may name another, so again until nothing is named
+    for _ in range(8):
+        left = SemanticMap(tuple(e for e in semantic_map.entities if id(e) not in gone))
+        use_vocabulary(left, VOCABULARY)
+        named = EntityNames(left, {}).named(mention.head)[0]
+        if not named:
+            break
+        gone |= {id(e) for e in named}
     kept = [e for e in semantic_map.entities if id(e) not in gone]
     follow = [{"kind": "cancel", "answer": rng.choice(CANCELS), "expect": "cancel"}]
     near = sorted((e for e in kept if not is_room(e) and not is_person(e) and distance(e, entity) <= NEAR_DISTANCE),
@@ -186,6 +206,14 @@ def _absent(base, record, semantic_map: SemanticMap, entity, mention, rng) -> di
     return {**base, "kind": "absent", "shape": "", "expect": "absent", "follow_ups": follow,
             "map": {"entities": [e for e, kept_e in zip(record["map"]["entities"], semantic_map.entities)
                                  if id(kept_e) not in gone]}}
+
+
+def _words_decide(semantic_map: SemanticMap, value: str) -> bool:
+    """Whether the value's determiners decide among several fitting entities (robocmd.grounding.determiners: an
+    indefinite, a plural or a quantifier, a superlative), so that the grounder does not ask."""
+    mention = read_mention(value)
+    plural = EntityNames(semantic_map, {}).named_match(mention.head).plural
+    return quantity(mention.determiners, mention.head, plural, mention.after).kind is not None
 
 
 def _picking_landmark(gold, i, element, value, semantic_map, entity) -> bool:

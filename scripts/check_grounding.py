@@ -2,12 +2,15 @@
 
     python scripts/check_grounding.py                # data/split/train.jsonl
     python scripts/check_grounding.py --split dev    # tune on train, confirm on dev; test only to report
+    python scripts/check_grounding.py --split train dev --lexicon none   # train + dev pooled; no type vocabulary
 
 Needs data/split/<split>.jsonl (`python stages/convert.py && python stages/split.py`). Prints the
 grounding accuracy over the gold elements with a grounded head (robocmd.evaluation.metrics.grounding_accuracy),
 the same over those whose gold atom is in the command's map (the ones a map-based grounder can name:
 HuRIC grounds pronouns to atoms of their own, such as it_1484050913165), the failures per kind, and
-examples. A failure's kind is the first that applies: pronoun, me/you, not in map (the gold atom is
+examples, and the wrong atoms: gold elements grounded to an atom other than the gold one (a miss that asks is
+not wrong; one that names another entity is). The type vocabulary is the lexicon's (--lexicon, data/lexicon.json:
+counted on the training split), as the parser reads it. A failure's kind is the first that applies: pronoun, me/you, not in map (the gold atom is
 not in the map), same type (the map has two entities of the gold one's type), multi-word (the gold
 entity's names have several words), no lexical match (the rest).
 """
@@ -23,8 +26,11 @@ from robocmd.corpus.huric import gold_command
 from robocmd.corpus.jsonl import read_jsonl
 from robocmd.evaluation.metrics import grounding_accuracy
 from robocmd.grounding.ground import ROBOT_WORDS, SPEAKER_WORDS, _entity_names, ground, read_mention
+from robocmd.grounding.map_index import use_vocabulary
+from robocmd.grounding.type_vocabulary import read_type_vocabulary
 from robocmd.language.command import element_values
 from robocmd.language.semantic_map import SemanticMap
+from robocmd.nlu.lexicon import load_lexicon
 
 KINDS = ("pronoun", "me/you", "not in map", "same type", "multi-word", "no lexical match")
 
@@ -45,12 +51,13 @@ def failure_kind(value: str, atom: str, semantic_map: SemanticMap) -> str:
     return "no lexical match"
 
 
-def check(records: list[dict]) -> dict:
+def check(records: list[dict], vocabulary: dict[str, set[str]] | None = None) -> dict:
     golds, preds, failures = [], [], []
     reachable = [0, 0]  # right, total over gold atoms in the map
     for record in records:
         gold = gold_command(record, grounded=True)
         semantic_map = SemanticMap.from_json(record["map"])
+        use_vocabulary(semantic_map, vocabulary)
         predicted = {"frames": gold["frames"], "groundings": ground(gold, record["tokens"], semantic_map)}
         golds.append(gold)
         preds.append(predicted)
@@ -70,26 +77,39 @@ def check(records: list[dict]) -> dict:
     return {"accuracy": grounding_accuracy(preds, golds), "total": sum(len(element_values(a)) for g in golds
                                                                       for links in g["groundings"] for a in links.values()),
             "reachable_accuracy": reachable[0] / reachable[1] if reachable[1] else 0.0, "reachable": reachable[1],
-            "failures": failures}
+            "failures": failures, "wrong": sum(1 for f in failures if f["predicted"] is not None)}
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--split", default="train", choices=("train", "dev", "test"))
+    ap.add_argument("--split", nargs="+", default=["train"], choices=("train", "dev", "test"),
+                    help="one split, or several pooled")
     ap.add_argument("--split-dir", type=Path, default=Path("data/split"))
     ap.add_argument("--examples", type=int, default=10)
+    ap.add_argument("--lexicon", default="data/lexicon.json",
+                    help="the lexicon whose type_vocabulary the grounder reads (stage lexicon's), or 'none'")
     args = ap.parse_args(argv)
-    path = args.split_dir / f"{args.split}.jsonl"
-    if not path.is_file():
-        print(f"check_grounding: {path} is missing; run `python stages/convert.py && python stages/split.py`",
-              file=sys.stderr)
-        return 1
-    records = read_jsonl(path, required=("id", "tokens", "frames", "map"))
-    result = check(records)
+    records = []
+    for split in args.split:
+        path = args.split_dir / f"{split}.jsonl"
+        if not path.is_file():
+            print(f"check_grounding: {path} is missing; run `python stages/convert.py && python stages/split.py`",
+                  file=sys.stderr)
+            return 1
+        records += read_jsonl(path, required=("id", "tokens", "frames", "map"))
+    vocabulary = None
+    if args.lexicon != "none":
+        if not Path(args.lexicon).is_file():
+            print(f"check_grounding: {args.lexicon} is missing; run `python stages/lexicon.py`, or give "
+                  "--lexicon none", file=sys.stderr)
+            return 1
+        vocabulary = read_type_vocabulary(load_lexicon(args.lexicon))
+    result = check(records, vocabulary)
     failures = result["failures"]
-    print(f"{args.split}: {len(records)} commands, {result['total']} gold elements with a grounded head")
+    print(f"{' + '.join(args.split)}: {len(records)} commands, {result['total']} gold elements with a grounded head")
     print(f"grounding accuracy (gold spans): {result['accuracy']:.3f}")
     print(f"  on the {result['reachable']} whose gold atom is in the map: {result['reachable_accuracy']:.3f}")
+    print(f"wrong atoms (grounded to an atom other than the gold one): {result['wrong']}")
     counts = Counter(f["kind"] for f in failures)
     print(f"failures: {len(failures)}: " + ", ".join(f"{kind} {counts[kind]}" for kind in KINDS))
     for f in failures[: args.examples]:

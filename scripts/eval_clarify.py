@@ -82,8 +82,8 @@ def score(cases: list[dict], results: list[dict], parser: CommandParser) -> dict
             n["unique"] += 1
             n["unique_asked"] += asked
             continue
-        if expect == "attachment":
-            n["attachment"] += 1
+        if expect in ("attachment", "determiner"):
+            n[expect] += 1
             continue
         if kind == "absent":
             n["told"] += 1
@@ -157,7 +157,7 @@ def report(name: str, n: dict) -> list[str]:
     lines = [(f"== {name}: {n.get('ambiguous', 0)} ambiguous, {n.get('picked', 0)} picked by words, "
               f"{n.get('unique', 0)} unique, {n.get('told', 0) - n.get('ambiguous', 0)} absent; "
               f"{n.get('not_reached', 0)} not reached (frames without the element), {n.get('attachment', 0)} with a "
-              "landmark elsewhere in the sentence (left out)"),
+              f"landmark elsewhere in the sentence, {n.get('determiner', 0)} whose determiners decide (left out)"),
              (f"ambiguous: asks {rate('asks', 'ambiguous')}, guesses {rate('guesses', 'ambiguous')}, "
               f"both candidates named {rate('both_named', 'ambiguous')}"),
              (f"unique referent: asks {rate('unique_asked', 'unique')}; words pick one: grounded, not asked "

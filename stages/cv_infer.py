@@ -42,7 +42,9 @@ def main(fold: int) -> None:
                   # a lexicon that drafts or licenses frames is the fold's too, never the pipeline's (counted on the
                   # train split, this fold's commands among them)
                   **{key: str(lexicon) for key in ("draft_lexicon", "frames_lexicon") if options.get(key)}}
-        parser = CommandParser(method, strict=True, **{**options, **models})
+        # every method grounds with the fold's type vocabulary (its training folds' maps: data/lexicon.json's
+        # counts the train split, this fold's commands among them)
+        parser = CommandParser(method, strict=True, type_vocabulary=str(lexicon), **{**options, **models})
         for name, with_maps in [(method, None)] + ([(f"{method}_map", maps)] if method in params.map_methods else []):
             start = time.perf_counter()
             rows = [prediction_row(r, res) for r, res in zip(test_records, parser.predict_many(sentences, with_maps))]

@@ -21,10 +21,13 @@ from itertools import combinations
 
 from _cv import cv_params
 from _params import ROOT, section
+from _trust import trust_report, write_trust_plots
 
 from robocmd.corpus.jsonl import read_jsonl, write_json, write_jsonl
 from robocmd.evaluation.compare import compare_scores
+from robocmd.evaluation.metrics import grounded_em, grounding_accuracy
 from robocmd.evaluation.plots import write_reliability
+from robocmd.evaluation.scoring import grounded_reference
 from robocmd.evaluation.stats import bootstrap_interval, expected_calibration_error
 from robocmd.evaluation.taxonomy import error_report
 from robocmd.evaluation.thresholds import cross_fitted_powers, raw_confidence
@@ -88,6 +91,14 @@ def comparison(name_a: str, name_b: str, scores_a: list[dict], scores_b: list[di
             "conclusion": em["conclusion"]}
 
 
+def grounding(rows: list[dict], records: dict[str, dict]) -> dict:
+    """Pooled grounded exact match (frames exact and every gold atom named) and grounding accuracy of a map method."""
+    predicted = [r.get("command") for r in rows]
+    gold = [grounded_reference(records[r["id"]]) for r in rows]
+    return {"grounded_em": round(grounded_em(predicted, gold), 4),
+            "grounding_accuracy": round(grounding_accuracy(predicted, gold), 4)}
+
+
 def errors(pooled: dict[str, list[dict]]) -> dict:
     """The error taxonomy (robocmd.evaluation.taxonomy) of each method's out-of-fold answers on the commands outside
     the test split, where designs are chosen, and the annotation-inconsistency ceiling over them."""
@@ -114,6 +125,22 @@ def main() -> None:
         em, ece = report["methods"][name]["exact_match"], report["methods"][name]["ece_cross_fitted"]
         print(f"cv {name}: EM {em['mean']:.3f} [{em['low']:.3f}, {em['high']:.3f}] folds {em['folds']}; "
               f"cross-fitted ECE {ece['value']:.3f} [{ece['low']:.3f}, {ece['high']:.3f}]", flush=True)
+    records = {r["id"]: r for r in read_jsonl(ROOT / "data/huric.jsonl", required=("id", "command"))}
+    for name in cv.reported():
+        if name.endswith("_map"):  # the figure a robot lives by: frames exact and every gold atom named
+            report["methods"][name].update(grounding(pooled[name], records))
+    trust = section("trust")
+    test = {r["id"] for r in read_jsonl(ROOT / "data/split/test.jsonl", required=("id",))}
+    report["trust"] = {}
+    for name in [m for m in trust.get("methods", []) if m in pooled]:
+        folds = [read_jsonl(ROOT / f"data/cv/{i}/predictions/{name}.jsonl") for i in cv.folds]
+        report["trust"][name] = trust_report(folds, records, test, trust["epsilon"])
+        t = report["trust"][name]
+        print(f"cv {name} act or ask (epsilon {trust['epsilon']}): acts on {t['acted_rate']:.3f}, right "
+              f"{t['acted_right']}, help rate {t['help_rate']:.3f}, success {t['success']:.3f}, shipped threshold "
+              f"{t['shipped_threshold']}", flush=True)
+        if name == trust["methods"][0]:
+            write_trust_plots(folds, records, test, name, ROOT / "plots")
     report["ranking"] = sorted(report["methods"], key=lambda m: -report["methods"][m]["exact_match"]["mean"])
     report["comparisons"] = [comparison(a, b, pooled_scores[a], pooled_scores[b], ev)
                              for a, b in combinations(report["ranking"], 2)]

@@ -38,7 +38,8 @@ MAP_SETS = {"test_map"}  # sets parsed with each record's ``map``: groundings, a
 def build_parser(method: str, overrides: list[str], params: Path = PARAMS) -> CommandParser:
     """The stage's parser: ``infer.<method>`` of ``params``, then the KEY=VALUE ``overrides`` dvc.yaml passes."""
     options = config.parser_options(method, config.load(params), overrides, folder=Path(params).parent)
-    return CommandParser(method, strict=True, **options)
+    # every method grounds test_map with the lexicon stage's type vocabulary (counted on the train split)
+    return CommandParser(method, strict=True, type_vocabulary=ROOT / config.LEXICON_FILE, **options)
 
 
 def main(method: str, overrides: list[str]) -> None:

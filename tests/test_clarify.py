@@ -55,7 +55,7 @@ def test_a_unique_referent_is_grounded_and_executable_with_no_question():
     result = asked(command, "take the mug in the sink")
     assert theme(result) == "mug_1" and result["executable"] and result["clarification"] is None
     assert result["references"] == [{"frame": 0, "element": "Theme", "index": 0, "value": "the mug in the sink",
-                                      "status": "grounded", "atom": "mug_1"}]
+                                      "status": "grounded", "atom": "mug_1", "match": {"how": "listed", "words": "mug"}}]
 
 
 def test_absent_is_told_from_ambiguous_and_says_which_words_found_nothing():

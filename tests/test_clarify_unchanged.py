@@ -6,6 +6,11 @@ grammar and map-fit changes of d279f13 (issue 30), which moved 10 records of the
 2660 and 3369 (Closure: Containing_object or Container_portal by the map's contain_ability) and, with or without it, the confidence
 alone of 2195, 3051, 3112, 3353, 3354 and 3493. The gold-span groundings did not move.
 
+Issue 40 (words the map does not list, matched by meaning) moved the gold-span groundings of three test records, each
+up, to its gold atom: 3306 "close the shutters" (a kind of blind, WordNet), 3314 "turn on my pc" (a
+kind of computer, WordNet) and 3353 "put the can in the trash" (a synonym of the map's "rubbish"). Every other record
+is as it was.
+
 The fixture (tests/fixtures/grounded_test_split_d279f13.json) is scripts/dump_grounded.py's output of that
 commit on data/split/test.jsonl: every key of every result without a map, the keys a result had with a map
 (output, command with its groundings, confidence, attempts, ...), and the gold-span groundings. The parser part
@@ -42,10 +47,14 @@ def records():
     return read_jsonl(TEST)
 
 
+MOVED_UP = {"3306", "3314", "3353"}  # issue 40: now their gold groundings (module docstring)
+
+
 def test_gold_span_groundings_are_those_of_before(records):
     for record in records:
         gold = gold_command(record, grounded=True)
-        assert ground(gold, record["tokens"], record["map"]) == FIXTURE["records"][record["id"]]["gold_spans"], record["id"]
+        expected = gold["groundings"] if record["id"] in MOVED_UP else FIXTURE["records"][record["id"]]["gold_spans"]
+        assert ground(gold, record["tokens"], record["map"]) == expected, record["id"]
 
 
 def test_grammar_nlu_answers_as_before_with_and_without_the_map(records):

@@ -155,7 +155,6 @@ def test_grounded_canonical_text_round_trips_and_keeps_key_order():
     ('[{"Source":"kitchen_1"}]', r"groundings\[0\] \(frame 0, Bringing\) grounds element 'Source', which the frame does not"),
     ('[{"Theme":"book_1"},{}]', r"groundings has 2 object\(s\) for 1 frame\(s\)"),
     ('[{"Theme":"book_1","Theme":"book_1"}]', "element Theme is grounded twice"),
-    ('[{"Theme":["book_1","kitchen_1"]}]', "element Theme has 1 value\\(s\\) but 2 atom\\(s\\)"),
     ('[{"Theme":" "}]', "element Theme has an empty atom"),
     ('[{"Theme":7}]', "unexpected '7"),
     ('{"Theme":"book_1"}', "unexpected"),
@@ -163,6 +162,12 @@ def test_grounded_canonical_text_round_trips_and_keeps_key_order():
 def test_invalid_groundings(groundings, message):
     with pytest.raises(CommandError, match=message):
         validate('{"frames":[' + BRING + '],"groundings":' + groundings + "}")
+
+
+def test_one_value_may_name_several_things():
+    # "both books": a list of atoms for a one-value element (grammars/groundings.md; issue 40)
+    text = '{"frames":[' + BRING + '],"groundings":[{"Theme":["book_1","kitchen_1"]}]}'
+    assert validate(text)["groundings"] == [{"Theme": ["book_1", "kitchen_1"]}]
 
 
 def test_groundings_are_checked_against_the_map_only_when_one_is_given():

@@ -24,7 +24,9 @@ LAYERS = [
     {"robocmd.nlu"},                           # grammar_nlu
     {"robocmd.decoding"},                      # the decoding loop the LLM methods share
     {"robocmd.llm", "robocmd.machine"},        # models, training, prompts, the LLM methods; the machine they run on
-    {"robocmd.guided", "robocmd.options"},     # grammar_nlu + constrained; typed options of every part
+    {"robocmd.guided", "robocmd.decoder_gate", "robocmd.options", "robocmd.policy"},  # grammar_nlu + constrained,
+                                               # the decoder only where it can change the answer; typed options of every
+                                               # part; act or ask (the reading sets)
     {"robocmd.parser"},                        # the facade robots call
     {"robocmd.cli", "robocmd.inputs"},         # the command line
 ]

@@ -140,6 +140,12 @@ def test_cross_validation_reduced(reproduced):
         fitted = cv["methods"][name]["ece_cross_fitted"]
         assert len(cv["methods"][name]["powers"]) == 2 and 0 <= fitted["low"] <= fitted["high"] <= 1
     assert (project / "plots/cv_reliability.png").stat().st_size > 0
+    trust = cv["trust"]["guided_map"]  # act or ask, cross-fitted over the two folds (stages/_trust.py)
+    assert trust["commands"] == 20 and len(trust["folds"]) == 2 and 0 <= trust["help_rate"] <= 1
+    assert trust["acted"] + sum(trust["asked"].values()) == 20 and 0 <= trust["shipped_threshold"] <= 1
+    assert all((project / f"plots/cv_trust_{p}.png").stat().st_size > 0 for p in ("risk", "epsilon"))
+    assert all(0 <= cv["methods"][f"{m}_map"]["grounded_em"] <= cv["methods"][f"{m}_map"]["exact_match"]["mean"] + 1e-9
+               for m in ranked)
     errors = json.loads((project / "metrics/cv_errors.json").read_text())  # the taxonomy outside the test split
     assert set(errors["methods"]) <= set(names) and errors["ceiling"]["commands"] > 0
     for name, counts in errors["methods"].items():

@@ -19,7 +19,10 @@ Two scales of JSON similarity, both reported:
 Grounding (shared/design.md; the command language's optional ``groundings``, which every metric
 above ignores): ``grounding_accuracy``, over the gold elements whose head is grounded, the share whose
 predicted element (same frame position, same element name) names the gold atom; ``grounded_em``, the
-share of commands with exact frames and every gold grounding right.
+share of commands with exact frames and every gold grounding right. A prediction whose one value names several
+things ("both mugs": a list of atoms, grammars/groundings.md) names a gold atom only when the gold names the same
+one thing: never against HuRIC's one-atom golds. Where a map holds one fitting entity no list is ever made, so no
+figure reads one.
 
 The test split has 66 commands, so every rate also carries a seeded 95 % percentile-bootstrap
 interval (``*_low``, ``*_high``; robocmd.evaluation.stats): a method is better than another only when
@@ -89,8 +92,25 @@ def grounding_hits(predicted: dict | None, reference: dict) -> tuple[int, int]:
     gold = _grounded_values(reference)
     if not is_valid(predicted):
         return 0, len(gold)
-    said = {(i, e, k): a for i, e, k, a in _grounded_values(predicted)}
-    return sum(1 for i, e, k, atom in gold if said.get((i, e, k)) == atom), len(gold)
+    said = _named_atoms(predicted)
+    return sum(1 for i, e, k, atom in gold if said.get((i, e, k)) == {atom}), len(gold)
+
+
+def _named_atoms(command: dict) -> dict[tuple[int, str, int], set[str]]:
+    """(frame position, element, value position) -> the atoms a command names for that value: one, or, where one
+    value names several things ("both mugs": a list of atoms for a one-value element), all of them. A gold atom
+    is named only when it is the one atom said: a plural that names the gold thing and another does not name it
+    (HuRIC's gold grounds each value with one atom, so a list is never right against it)."""
+    out: dict[tuple[int, str, int], set[str]] = {}
+    frames = command.get("frames") or []
+    for i, links in enumerate(command.get("groundings") or []):
+        elements = frames[i]["elements"] if i < len(frames) else {}
+        for element, atoms in links.items():
+            if isinstance(elements.get(element), str) and not isinstance(atoms, str):
+                out[(i, element, 0)] = set(atoms)
+            else:
+                out.update({(i, element, k): {a} for k, a in enumerate(element_values(atoms))})
+    return out
 
 
 def grounding_accuracy(predicted: list[dict | None], references: list[dict]) -> float:

@@ -35,6 +35,7 @@ import re
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from robocmd.grounding.determiners import decide, quantity
 from robocmd.grounding.mention import Mention, read_mention
 from robocmd.grounding.names import Choice, EntityNames
 from robocmd.grounding.words import (  # noqa: F401  (re-exported: scripts and map_fit read them from here)
@@ -77,6 +78,7 @@ class Reading:
     entity: Entity | None
     choice: Choice | None = None            # None for a pronoun
     antecedent: Key | None = None           # a pronoun's: the value said before it that it stands for
+    together: tuple[Entity, ...] = ()       # a plural's entities, every one meant ("both mugs"; "them" after it)
 
 
 def ground(command: dict, sentence: str | Iterable[dict], semantic_map: SemanticMap | dict | str) -> list[dict]:
@@ -91,14 +93,17 @@ def ground(command: dict, sentence: str | Iterable[dict], semantic_map: Semantic
 
 def groundings_of(command: dict, readings: list[Reading]) -> list[dict]:
     """The ``groundings`` list of a command from its values' readings (grammars/groundings.md)."""
-    atoms = {r.key: r.entity.atom for r in readings if r.entity is not None}
+    atoms: dict[Key, str | list[str]] = {r.key: r.entity.atom for r in readings if r.entity is not None}
+    atoms.update({r.key: [e.atom for e in r.together] for r in readings if r.together})
     groundings = []
     for i, frame in enumerate(command["frames"]):
         grounded = {}
         for element, raw in frame["elements"].items():
             found = [atoms.get((i, element, k)) for k in range(len(element_values(raw)))]
-            if all(found):
-                grounded[element] = found[0] if isinstance(raw, str) else found
+            if isinstance(raw, str) and found[0]:  # one value: its atom, or a plural's list of atoms
+                grounded[element] = found[0]
+            elif all(isinstance(a, str) for a in found):  # several values: one atom each (a plural among them: none)
+                grounded[element] = found
         groundings.append(grounded)
     return groundings
 
@@ -116,19 +121,30 @@ def read_values(command: dict, sentence: str | Iterable[dict], semantic_map: Sem
               for element, raw in frame["elements"].items() for k, value in enumerate(element_values(raw))]
     values.sort(key=lambda v: _position(text, v[1]))
     readings: list[Reading] = []
-    said: list[tuple[Key, Entity | None]] = []  # values named so far (None: ambiguous), for pronouns
+    said: list[tuple[Key, Entity | None]] = []  # values named so far (None: ambiguous, or a plural), for pronouns
+    by_key: dict[Key, Reading] = {}
     for key, value in values:
         mention = read_mention(value)
         if mention.pronoun and key not in chosen:
             antecedent = _antecedent(said, key[0])
             entity = None if antecedent is None else dict(said)[antecedent]
-            readings.append(Reading(key, value, mention, entity, None, antecedent))
+            source = by_key.get(antecedent) if antecedent else None
+            together = source.together if source is not None and key not in chosen else ()
+            if entity is None and source is not None and source.choice is not None and not together \
+                    and len(source.choice.entities) > 1 and (mention.determiners or mention.after):
+                # "the one nearest to you": the superlative chooses among the thing said before it
+                decided = decide(quantity(mention.determiners, mention.head, False, mention.after),
+                                 list(source.choice.entities), names.index.robots, names.index.speakers)
+                entity = decided[0][0] if decided is not None and len(decided[0]) == 1 else None
+            readings.append(Reading(key, value, mention, entity, None, antecedent, together))
         else:
             choice = names.choose(mention, _where(command, key, names))
             entity = chosen.get(key) or (choice.entities[0] if len(choice.entities) == 1 else None)
-            readings.append(Reading(key, value, mention, entity, choice))
+            together = choice.entities if choice.every and key not in chosen else ()
+            readings.append(Reading(key, value, mention, entity, choice, together=together))
             if entity is None and len(choice.entities) < 2:
                 continue
+        by_key[key] = readings[-1]
         if readings[-1].entity is not None or readings[-1].choice is not None:
             said.append((key, readings[-1].entity))
     return readings

@@ -13,7 +13,9 @@ unindexed code, entity for entity and in the same order):
   which names end in a word, so that a sentence's own lemmas can re-key them (``singular_with``);
 - positions: a grid of cubes whose side is a little over the near distance, so that every entity within
   that distance of a point lies in the 27 cubes around it (``within``);
-- the speaker ("me"), the robot ("you") and the rooms.
+- the speaker ("me"), the robot ("you") and the rooms;
+- on first need, what the names mean (robocmd.grounding.meaning: WordNet's senses, and the type vocabulary that
+  ``use_vocabulary`` gives the map: the parser gives its lexicon's).
 
     >>> from robocmd.language.semantic_map import SemanticMap
     >>> m = SemanticMap.from_json({"entities": [{"atom": "mug_1", "type": "Mug", "lexical_references": ["mug"],
@@ -27,7 +29,9 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 
+from robocmd.grounding.meaning import Meanings
 from robocmd.grounding.relations import NEAR_DISTANCE, distance
+from robocmd.grounding.wordnet import WordNet
 from robocmd.grounding.words import (
     MIN_COMPOUND_PART,
     entity_names,
@@ -54,6 +58,14 @@ def index_of(semantic_map: SemanticMap) -> MapIndex:
         found = MapIndex(semantic_map.entities)
         object.__setattr__(semantic_map, _ATTRIBUTE, found)  # a cache, not a field: eq and repr ignore it
     return found
+
+
+def use_vocabulary(semantic_map: SemanticMap, vocabulary: dict[str, set[str]] | None) -> None:
+    """Match the map's words with this type vocabulary too (robocmd.grounding.type_vocabulary; the parser gives the
+    one of its lexicon). It stays with the map object: the grounder and guided's map fit read the same matching."""
+    index = index_of(semantic_map)
+    if index.vocabulary != (vocabulary or None):
+        index.vocabulary, index._meanings = vocabulary or None, None
 
 
 class MapIndex:
@@ -84,6 +96,14 @@ class MapIndex:
         for entity in entities:
             self.grid.setdefault(cell_of(entity), []).append(entity)
         self.levels = sorted({key[2] for key in self.grid})  # the heights that hold entities (HuRIC: one)
+        self.vocabulary: dict[str, set[str]] | None = None  # use_vocabulary
+        self._meanings: Meanings | None = None
+
+    def meanings(self) -> Meanings:
+        """What the map's names mean (robocmd.grounding.meaning), built the first time a phrase is not listed."""
+        if self._meanings is None:
+            self._meanings = Meanings(self.entities, self.names, WordNet.default(), self.vocabulary)
+        return self._meanings
 
     # ------------------------------------------------------------ names
 

@@ -16,7 +16,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from robocmd.grounding.determiners import decide, quantity
 from robocmd.grounding.map_index import MapIndex, index_of
+from robocmd.grounding.meaning import LEVELS, LISTED, TYPE_VOCABULARY
 from robocmd.grounding.mention import Mention
 from robocmd.grounding.words import (
     MIN_COMPOUND_PART,
@@ -39,6 +41,30 @@ class Choice:
     entities: tuple[Entity, ...]
     words: tuple[str, ...]
     person: bool = False
+    match: Match | None = None  # how the head's words named the entities (before any narrowing)
+    # the determiners chose among several (robocmd.grounding.determiners): why, in words, and the entities they
+    # chose among; ``entities`` then holds the one chosen, or, for a plural ("both mugs"), every one of them
+    decided: str | None = None
+    among: tuple[Entity, ...] = ()
+
+    @property
+    def every(self) -> bool:
+        """A plural's entities, all meant: grounded together, a list of atoms."""
+        return self.decided == "every one"
+
+
+@dataclass(frozen=True)
+class Match:
+    """How a phrase named its entities: ``level`` (``listed``, ``synonym``, ``kind of``, ``type vocabulary``),
+    ``words`` (the run of the phrase that matched: "sofa"), ``plural`` (that run's last word was read in its
+    singular: "mugs") and, by meaning, ``names``: per entity (in ``entities``' order) its name or type word
+    that the words met ("couch"). ``length``: how many words the run has (0: nothing named)."""
+    entities: list[Entity]
+    length: int
+    level: str
+    words: str
+    plural: bool
+    names: tuple[str, ...] = ()
 
 
 class EntityNames:
@@ -61,20 +87,61 @@ class EntityNames:
     def named(self, words: tuple[str, ...]) -> tuple[list[Entity], int]:
         """(entities, length of the phrase) named by the longest run of ``words`` ending at its last word;
         when nothing ends there, at the word before, and so on ("the sink nearest", "the mobile phone")."""
+        found = self.named_match(words)
+        return found.entities, found.length
+
+    def named_match(self, words: tuple[str, ...]) -> Match:
+        """``named``, with how the words matched (``Match``). At each end, first the words an entity lists (exact,
+        then singular, then a compound's tail: "handbag" -> bag), then, at the last word only, by meaning
+        (robocmd.grounding.meaning: synonym, kind of, type vocabulary), each level over every run ending there,
+        longest first. Before all that, a run of several words that ends at the last one and that no entity lists
+        is read by meaning as one ("my mobile phone": WordNet's mobile_phone, a synonym of cellphone)."""
         for end in range(len(words), 0, -1):
+            # a compound that WordNet knows ("mobile phone", "kitchen table") is one word: by meaning it names what
+            # it means before its last word alone names what lists that word ("phone"), unless an entity lists it
+            if end == len(words) and end > 1:
+                for start in range(end - 1):
+                    if any(self.exact.get(p) or self.singular.get(self._singular(p))
+                           for p in written_forms(list(words[start:end]))):
+                        break
+                    meant = self._meant(words[start:end], whole=True)
+                    if meant is not None:
+                        return Match(meant.entities, end - start, meant.level, meant.words, meant.plural, meant.names)
             for table, form in ((self.exact, lambda p: p), (self.singular, self._singular)):
                 for start in range(end):
                     for phrase in written_forms(list(words[start:end])):
                         found = table.get(form(phrase))
                         if found:
-                            return found, end - start
+                            return Match(found, end - start, LISTED, phrase, table is not self.exact)
             # a compound whose last part is a name: "sunglasses" (glasses), "handbag" (bag)
             word = words[end - 1]
             for split in range(1, len(word) - MIN_COMPOUND_PART + 1):
                 found = self.words.get(word[split:]) or self.words.get(singular(word[split:]))
                 if found:
-                    return found, 1
-        return [], 0
+                    return Match(found, 1, LISTED, word[split:], self.words.get(word[split:]) is None)
+            # by meaning only at the phrase's last word, its head noun: an earlier word is a modifier ("the washing
+            # line" is no kind of washing), which names a thing only when an entity lists it ("the sink nearest")
+            meant = self._meant(words) if end == len(words) else None
+            if meant is not None:
+                return meant
+        return Match([], 0, LISTED, "", False)
+
+    def _meant(self, words: tuple[str, ...], whole: bool = False) -> Match | None:
+        """The entities the words ending at their last one name by meaning, at the first level with any."""
+        meanings = self.index.meanings()
+        for level in LEVELS:
+            for start in range(1 if whole else len(words)):
+                phrase = " ".join(words[start:])
+                hits = meanings.match(phrase, level, self._singular(phrase))
+                if hits:
+                    last = words[-1]
+                    plural = self._singular(last) != last and not (level != TYPE_VOCABULARY
+                                                                   and meanings.is_lemma(last))
+                    found = self.index.sorted(e for e, _ in hits)
+                    named_as = {id(e): name for e, name in hits}
+                    return Match(found, len(words) - start, level, phrase, plural,
+                                 tuple(named_as[id(e)] for e in found))
+        return None
 
     def resolve(self, mention: Mention, context: list[Entity] = ()) -> Entity | None:
         """The one entity the mention means, or None (none, or several: never a guess)."""
@@ -88,25 +155,34 @@ class EntityNames:
         if len(head) == 1 and head[0] in SPEAKER_WORDS | ROBOT_WORDS:
             person = self._person(head[0])
             return Choice((person,) if person else (), head, True)
-        candidates, length = self.named(head)
-        while not candidates and rest and rest[0][0] == "of":  # "the center of the dining room"
+        match = self.named_match(head)
+        while not match.entities and rest and rest[0][0] == "of":  # "the center of the dining room"
             head, rest = rest[0][1], rest[1:]
-            candidates, length = self.named(head)
+            match = self.named_match(head)
+        candidates, length = match.entities, match.length
         if len(candidates) <= 1:
-            return Choice(tuple(candidates), head)
+            return Choice(tuple(candidates), head, match=match)
         # several entities answer to the phrase: narrow down, most telling evidence first
         phrase = "".join(head[len(head) - length:])
+        # the words before the name; a compound read by meaning ("coffee cup", "mobile phone") is all name, but its
+        # first words still tell apart the things it means ("coffee": the cup that lists it)
+        modifiers = head[: len(head) - length] or (head[:-1] if match.level != LISTED else ())
         for narrow in (lambda c: [e for e in c if not is_speaker(e) and not is_robot(e)],
                        lambda c: [e for e in c if atom_stem(e) == phrase],
                        lambda c: self._near_landmark(c, [e for _, p in rest for e in self.named(p)[0]]),
-                       lambda c: self._named_by_modifier(c, head[: len(head) - length]),
+                       lambda c: self._named_by_modifier(c, modifiers),
                        lambda c: self._near_landmark(c, list(context)) if context else []):
             narrowed = narrow(candidates)
             if len(narrowed) == 1:
-                return Choice(tuple(narrowed), head)
+                return Choice(tuple(narrowed), head, match=match)
             if narrowed:
                 candidates = narrowed
-        return Choice(tuple(candidates), head)
+        # still several: the determiners may say which, or how many ("a mug", "both mugs", "the closest mug")
+        how = quantity(mention.determiners, head, match.plural, mention.after)
+        decided = decide(how, candidates, self.index.robots, self.index.speakers)
+        if decided is not None:
+            return Choice(decided[0], head, match=match, decided=decided[1], among=tuple(candidates))
+        return Choice(tuple(candidates), head, match=match)
 
     def _near_landmark(self, candidates: list[Entity], named: list[Entity]) -> list[Entity]:
         """The candidates near an entity of ``named`` (not one of them); of several, the nearest."""

@@ -59,17 +59,25 @@ def references(command: dict, readings: list[Reading], semantic_map: SemanticMap
         entry = {"frame": i, "element": element, "index": k, "value": reading.value}
         if reading.choice is None:  # a pronoun
             source = by_key.get(reading.antecedent) if reading.antecedent else None
-            if reading.entity is not None:
-                out.append({**entry, "status": "grounded", "atom": reading.entity.atom})
+            said = {"match": {"how": "pronoun"}}
+            if source is not None:
+                said["same_as"] = {"frame": source.key[0], "element": source.key[1], "index": source.key[2]}
+            if reading.together:
+                out.append({**entry, "status": "grounded", "atoms": [e.atom for e in reading.together], **said})
+            elif reading.entity is not None:
+                out.append({**entry, "status": "grounded", "atom": reading.entity.atom, **said})
             elif source is not None and source.choice is not None and len(source.choice.entities) > 1:
                 same = {"frame": source.key[0], "element": source.key[1], "index": source.key[2]}
                 out.append({**entry, "status": "ambiguous", "same_as": same,
                             "candidates": [c["atom"] for c in _candidates(source, index)]})
             continue
         choice = reading.choice
-        if reading.entity is not None:
+        if reading.together:
+            out.append({**entry, "status": "grounded", "atoms": [e.atom for e in reading.together],
+                        **how_matched(reading)})
+        elif reading.entity is not None:
             if not choice.person:
-                out.append({**entry, "status": "grounded", "atom": reading.entity.atom})
+                out.append({**entry, "status": "grounded", "atom": reading.entity.atom, **how_matched(reading)})
         elif choice.person:
             continue
         elif len(choice.entities) > 1:
@@ -77,6 +85,28 @@ def references(command: dict, readings: list[Reading], semantic_map: SemanticMap
                         "candidates": _candidates(reading, index)})
         elif names_a_thing(choice.words):
             out.append({**entry, "status": "absent", "words": " ".join(choice.words)})
+    return out
+
+
+def how_matched(reading: Reading) -> dict:
+    """How a grounded value's words named its entity: ``match`` (``how``: listed, synonym, kind of, type
+    vocabulary, or answer when a person's answer chose it; ``words``: the words that matched; ``name``: by
+    meaning, the entity's own word they met) and, when the determiners chose among several, ``chose``
+    (``why``: "any one: the nearest to the robot", "every one", "nearest to the robot", ...; ``among``: the atoms
+    they chose among)."""
+    choice, match = reading.choice, reading.choice.match
+    if reading.entity is not None and reading.entity not in choice.entities:  # an answer chose it
+        return {"match": {"how": "answer"}}
+    if match is None or not match.entities:
+        return {}
+    found = {"how": match.level, "words": match.words}
+    if match.names:
+        named = dict(zip((e.atom for e in match.entities), match.names))
+        first = (reading.entity or choice.entities[0]).atom
+        found["name"] = named.get(first, match.names[0])
+    out = {"match": found}
+    if choice.decided:
+        out["chose"] = {"why": choice.decided, "among": [e.atom for e in choice.among]}
     return out
 
 

@@ -307,9 +307,11 @@ def _checked_groundings(frames: list[dict], raw: list[list], atoms: frozenset[st
             if element in grounded:
                 raise CommandError(f"{where} is grounded twice", pos)
             values, linked = _as_list(elements[element]), _as_list(atom)
-            if len(linked) != len(values):
+            # one value may name several entities ("both mugs": a list of atoms, grammars/groundings.md)
+            if len(linked) != len(values) and not (len(values) == 1 and len(linked) > 1):
                 raise CommandError(f"{where} has {len(values)} value(s) but {len(linked)} atom(s); "
-                                   "write one atom per value", pos)
+                                   "write one atom per value (or, for one value that names several things, "
+                                   "a list of their atoms)", pos)
             for a in linked:
                 if not a.strip():
                     raise CommandError(f"{where} has an empty atom", pos)

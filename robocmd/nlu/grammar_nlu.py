@@ -42,7 +42,15 @@ from lark import Token, UnexpectedInput
 
 from robocmd.config import LEXICON_FILE
 from robocmd.grounding.map_fit import LOCATIVE, MapFit
-from robocmd.language.command import EMPTY_COMMAND, ActionList, CommandError, canonical_text, load_action_list, validate
+from robocmd.language.command import (
+    EMPTY_COMMAND,
+    ActionList,
+    CommandError,
+    canonical_text,
+    is_valid,
+    load_action_list,
+    validate,
+)
 from robocmd.language.results import attempt, result
 from robocmd.nlu.earley import build_parser, first_terminals
 from robocmd.nlu.forest import FrameScorer, Readings
@@ -52,6 +60,8 @@ from robocmd.nlu.tagger import WordTagger, tokenize
 from robocmd.nlu.trust import QUESTION_WORDS, UNSEEN_VERB_CONFIDENCE, CommandGate, posterior_share
 
 __all__ = ["GrammarNLU", "NLUParams", "load_grammar_nlu", "tokenize"]
+
+MAX_ALTERNATIVES = 3   # the other readings a result keeps: a question offers at most three readings
 
 
 @dataclass(frozen=True)
@@ -139,13 +149,23 @@ class GrammarNLU:
                 best = (readings, first, end)
         return best
 
-    def _confidence(self, words: list[str], readings: list, covered: float = 1.0) -> float:
-        """The posterior share of the best reading's command among the readings (robocmd.nlu.trust);
-        in a partial parse only the readings with the best one's coverage compete."""
+    def _confidence(self, words: list[str], readings: list, covered: float = 1.0) -> tuple[float, list]:
+        """The posterior share of the best reading's command among the readings (robocmd.nlu.trust), and the
+        other commands the readings give, [(command, share)] by share, at most MAX_ALTERNATIVES: the readings a
+        robot may offer when it asks (robocmd.policy). In a partial parse only the readings with the best one's
+        coverage compete."""
         cover = _cover(readings[0])
         readings = [r for r in readings if _cover(r) == cover]
-        best = self._command(words, readings[0][1])
-        return posterior_share([s for s, _ in readings], [self._command(words, i) == best for _, i in readings], covered)
+        commands = [self._command(words, i) for _, i in readings]
+        scores = [s for s, _ in readings]
+        distinct: list[dict] = []
+        for command in commands:
+            if command not in distinct:
+                distinct.append(command)
+        shares = [posterior_share(scores, [c == other for c in commands], covered) if k else None
+                  for k, other in enumerate(distinct[:MAX_ALTERNATIVES + 1])]
+        others = sorted(zip(distinct[1:MAX_ALTERNATIVES + 1], shares[1:]), key=lambda pair: -pair[1])
+        return posterior_share(scores, [c == commands[0] for c in commands], covered), others
 
     def _command(self, words: list[str], items: tuple) -> dict:
         # the addressee's word: "you" ("can you take ..."), or the "'s" of "let 's go", which HuRIC annotates alike
@@ -198,13 +218,16 @@ class GrammarNLU:
         return copy.deepcopy(hit)
 
     def _predict_uncached(self, sentence: str, fit: MapFit | None = None) -> dict:
-        command, kind, error, confidence = self._predict(sentence, fit)
+        command, kind, error, confidence, *others = self._predict(sentence, fit)
         try:
             command = validate(canonical_text(command), self.actions)
         except CommandError as err:
-            command, kind, error = EMPTY_COMMAND, "fallback", f"the parse is not a valid command: {err}"
+            command, kind, error, others = EMPTY_COMMAND, "fallback", f"the parse is not a valid command: {err}", []
         output = canonical_text(command)
-        attempts = [attempt("grammar" if kind == "fallback" else kind, output, error)]
+        alternatives = [{"output": canonical_text(validate(canonical_text(c), self.actions)), "confidence": round(share, 6)}
+                        for c, share in (others[0] if others else []) if is_valid(c, self.actions)]
+        attempts = [attempt("grammar" if kind == "fallback" else kind, output, error,
+                            **({"alternatives": alternatives} if alternatives else {}))]
         if kind == "fallback":  # the gate saw an action verb, so {"frames": []} here is a failure, not an answer
             verb = self.gate.action_verb(tokenize(sentence))
             attempts.append(attempt("fallback", None, f"no valid command, though the sentence has the action verb {verb!r}"))
@@ -225,8 +248,8 @@ class GrammarNLU:
         scored = [(score + self.params.map_weight * fit(self._command(words, items)), items) for score, items in readings]
         return sorted(scored, key=lambda r: (-(_cover(r)[1] - _cover(r)[0]), -r[0], r[1]))
 
-    def _predict(self, sentence: str, fit: MapFit | None = None) -> tuple[dict, str, str | None, float]:
-        """(command, attempt kind, error, confidence) before validation."""
+    def _predict(self, sentence: str, fit: MapFit | None = None) -> tuple:
+        """(command, attempt kind, error, confidence[, the other readings' (command, share)]) before validation."""
         words = tokenize(sentence)
         if not words:
             return EMPTY_COMMAND, "input", "empty input: no words to parse", 1.0
@@ -244,16 +267,16 @@ class GrammarNLU:
         words = separate_located_statement(words)
         readings = self._rescored(words, self._parse(words), fit)
         if readings:
-            return self._command(words, readings[0][1]), "grammar", None, self._confidence(words, readings)
+            return (self._command(words, readings[0][1]), "grammar", None) + self._confidence(words, readings)
         # The whole sentence does not parse: the reading that skips the fewest words around it.
         found = self._fallback(words)
         if found is not None:
             readings, first, end = found
             readings = self._rescored(words, readings, fit)
             first, end = _cover(readings[0])
-            return (self._command(words, readings[0][1]), "grammar",
-                    f"parsed only words {first + 1}..{end} of {len(words)}: {' '.join(words[first:end])!r}",
-                    self._confidence(words, readings, (end - first) / len(words)))
+            return ((self._command(words, readings[0][1]), "grammar",
+                     f"parsed only words {first + 1}..{end} of {len(words)}: {' '.join(words[first:end])!r}")
+                    + self._confidence(words, readings, (end - first) / len(words)))
         if verb is None:  # a statement's shape, but the grammar reads no statement in it
             return EMPTY_COMMAND, "abstain", "not a command: no action verb", self.gate.abstain_confidence(words)
         return EMPTY_COMMAND, "fallback", "no part of the sentence matches the command grammar", 0.0

@@ -15,6 +15,8 @@ What it records, all as plain counts so that ``data/lexicon.json`` can be read b
 - ``span_words``: the words seen inside element spans (a verb seen there may also be a noun).
 - ``heads``: frame -> head word (``head_word``) -> {element: count}: which element a phrase
   with this head filled ("to me" -> Beneficiary, "to the kitchen" -> Goal).
+- ``type_vocabulary``: entity type -> the words the training commands' maps list for it (``training_lexicon``;
+  robocmd.grounding.type_vocabulary): the grounder's last way to match a word the map does not list.
 - ``prior_verbs``, ``prior_signatures``: what ``training_lexicon`` added with a count of 1 beyond
   training's counts (FrameNet's verbs of a frame; ``PRIOR_SIGNATURES``, closed-class words that open
   an element: "closely" a Manner, "via" a Path).
@@ -34,6 +36,7 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 from robocmd.files import atomic_write
+from robocmd.grounding.type_vocabulary import count_type_vocabulary
 from robocmd.language.command import load_action_list
 from robocmd.text.wrappers import strip_record
 
@@ -209,8 +212,9 @@ def add_prior_signatures(lexicon: dict, elements_of: dict[str, list[str]],
 def training_lexicon(records: list[dict], prior_verbs: str | Path | None = None) -> dict:
     """The lexicon of the stages (lexicon, cv_infer): training records counted on the surface the parser gives the
     method (without wrapper words), plus the prior verbs of ``prior_verbs`` (a frame<TAB>verb file) when given,
-    and the prior signatures (``PRIOR_SIGNATURES``) of the frames' elements."""
-    lexicon = build_lexicon([strip_record(r) for r in records])
+    and the prior signatures (``PRIOR_SIGNATURES``) of the frames' elements; and the type vocabulary of the
+    records' maps (the maps of the training commands only, as every count here)."""
+    lexicon = {**build_lexicon([strip_record(r) for r in records]), "type_vocabulary": count_type_vocabulary(records)}
     lexicon = add_prior_signatures(lexicon, load_action_list().element_rules)
     return add_prior_verbs(lexicon, load_prior_verbs(prior_verbs)) if prior_verbs else lexicon
 

@@ -1,0 +1,302 @@
+"""Act or ask: the robot acts on a reading only when it is the one reading a calibrated threshold keeps.
+
+A method's answer is one reading of the command; the methods make others on the way (guided's two sides, the
+grammar's other readings: robocmd.guided, robocmd.nlu.grammar_nlu). ``readings(result)`` gathers them, each with a
+score on one scale: the calibrated confidence its source gave it (the answer's own: the parser's calibrated
+confidence), the highest where several sources give the same frames. The *reading set* of a command is every
+reading whose score reaches the threshold (``ActOrAsk.threshold``, chosen by split conformal prediction on the
+CV's out-of-fold answers: robocmd.evaluation.trust, docs/trust.md), and then:
+
+- one reading in the set, and it is the answer: act (``executable`` as the grounding says: a referent question
+  may still be open);
+- several: ask the person to choose, offering at most three, in plain words (robocmd.language.realize.question):
+  "Should I bring the book to the kitchen, or grab the book that is in the kitchen?"; the set's one reading with
+  frames beside a reading of no frames is offered to confirm ("Should I bring the book to the kitchen?");
+- none: ask the person to say it again.
+
+A reading of no frames (not a command, a prohibition) is never offered, and an answer of no frames is never
+questioned: the robot does nothing, as before. A reading whose element holds no noun where the element names a
+thing ("maybe possibly" as an Agent) is not offered either. The reading question comes before a referent question
+("Which mug?"): which things a command names depends on its reading, so the referent is asked once the reading is
+known (``take_answer`` settles the chosen reading against the map, and a referent question may follow).
+
+``ActOrAsk(enabled=False)`` (params.yaml ``infer.<method>.policy``) leaves every result as the method gave it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from robocmd.language.command import CommandError, canonical_text, validate
+from robocmd.language.reading_answer import read_reading_answer
+from robocmd.language.realize import question
+
+MAX_OFFERED = 3
+
+
+@dataclass(frozen=True)
+class ActOrAsk:
+    """params.yaml ``infer.<method>.policy``."""
+
+    enabled: bool = False
+    threshold: float | None = None   # a reading is in the set when its score is at least this; None: off
+
+    @classmethod
+    def of(cls, options: dict | None) -> ActOrAsk:
+        options = dict(options or {})
+        unknown = set(options) - set(cls.__dataclass_fields__)
+        if unknown:
+            raise ValueError(f"policy: unknown key(s) {sorted(unknown)}; the keys are {sorted(cls.__dataclass_fields__)}")
+        policy = cls(**options)
+        if policy.threshold is not None and not 0.0 <= policy.threshold <= 1.0:
+            raise ValueError(f"policy.threshold must be between 0 and 1 (or null: off), got {policy.threshold}")
+        return policy
+
+    @property
+    def active(self) -> bool:
+        return self.enabled and self.threshold is not None
+
+
+def _frames(text) -> dict | None:
+    """The frames of a reading's text, or None when it is no valid command."""
+    if not isinstance(text, str):
+        return None
+    try:
+        return {"frames": validate(text)["frames"]}
+    except (CommandError, TypeError, ValueError):
+        return None
+
+
+def readings(result: dict) -> list[dict]:
+    """Every reading a result holds: [{"command": {"frames"}, "score", "sources"}], the best first; the answer's
+    frames first among equal scores. Sources: the answer, the grammar's parse and its other readings, the decoder's
+    reply (robocmd.guided's trace)."""
+    found: dict[str, dict] = {}
+
+    def add(command: dict | None, score, source: str) -> None:
+        if command is None or score is None:
+            return
+        key = canonical_text(command)
+        entry = found.setdefault(key, {"command": command, "score": 0.0, "sources": []})
+        entry["score"] = max(entry["score"], float(score))
+        entry["sources"].append(source)
+
+    answer = result.get("command")
+    add({"frames": answer["frames"]} if answer else None, result.get("confidence") or 0.0, "answer")
+    select = next((a for a in result.get("attempts", []) if a.get("kind") == "select"), None)
+    for step in result.get("attempts", []):
+        kind = step.get("kind")
+        if kind == "grammar_nlu" or kind == "gate":
+            if kind == "grammar_nlu":
+                add(_frames(step.get("output")), step.get("confidence"), "grammar_nlu")
+            for other in step.get("alternatives") or []:
+                add(_frames(other.get("output")), other.get("confidence"), "grammar_nlu reading")
+        elif kind == "constrained" and select is not None and step.get("output") is not None:
+            add(_frames(step.get("output")), (select.get("confidences") or {}).get("constrained"), "constrained")
+    sentence = result.get("stripped") or result.get("normalized") or ""
+    for entry in (e for e in found.values() if e["command"]["frames"]):  # what a reading leaves unread counts
+        entry["score"] = round(entry["score"] * read_share(entry["command"], sentence), 6)
+    return sorted(found.values(), key=lambda r: (-r["score"], "answer" not in r["sources"]))
+
+
+def read_share(command: dict, sentence: str) -> float:
+    """The share of the sentence's nouns that the reading's elements hold: "bring the mug slowly and carefully to
+    the kitchen" read as Theme and Manner alone leaves "kitchen" unread (1 of 2). Nouns as ``names_a_thing`` reads
+    them, less the action verbs (robocmd.text.verb_forms: "take" is a noun too) and the pronouns (the "you" of
+    "could you" names the addressee, which HuRIC annotates in some frames only); no nouns: 1."""
+    from robocmd.grounding.words import PRONOUNS, ROBOT_WORDS, SPEAKER_WORDS
+    from robocmd.text.verb_forms import ACTION_VERBS
+
+    said = {w for frame in command["frames"] for value in frame["elements"].values()
+            for v in (value if isinstance(value, list) else [value]) for w in v.split()}
+    skipped = ACTION_VERBS | PRONOUNS | ROBOT_WORDS | SPEAKER_WORDS
+    nouns = [w for w in sentence.split() if w not in skipped and names_a_thing(w)]
+    return sum(w in said for w in nouns) / len(nouns) if nouns else 1.0
+
+
+def reading_set(ranked: list[dict], threshold: float) -> list[dict]:
+    return [r for r in ranked if r["score"] >= threshold]
+
+
+def decision(result: dict, policy: ActOrAsk) -> str:
+    """"act", "choose" (several readings), "confirm" (one reading with frames beside none), "repeat" (an empty set),
+    or "none" (the answer has no frames: nothing to act on, nothing to ask)."""
+    answer = result.get("command") or {}
+    if not answer.get("frames"):
+        return "none"
+    kept = reading_set(readings(result), policy.threshold)
+    offered = [r for r in kept if r["command"]["frames"] and _offerable(r["command"])]
+    if not kept or not offered:
+        return "repeat"
+    if len(kept) == 1:
+        return "act" if kept[0]["command"]["frames"] == answer["frames"] else "confirm"
+    return "confirm" if len(offered) == 1 else "choose"
+
+
+def _offerable(command: dict) -> bool:
+    """Whether every element that names a thing holds a word that can name one: "maybe possibly" read as an Agent
+    holds no noun, so the reading is not offered (nor asked about: "I can't see a maybe possibly here")."""
+    return all(names_a_thing(v) for frame in command["frames"] for element, value in frame["elements"].items()
+               if element in NAMING_ELEMENTS for v in (value if isinstance(value, list) else [value]))
+
+
+def names_a_thing(value: str) -> bool:
+    """A pronoun, or a word WordNet knows as a noun (robocmd.grounding.wordnet); without WordNet, a word of no
+    closed class that is no "-ly" adverb."""
+    from robocmd.grounding.wordnet import WordNet
+    from robocmd.grounding.words import PRONOUNS, ROBOT_WORDS, SPEAKER_WORDS
+    from robocmd.text.word_classes import ADVERBS, DETERMINERS, FILLERS, MODALS, PREPOSITIONS
+
+    closed = DETERMINERS | FILLERS | MODALS | PREPOSITIONS | ADVERBS | HEDGES
+    wordnet = WordNet.default()
+    for word in value.split():
+        if word in PRONOUNS or word in SPEAKER_WORDS or word in ROBOT_WORDS:
+            return True
+        if word in closed or word.endswith("ly"):
+            continue
+        if wordnet is None or wordnet.senses(word):
+            return True
+    return False
+
+
+# Words of a hedge or of politeness that no noun is ("could you maybe possibly ...", "kindly")
+HEDGES = frozenset("maybe perhaps possibly probably kindly somehow".split())
+# Elements that name a person or a thing (a reading whose such element names none is not offered).
+NAMING_ELEMENTS = frozenset({"Agent", "Theme", "Goal", "Beneficiary", "Recipient", "Sought_entity", "Phenomenon",
+                             "Containing_object", "Container_portal", "Device", "Item", "Ground", "Location",
+                             "Cotheme", "Person", "Donor", "Perceiver", "Cognizer", "Inspector"})
+
+
+def apply(result: dict, policy: ActOrAsk) -> dict:
+    """The result with the policy's verdict: unchanged when the policy is off or the answer has no frames; else
+    ``executable`` false and a reading ``clarification`` when the robot must ask (module docstring), and the
+    referent question that was open kept under ``clarification_after``."""
+    if not policy.active:
+        return result
+    verdict = decision(result, policy)
+    if verdict in ("none", "act"):
+        return {**result, "policy": verdict} if verdict == "act" else result
+    sentence = result.get("stripped") or result.get("normalized")
+    if verdict == "repeat":
+        asked = {"reason": "repeat", "question": "Sorry, I am not sure what you want me to do. Could you say it again?",
+                 "readings": [], "asked": 1}
+    else:
+        kept = [r for r in reading_set(readings(result), policy.threshold)
+                if r["command"]["frames"] and _offerable(r["command"])][:MAX_OFFERED]
+        offered = [{"command": r["command"], "score": round(r["score"], 6)} for r in kept]
+        asked = {"reason": "readings", "question": question(offered, sentence), "readings": offered, "asked": 1}
+    return {**result, "executable": False, "clarification": asked, "policy": verdict,
+            **({"clarification_after": result["clarification"]} if result.get("clarification") else {})}
+
+
+def is_reading_question(result: dict) -> bool:
+    asked = result.get("clarification")
+    return isinstance(asked, dict) and asked.get("reason") in ("readings", "repeat")
+
+
+def take_answer(result: dict, answer, settle=None) -> dict:
+    """The result after the person's answer to a reading question: the chosen reading (then ``settle(command)``,
+    the grounding against the map, may open a referent question), cancelled (no action), or asked again. Never
+    raises. A "repeat" question is answered by a new command: the parser parses it (CommandParser.clarify)."""
+    asked = result["clarification"]
+    offered = asked.get("readings") or []
+    read = read_reading_answer(offered, answer) if isinstance(answer, str) else {"kind": "none"}
+    answers = [*result.get("answers", []), {"answer": str(answer)[:1000], "kind": read["kind"]}]
+    base = {**result, "answers": answers}
+    base.pop("clarification_after", None)
+    if read["kind"] == "cancel":
+        return {**base, "command": {"frames": []}, "clarification": None, "executable": False, "cancelled": True,
+                "references": []}
+    if read["kind"] == "chosen":
+        command = offered[read["index"]]["command"]
+        out = {**base, "command": command, "output": canonical_text(command), "clarification": None,
+               "executable": True, "policy": "chosen"}
+        return {**out, **settle(command)} if settle is not None else out  # a referent question may follow
+    again = dict(asked, asked=asked.get("asked", 1) + 1,
+                 question=f"I did not get which one. {asked['question']}" if offered else asked["question"])
+    return {**base, "clarification": again, "executable": False}
+
+
+def take_any_answer(result: dict, answer, semantic_map=None, reparse=None) -> dict:
+    """The result after the person's answer to whichever question it asks: a reading question here (a "repeat"
+    one by ``reparse(answer)``, the parser's parse of the new words), a referent question by
+    robocmd.grounding.clarify. Never raises; a malformed call gets the result back with ``error``."""
+    from robocmd.grounding.clarify import clarify, settle
+    from robocmd.language.semantic_map import MapError, SemanticMap
+
+    if not isinstance(result, dict) or not is_reading_question(result):
+        return clarify(result, answer, semantic_map)
+    if not isinstance(answer, str) or not answer.strip():
+        return {**result, "error": f"clarify: the answer is {answer!r}; give the person's words as text"}
+    if result["clarification"]["reason"] == "repeat":
+        if reparse is None:
+            return {**result, "error": "clarify: the robot asked to say the command again: parse the new words "
+                                       "(robocmd parse, or CommandParser.clarify)"}
+        again = reparse(answer[:10_000])
+        return {**again, "answers": [*result.get("answers", []), {"answer": answer[:1000], "kind": "repeated"}]}
+    settled = None
+    if semantic_map is not None:
+        try:
+            used = SemanticMap.from_json(semantic_map)
+        except MapError as err:
+            return {**result, "error": f"clarify: semantic map: {err}"}
+        sentence = result.get("normalized", "")
+        settled = lambda command: settle(command, sentence, used)  # noqa: E731 -- the chosen reading, grounded
+    return take_answer(result, answer, settled)
+
+
+def conformal_threshold(right_scores: list[float], epsilon: float) -> float:
+    """The split-conformal threshold (KnowNo, Ren et al. 2023) of calibration commands whose right reading scored
+    ``right_scores`` (0 where no reading of the command was right): with n commands and nonconformity
+    1 - score, q is the ceil((n + 1)(1 - epsilon))-th smallest, and a reading is in a new command's set when its score
+    is at least 1 - q. Then, for a command exchangeable with the calibration ones, P(the right reading is in the set)
+    >= 1 - epsilon. Too few commands for that (ceil(...) > n): 0, every reading.
+
+    Example: scores 0.9, 0.8, 0.7, 0.6 at epsilon 0.4: ceil(5 * 0.6) = 3, the third smallest of 0.1, 0.2, 0.3, 0.4 is
+    0.3: threshold 0.7."""
+    import math
+
+    if not 0.0 < epsilon < 1.0:
+        raise ValueError(f"epsilon must be between 0 and 1, got {epsilon}")
+    n = len(right_scores)
+    k = math.ceil((n + 1) * (1 - epsilon))
+    if n == 0 or k > n:
+        return 0.0
+    return round(1.0 - sorted(1.0 - s for s in right_scores)[k - 1], 6)
+
+
+# ---------------------------------------------------------------- measuring it (stages/cv_report.py, docs/trust.md)
+
+
+def right_score(result: dict, gold: dict, exact) -> float:
+    """The highest score of a reading of ``result`` whose frames are ``gold``'s (``exact(command, gold)``); 0 when no
+    reading is right: the conformal calibration's input."""
+    return max((r["score"] for r in readings(result) if exact(r["command"], gold)), default=0.0)
+
+
+def outcome(result: dict, gold: dict, threshold: float, exact) -> dict:
+    """What the robot does with one command at ``threshold``, and whether it ends right: acted (right or wrong),
+    asked with the right reading offered, asked without it, asked to say it again, or nothing (no frames)."""
+    policy = ActOrAsk(enabled=True, threshold=threshold)
+    verdict = decision(result, policy)
+    if verdict == "act":
+        return {"verdict": verdict, "acted": True, "right": bool(exact(result["command"], gold))}
+    if verdict in ("choose", "confirm"):
+        offered = [r for r in reading_set(readings(result), threshold)
+                   if r["command"]["frames"] and _offerable(r["command"])][:MAX_OFFERED]
+        return {"verdict": verdict, "acted": False, "right": any(exact(r["command"], gold) for r in offered)}
+    return {"verdict": verdict, "acted": False, "right": False}
+
+
+def summary(outcomes: list[dict]) -> dict:
+    """Over commands: the share acted on, the share of those right, the help rate (asked to choose, to confirm or to
+    say it again) and the task success after at most one answer (right reading acted on or offered)."""
+    n = len(outcomes)
+    acted = [o for o in outcomes if o["acted"]]
+    helped = [o for o in outcomes if o["verdict"] in ("choose", "confirm", "repeat")]
+    return {"commands": n, "acted": len(acted), "acted_rate": round(len(acted) / n, 4) if n else 0.0,
+            "acted_right": round(sum(o["right"] for o in acted) / len(acted), 4) if acted else None,
+            "acted_wrong": sum(not o["right"] for o in acted),
+            "help_rate": round(len(helped) / n, 4) if n else 0.0,
+            "asked": {v: sum(o["verdict"] == v for o in outcomes) for v in ("choose", "confirm", "repeat", "none")},
+            "success": round(sum(o["right"] for o in outcomes) / n, 4) if n else 0.0}

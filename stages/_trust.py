@@ -1,0 +1,143 @@
+"""The act-or-ask policy measured on the CV (stage cv_report): cross-fitted, fold by fold, and against a plain threshold.
+
+For a method's pooled out-of-fold answers (with the map), fold f's threshold is calibrated (robocmd.policy.
+conformal_threshold, at ``trust.epsilon``) on the other folds' train and dev commands only, then applied to fold f:
+so no command calibrates itself and the test split calibrates nothing. Reported (metrics/cv.json, "trust"):
+- the pooled figures (robocmd.policy.summary): acted, right of acted (frames; with groundings as a second figure),
+  help rate, right reading acted on or offered;
+- each fold: its threshold, its error among acted commands, and the bound epsilon + the finite-sample slack of that
+  fold (1 / (n_calibration + 1), plus the 95 % binomial band of a rate epsilon over the fold's acted commands);
+- the plain threshold at the same share of acted commands right: act when the answer's confidence reaches t, else
+  "say it again"; its help rate;
+- the threshold all 590 train and dev commands give: the one params.yaml ships (infer.guided.policy.threshold);
+- the pool's oracle: the share of commands with a right reading among the candidates.
+Plots: plots/cv_trust_risk.{csv,png} (error among acted against the share acted, as the threshold moves, policy and
+plain threshold) and plots/cv_trust_epsilon.{csv,png} (help rate and task success against epsilon, cross-fitted).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+
+from robocmd.evaluation.metrics import exact_match, grounded_exact_match
+from robocmd.evaluation.plots import _pyplot, _save
+from robocmd.evaluation.scoring import grounded_reference
+from robocmd.files import atomic_write
+from robocmd.policy import conformal_threshold, outcome, right_score, summary
+
+EPSILONS = (0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3)
+
+
+def frames_exact(command: dict | None, gold: dict) -> bool:
+    return command is not None and exact_match({"frames": command["frames"]}, gold)
+
+
+def _with_command(row: dict) -> dict:
+    """A predictions row as a parser result: a failed output (command null) has no frames."""
+    return {**row, "command": row.get("command") or {"frames": []}}
+
+
+def cross_fitted(folds: list[list[dict]], gold: dict[str, dict], test: set[str], epsilon: float):
+    """(the outcome of every command, each fold's (threshold, n_calibration))."""
+    scores = [[right_score(_with_command(r), gold[r["id"]]["command"], frames_exact) for r in fold] for fold in folds]
+    outcomes, thresholds = [], []
+    for f, fold in enumerate(folds):
+        calibration = [s for g, rows in enumerate(folds) if g != f for r, s in zip(rows, scores[g])
+                       if r["id"] not in test]
+        t = conformal_threshold(calibration, epsilon)
+        thresholds.append((t, len(calibration)))
+        outcomes.append([{**outcome(_with_command(r), gold[r["id"]]["command"], t, frames_exact), "id": r["id"],
+                          "row": r} for r in fold])
+    return outcomes, thresholds
+
+
+def plain_threshold(rows: list[dict], gold: dict[str, dict], right: float) -> dict:
+    """The plain threshold on the answer's confidence whose acted commands are right at least as often as
+    ``right``, acting on the most; its help rate (every command it does not act on is asked again)."""
+    best = None
+    for t in sorted({round(r.get("confidence") or 0.0, 4) for r in rows}):
+        acted = [r for r in rows if r.get("command") and r["command"]["frames"] and (r.get("confidence") or 0) >= t]
+        if not acted:
+            continue
+        share = sum(frames_exact(r["command"], gold[r["id"]]["command"]) for r in acted) / len(acted)
+        if share >= right and (best is None or len(acted) > best["acted"]):
+            best = {"threshold": t, "acted": len(acted), "acted_right": round(share, 4),
+                    "help_rate": round(1 - len(acted) / len(rows), 4)}
+    return best or {"threshold": None, "acted": 0, "acted_right": None, "help_rate": 1.0}
+
+
+def trust_report(folds: list[list[dict]], records: dict[str, dict], test: set[str], epsilon: float) -> dict:
+    """metrics/cv.json's "trust" entry of one method (module docstring)."""
+    outcomes, thresholds = cross_fitted(folds, records, test, epsilon)
+    pooled = [o for fold in outcomes for o in fold]
+    report = summary(pooled)
+    acted = [o for o in pooled if o["acted"]]
+    with_atoms = [o for o in acted if grounded_reference(records[o["id"]]).get("groundings")]
+    report["acted_right_grounded"] = round(sum(grounded_exact_match(o["row"].get("command"),
+                                                                    grounded_reference(records[o["id"]]))
+                                               for o in with_atoms) / len(with_atoms), 4) if with_atoms else None
+    report["epsilon"] = epsilon
+    report["folds"] = []
+    for (t, n_cal), fold in zip(thresholds, outcomes):
+        mine = summary(fold)
+        wrong = 1 - mine["acted_right"] if mine["acted_right"] is not None else 0.0
+        slack = 1 / (n_cal + 1) + 1.96 * math.sqrt(epsilon * (1 - epsilon) / max(mine["acted"], 1))
+        report["folds"].append({"threshold": t, "calibration": n_cal, "commands": mine["commands"],
+                                "acted": mine["acted"], "acted_error": round(wrong, 4),
+                                "bound": round(epsilon + slack, 4), "holds": wrong <= epsilon + slack,
+                                "help_rate": mine["help_rate"], "success": mine["success"]})
+    rows = [o["row"] for o in pooled]
+    report["plain_threshold"] = plain_threshold(rows, records, report["acted_right"] or 1.0)
+    design = [r for r in rows if r["id"] not in test]
+    report["shipped_threshold"] = conformal_threshold(
+        [right_score(_with_command(r), records[r["id"]]["command"], frames_exact) for r in design], epsilon)
+    report["oracle"] = round(sum(right_score(_with_command(r), records[r["id"]]["command"], frames_exact) > 0
+                                 for r in rows) / len(rows), 4)
+    return report
+
+
+def write_trust_plots(folds: list[list[dict]], records: dict[str, dict], test: set[str], name: str, out) -> None:
+    """plots/cv_trust_risk.{csv,png} and plots/cv_trust_epsilon.{csv,png} of one method (module docstring)."""
+    rows = [r for fold in folds for r in fold]
+    risk = []
+    for t in [k / 100 for k in range(0, 101, 2)]:
+        policy = summary([outcome(_with_command(r), records[r["id"]]["command"], t, frames_exact) for r in rows])
+        acted = [r for r in rows if r.get("command") and r["command"]["frames"] and (r.get("confidence") or 0) >= t]
+        plain = sum(frames_exact(r["command"], records[r["id"]]["command"]) for r in acted) / len(acted) if acted else 1
+        risk.append({"threshold": t, "policy_acted": policy["acted_rate"],
+                     "policy_error": round(1 - (policy["acted_right"] or 1.0), 4), "policy_help": policy["help_rate"],
+                     "plain_acted": round(len(acted) / len(rows), 4), "plain_error": round(1 - plain, 4)})
+    by_epsilon = []
+    for epsilon in EPSILONS:
+        outcomes, _ = cross_fitted(folds, records, test, epsilon)
+        s = summary([o for fold in outcomes for o in fold])
+        by_epsilon.append({"epsilon": epsilon, "help_rate": s["help_rate"], "success": s["success"],
+                           "acted_error": round(1 - (s["acted_right"] or 1.0), 4)})
+    for path, table in ((out / "cv_trust_risk.csv", risk), (out / "cv_trust_epsilon.csv", by_epsilon)):
+        with atomic_write(path) as handle:
+            writer = csv.DictWriter(handle, fieldnames=list(table[0]), lineterminator="\n")
+            writer.writeheader()
+            writer.writerows(table)
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot([r["policy_acted"] for r in risk], [r["policy_error"] for r in risk], marker=".",
+            label=f"{name}: act on a one-reading set, else ask")
+    ax.plot([r["plain_acted"] for r in risk], [r["plain_error"] for r in risk], marker=".",
+            label=f"{name}: act above a confidence, else 'say it again'")
+    ax.set(xlabel="share of commands acted on", ylabel="error among the commands acted on", xlim=(0, 1),
+           title=f"CV, {len(rows)} commands with the map: risk against coverage")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    _save(fig, out / "cv_trust_risk.png")
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot([r["epsilon"] for r in by_epsilon], [r["help_rate"] for r in by_epsilon], marker="o", label="help rate")
+    ax.plot([r["epsilon"] for r in by_epsilon], [r["success"] for r in by_epsilon], marker="o",
+            label="right reading acted on or offered")
+    ax.plot([r["epsilon"] for r in by_epsilon], [r["acted_error"] for r in by_epsilon], marker="o",
+            label="error among acted")
+    ax.set(xlabel="epsilon (trust.epsilon)", ylabel="share of commands", ylim=(0, 1),
+           title=f"CV, {name}, cross-fitted: what epsilon buys")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    _save(fig, out / "cv_trust_epsilon.png")
