@@ -149,10 +149,11 @@ infer:
     speculative: true
     draft_hint: true       # the grammar's parse as the decoder's draft (speculative decoding: same output, fewer passes)
     gate:                  # the decoder only where it can change the answer (robocmd/decoder_gate.py); enabled: false = on every command
-      enabled: false
-      min_confidence: null         # a whole parse at or above it (the grammar's calibrated confidence) stands alone
+      enabled: true        # chosen out of fold on the CV's 590 train and dev commands (scripts/analysis/replay_gate.py)
+      min_confidence: 0.95         # a whole parse at or above it (the grammar's calibrated confidence) stands alone
       min_map_fit: 0               # ... unless the map contradicts it (a fit below this)
-      min_abstain_confidence: null # the grammar's abstention (no action verb, a question) at or above it stands alone
+      min_abstain_confidence: 0.75 # the grammar's sure abstention (no action verb, no statement) stands alone
+      confidence_scale: 0.9        # a gated answer's confidence: the grammar's calibrated one times this
     confidence_power: 0.65 # of guided's own confidence (robocmd/guided.py: the sides' mean, or half the winner's), fitted on dev
     min_confidence: 0.0
 
@@ -162,12 +163,12 @@ evaluate:
   calibration_bins: 10
 
 trust:  # act or ask (robocmd/policy.py, docs/trust.md): the CV calibrates the reading sets (stage cv_report)
-  epsilon: 0.05        # the target miss rate: the right reading is in the set with probability >= 1 - epsilon
+  epsilon: 0.05        # the target error among the commands the robot acts on (robocmd.policy.risk_threshold)
   methods: [guided_map]  # the CV's runs whose act-or-ask figures metrics/cv.json reports (cross-fitted)
   policy:              # what CommandParser.from_params (and so the CLI) gives a method; enabled: false = act as before
     guided:
-      enabled: false
-      threshold: null  # split conformal at epsilon on the CV's 590 train and dev commands (cv_report: shipped_threshold)
+      enabled: false   # off: on the CV the reading sets ask more than a plain threshold at the same error (docs/trust.md)
+      threshold: 0.02  # conformal risk control at epsilon on the CV's 590 train and dev commands (cv_report: shipped_threshold)
 
 cv:  # k-fold cross-validation over all 656 commands (cv/dvc.yaml; not part of the default `dvc repro`)
   folds: [0, 1, 2, 3, 4]   # the fold ids; k = their number (5). Reduced CI runs: [0, 1]

@@ -14,8 +14,10 @@ decides, from the grammar's side alone and before the decoder runs, whether the 
 
 The thresholds are chosen out of fold on the CV's 590 train and dev commands (scripts/analysis/replay_gate.py)
 and live in params.yaml (``infer.guided.gate``); ``enabled: false`` runs the decoder on every command, as before.
-A gated answer is the parse, exactly, with the grammar's calibrated confidence: where the two sides of guided
-agree, its confidence is their mean, and on gated commands they nearly always agree.
+A gated answer is the parse, exactly. Its confidence is the grammar's calibrated one times ``confidence_scale``, the
+share the unseen decoder would have taken off (guided's confidence is the mean of its two sides where they agree,
+half the winner's where they differ): chosen with the thresholds, by the CV's cross-fitted calibration, so that a
+gated answer's confidence is on the scale of guided's others.
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ class DecoderGate:
     min_confidence: float | None = None          # a whole parse at or above it stands (calibrated scale)
     min_map_fit: int | None = 0                  # with a map, and a fit below it, the parse does not stand
     min_abstain_confidence: float | None = None  # a grammar abstention at or above it stands (calibrated scale)
+    confidence_scale: float = 1.0                # a gated answer's confidence: the grammar's calibrated one times this
 
     @classmethod
     def of(cls, options: dict | None) -> DecoderGate:
@@ -44,6 +47,8 @@ class DecoderGate:
             raise ValueError(f"infer.guided.gate: unknown key(s) {sorted(unknown)}; "
                              f"the keys are {sorted(cls.__dataclass_fields__)}")
         gate = cls(**options)
+        if not 0.0 < gate.confidence_scale <= 1.0:
+            raise ValueError(f"infer.guided.gate.confidence_scale must be in (0, 1], got {gate.confidence_scale}")
         for name in ("min_confidence", "min_abstain_confidence"):
             value = getattr(gate, name)
             if value is not None and not 0.0 <= value <= 1.0:

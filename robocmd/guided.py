@@ -101,7 +101,7 @@ class GuidedMethod:
                 answers[i] = result(parse["output"], parse["command"],
                                     [*parse["attempts"], attempt("gate", parse["output"], None, reason=why,
                                                                  **_alternatives(parse, self.grammar_power))],
-                                    confidence)
+                                    confidence * self.gate.confidence_scale)
         todo = [i for i, a in enumerate(answers) if a is None]
         if todo:
             asked = [sentences[i] for i in todo]

@@ -3,9 +3,10 @@
 A method's answer is one reading of the command; the methods make others on the way (guided's two sides, the
 grammar's other readings: robocmd.guided, robocmd.nlu.grammar_nlu). ``readings(result)`` gathers them, each with a
 score on one scale: the calibrated confidence its source gave it (the answer's own: the parser's calibrated
-confidence), the highest where several sources give the same frames. The *reading set* of a command is every
-reading whose score reaches the threshold (``ActOrAsk.threshold``, chosen by split conformal prediction on the
-CV's out-of-fold answers: robocmd.evaluation.trust, docs/trust.md), and then:
+confidence), the highest where several sources give the same frames, times the share of the sentence's nouns the
+reading holds. The *reading set* of a command is every reading whose score reaches the threshold
+(``ActOrAsk.threshold``, chosen by conformal risk control on the
+CV's out-of-fold answers, ``risk_threshold``: stages/_trust.py, docs/trust.md), and then:
 
 - one reading in the set, and it is the answer: act (``executable`` as the grounding says: a referent question
   may still be open);
@@ -118,13 +119,14 @@ def reading_set(ranked: list[dict], threshold: float) -> list[dict]:
     return [r for r in ranked if r["score"] >= threshold]
 
 
-def decision(result: dict, policy: ActOrAsk) -> str:
+def decision(result: dict, policy: ActOrAsk, ranked: list[dict] | None = None) -> str:
     """"act", "choose" (several readings), "confirm" (one reading with frames beside none), "repeat" (an empty set),
-    or "none" (the answer has no frames: nothing to act on, nothing to ask)."""
+    or "none" (the answer has no frames: nothing to act on, nothing to ask). ``ranked``: ``readings(result)``, when
+    the caller has it."""
     answer = result.get("command") or {}
     if not answer.get("frames"):
         return "none"
-    kept = reading_set(readings(result), policy.threshold)
+    kept = reading_set(readings(result) if ranked is None else ranked, policy.threshold)
     offered = [r for r in kept if r["command"]["frames"] and _offerable(r["command"])]
     if not kept or not offered:
         return "repeat"
@@ -245,24 +247,23 @@ def take_any_answer(result: dict, answer, semantic_map=None, reparse=None) -> di
     return take_answer(result, answer, settled)
 
 
-def conformal_threshold(right_scores: list[float], epsilon: float) -> float:
-    """The split-conformal threshold (KnowNo, Ren et al. 2023) of calibration commands whose right reading scored
-    ``right_scores`` (0 where no reading of the command was right): with n commands and nonconformity
-    1 - score, q is the ceil((n + 1)(1 - epsilon))-th smallest, and a reading is in a new command's set when its score
-    is at least 1 - q. Then, for a command exchangeable with the calibration ones, P(the right reading is in the set)
-    >= 1 - epsilon. Too few commands for that (ceil(...) > n): 0, every reading.
+THRESHOLDS = tuple(k / 100 for k in range(0, 101))  # the grid a threshold is chosen on
 
-    Example: scores 0.9, 0.8, 0.7, 0.6 at epsilon 0.4: ceil(5 * 0.6) = 3, the third smallest of 0.1, 0.2, 0.3, 0.4 is
-    0.3: threshold 0.7."""
-    import math
 
+def risk_threshold(curve: list[tuple[float, int, int, int]], epsilon: float) -> float | None:
+    """The threshold that asks least while the robot's error among the commands it acts on stays within
+    ``epsilon``, by conformal risk control on calibration commands (exchangeable with the new ones):
+    ``curve`` holds, per threshold t, (t, acted, acted wrong, asked). A threshold qualifies when
+    (acted wrong + 1) / (acted + 1) <= epsilon: the new command, had it been among the calibration ones, would have
+    been the (acted + 1)-th acted one, wrong at worst; so its chance of being acted on wrongly, given that it is acted
+    on, is at most that bound. Among those, the one that asks least (then the lower t). None: no threshold
+    qualifies (too few calibration commands for that epsilon, or a method never sure enough).
+
+    Example: [(0.5, 19, 1, 1), (0.7, 15, 0, 5)] at epsilon 0.1: 2/20 = 0.1 qualifies and asks 1: 0.5."""
     if not 0.0 < epsilon < 1.0:
         raise ValueError(f"epsilon must be between 0 and 1, got {epsilon}")
-    n = len(right_scores)
-    k = math.ceil((n + 1) * (1 - epsilon))
-    if n == 0 or k > n:
-        return 0.0
-    return round(1.0 - sorted(1.0 - s for s in right_scores)[k - 1], 6)
+    fine = [(asked, t) for t, acted, wrong, asked in curve if (wrong + 1) / (acted + 1) <= epsilon]
+    return min(fine)[1] if fine else None
 
 
 # ---------------------------------------------------------------- measuring it (stages/cv_report.py, docs/trust.md)
@@ -274,15 +275,16 @@ def right_score(result: dict, gold: dict, exact) -> float:
     return max((r["score"] for r in readings(result) if exact(r["command"], gold)), default=0.0)
 
 
-def outcome(result: dict, gold: dict, threshold: float, exact) -> dict:
+def outcome(result: dict, gold: dict, threshold: float, exact, ranked: list[dict] | None = None) -> dict:
     """What the robot does with one command at ``threshold``, and whether it ends right: acted (right or wrong),
-    asked with the right reading offered, asked without it, asked to say it again, or nothing (no frames)."""
-    policy = ActOrAsk(enabled=True, threshold=threshold)
-    verdict = decision(result, policy)
+    asked with the right reading offered, asked without it, asked to say it again, or nothing (no frames).
+    ``ranked``: ``readings(result)``, when the caller has it."""
+    ranked = readings(result) if ranked is None else ranked
+    verdict = decision(result, ActOrAsk(enabled=True, threshold=threshold), ranked)
     if verdict == "act":
         return {"verdict": verdict, "acted": True, "right": bool(exact(result["command"], gold))}
     if verdict in ("choose", "confirm"):
-        offered = [r for r in reading_set(readings(result), threshold)
+        offered = [r for r in reading_set(ranked, threshold)
                    if r["command"]["frames"] and _offerable(r["command"])][:MAX_OFFERED]
         return {"verdict": verdict, "acted": False, "right": any(exact(r["command"], gold) for r in offered)}
     return {"verdict": verdict, "acted": False, "right": False}

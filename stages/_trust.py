@@ -1,12 +1,12 @@
 """The act-or-ask policy measured on the CV (stage cv_report): cross-fitted, fold by fold, and against a plain threshold.
 
 For a method's pooled out-of-fold answers (with the map), fold f's threshold is calibrated (robocmd.policy.
-conformal_threshold, at ``trust.epsilon``) on the other folds' train and dev commands only, then applied to fold f:
-so no command calibrates itself and the test split calibrates nothing. Reported (metrics/cv.json, "trust"):
+risk_threshold, at ``trust.epsilon``: the error among the commands acted on) on the other folds' train and dev
+commands only, then applied to fold f: so no command calibrates itself and the test split calibrates nothing. Reported (metrics/cv.json, "trust"):
 - the pooled figures (robocmd.policy.summary): acted, right of acted (frames; with groundings as a second figure),
   help rate, right reading acted on or offered;
 - each fold: its threshold, its error among acted commands, and the bound epsilon + the finite-sample slack of that
-  fold (1 / (n_calibration + 1), plus the 95 % binomial band of a rate epsilon over the fold's acted commands);
+  fold (the 95 % binomial band of a rate epsilon over the fold's acted commands);
 - the plain threshold at the same share of acted commands right: act when the answer's confidence reaches t, else
   "say it again"; its help rate;
 - the threshold all 590 train and dev commands give: the one params.yaml ships (infer.guided.policy.threshold);
@@ -24,7 +24,7 @@ from robocmd.evaluation.metrics import exact_match, grounded_exact_match
 from robocmd.evaluation.plots import _pyplot, _save
 from robocmd.evaluation.scoring import grounded_reference
 from robocmd.files import atomic_write
-from robocmd.policy import conformal_threshold, outcome, right_score, summary
+from robocmd.policy import THRESHOLDS, outcome, readings, right_score, risk_threshold, summary
 
 EPSILONS = (0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3)
 
@@ -38,14 +38,28 @@ def _with_command(row: dict) -> dict:
     return {**row, "command": row.get("command") or {"frames": []}}
 
 
+def curve(rows: list[dict], gold: dict[str, dict]) -> list[tuple[float, int, int, int]]:
+    """(threshold, acted, acted wrong, asked) of ``rows`` at every threshold of the grid."""
+    out, results = [], [_with_command(r) for r in rows]
+    ranked = [readings(r) for r in results]
+    for t in THRESHOLDS:
+        s = summary([outcome(r, gold[r["id"]]["command"], t, frames_exact, k) for r, k in zip(results, ranked)])
+        out.append((t, s["acted"], s["acted_wrong"], sum(s["asked"][v] for v in ("choose", "confirm", "repeat"))))
+    return out
+
+
+def calibrated_threshold(rows: list[dict], gold: dict[str, dict], epsilon: float) -> float:
+    """risk_threshold on ``rows``; where none qualifies, 1.0: the robot asks before every action."""
+    t = risk_threshold(curve(rows, gold), epsilon)
+    return 1.0 if t is None else t
+
+
 def cross_fitted(folds: list[list[dict]], gold: dict[str, dict], test: set[str], epsilon: float):
     """(the outcome of every command, each fold's (threshold, n_calibration))."""
-    scores = [[right_score(_with_command(r), gold[r["id"]]["command"], frames_exact) for r in fold] for fold in folds]
     outcomes, thresholds = [], []
     for f, fold in enumerate(folds):
-        calibration = [s for g, rows in enumerate(folds) if g != f for r, s in zip(rows, scores[g])
-                       if r["id"] not in test]
-        t = conformal_threshold(calibration, epsilon)
+        calibration = [r for g, rows in enumerate(folds) if g != f for r in rows if r["id"] not in test]
+        t = calibrated_threshold(calibration, gold, epsilon)
         thresholds.append((t, len(calibration)))
         outcomes.append([{**outcome(_with_command(r), gold[r["id"]]["command"], t, frames_exact), "id": r["id"],
                           "row": r} for r in fold])
@@ -82,7 +96,8 @@ def trust_report(folds: list[list[dict]], records: dict[str, dict], test: set[st
     for (t, n_cal), fold in zip(thresholds, outcomes):
         mine = summary(fold)
         wrong = 1 - mine["acted_right"] if mine["acted_right"] is not None else 0.0
-        slack = 1 / (n_cal + 1) + 1.96 * math.sqrt(epsilon * (1 - epsilon) / max(mine["acted"], 1))
+        # a fold's acted error scatters around its expectation (<= epsilon) by the binomial band of its size
+        slack = 1.96 * math.sqrt(epsilon * (1 - epsilon) / max(mine["acted"], 1))
         report["folds"].append({"threshold": t, "calibration": n_cal, "commands": mine["commands"],
                                 "acted": mine["acted"], "acted_error": round(wrong, 4),
                                 "bound": round(epsilon + slack, 4), "holds": wrong <= epsilon + slack,
@@ -90,8 +105,7 @@ def trust_report(folds: list[list[dict]], records: dict[str, dict], test: set[st
     rows = [o["row"] for o in pooled]
     report["plain_threshold"] = plain_threshold(rows, records, report["acted_right"] or 1.0)
     design = [r for r in rows if r["id"] not in test]
-    report["shipped_threshold"] = conformal_threshold(
-        [right_score(_with_command(r), records[r["id"]]["command"], frames_exact) for r in design], epsilon)
+    report["shipped_threshold"] = calibrated_threshold(design, records, epsilon)
     report["oracle"] = round(sum(right_score(_with_command(r), records[r["id"]]["command"], frames_exact) > 0
                                  for r in rows) / len(rows), 4)
     return report
@@ -100,9 +114,12 @@ def trust_report(folds: list[list[dict]], records: dict[str, dict], test: set[st
 def write_trust_plots(folds: list[list[dict]], records: dict[str, dict], test: set[str], name: str, out) -> None:
     """plots/cv_trust_risk.{csv,png} and plots/cv_trust_epsilon.{csv,png} of one method (module docstring)."""
     rows = [r for fold in folds for r in fold]
+    results = [_with_command(r) for r in rows]
+    ranked = [readings(r) for r in results]
     risk = []
     for t in [k / 100 for k in range(0, 101, 2)]:
-        policy = summary([outcome(_with_command(r), records[r["id"]]["command"], t, frames_exact) for r in rows])
+        policy = summary([outcome(r, records[r["id"]]["command"], t, frames_exact, k)
+                          for r, k in zip(results, ranked)])
         acted = [r for r in rows if r.get("command") and r["command"]["frames"] and (r.get("confidence") or 0) >= t]
         plain = sum(frames_exact(r["command"], records[r["id"]]["command"]) for r in acted) / len(acted) if acted else 1
         risk.append({"threshold": t, "policy_acted": policy["acted_rate"],

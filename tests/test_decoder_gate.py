@@ -75,6 +75,14 @@ def test_gated_answers_are_the_parse_and_the_rest_are_guided_without_the_gate(nl
     assert off.decoder.asked == [SENTENCES]
 
 
+def test_a_gated_answers_confidence_is_scaled(nlu):
+    gate = DecoderGate(enabled=True, min_confidence=0.9, confidence_scale=0.8)
+    out = guided(nlu, gate).predict_many(SENTENCES[:1])[0]
+    assert out["confidence"] == pytest.approx(0.8 * side_confidence(nlu.predict(SENTENCES[0]), 2.6))
+    with pytest.raises(ValueError, match="confidence_scale"):
+        DecoderGate.of({"confidence_scale": 0.0})
+
+
 def test_the_gate_off_or_unset_runs_the_decoder_on_every_command(nlu):
     for gate in (DecoderGate(), DecoderGate(enabled=True), DecoderGate(enabled=False, min_confidence=0.0)):
         method = guided(nlu, gate)

@@ -1,12 +1,12 @@
 """Act or ask (robocmd/policy.py): the reading set of a result, the verdict, the question, the answer taken, and
-the conformal threshold's known answer. Made-up commands, results shaped as guided's."""
+the risk-controlling threshold's known answer. Made-up commands, results shaped as guided's."""
 
 from __future__ import annotations
 
 import pytest
 
 from robocmd.language.command import canonical_text
-from robocmd.policy import ActOrAsk, apply, conformal_threshold, decision, readings, take_any_answer, take_answer
+from robocmd.policy import ActOrAsk, apply, decision, readings, risk_threshold, take_any_answer, take_answer
 
 BRING = {"frames": [{"frame": "Bringing", "elements": {"Theme": "the book", "Goal": "to the kitchen"}}]}
 TAKE = {"frames": [{"frame": "Taking", "elements": {"Theme": "the book to the kitchen"}}]}
@@ -113,15 +113,15 @@ def test_confirm_takes_yes_and_repeat_takes_a_new_command():
     assert "parse the new words" in take_any_answer(repeat, "bring the book")["error"]
 
 
-def test_conformal_threshold_known_answers():
-    """n = 4, epsilon 0.4: ceil(5 * 0.6) = 3; nonconformity 0.1, 0.2, 0.3, 0.4 -> the third, 0.3: threshold 0.7.
-    epsilon 0.1: ceil(5 * 0.9) = 5 > 4: every reading (0)."""
-    assert conformal_threshold([0.9, 0.8, 0.7, 0.6], 0.4) == pytest.approx(0.7)
-    assert conformal_threshold([0.9, 0.8, 0.7, 0.6], 0.1) == 0.0
-    assert conformal_threshold([0.0] * 4 + [1.0] * 96, 0.05) == 1.0   # ceil(101 * 0.95) = 96: the 96th of 100 is 0
-    assert conformal_threshold([0.0] * 9 + [1.0] * 91, 0.05) == 0.0   # 9 of 100 with no right reading: every reading
+def test_risk_threshold_known_answers():
+    """(t, acted, wrong, asked): at epsilon 0.1, t 0.5 has (1 + 1) / (19 + 1) = 0.1 and asks 1, t 0.7 (0 + 1) / 16
+    and asks 5: 0.5 asks least. At 0.07 only 0.7 qualifies (1 / 16 = 0.0625); at 0.05 none does."""
+    curve = [(0.3, 20, 3, 0), (0.5, 19, 1, 1), (0.7, 15, 0, 5)]
+    assert risk_threshold(curve, 0.1) == 0.5
+    assert risk_threshold(curve, 0.07) == 0.7
+    assert risk_threshold(curve, 0.05) is None
     with pytest.raises(ValueError):
-        conformal_threshold([0.5], 0.0)
+        risk_threshold(curve, 0.0)
 
 
 def test_settings_are_checked():

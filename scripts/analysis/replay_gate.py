@@ -10,9 +10,10 @@ reads its own lexicon (data/cv/<i>/lexicon.json, counted on the other folds). Fo
 map: the grammar's parse, guided's answer without the gate, and what the gate sees.
 
 The choice: for each fold, on the OTHER folds' train and dev commands (never the test split), the thresholds that
-answer the most commands without the decoder and lose none net against guided without the gate (with and without
-the map together); then scored on the fold's own commands. The shipped values (params.yaml infer.guided.gate) are
-the same choice on all 590 train and dev commands. Prints each fold, the pooled result over the 656 and over the
+answer the most commands without the decoder (with and without the map together) and lose at most 2 in 656 net
+against guided without the gate, with the map and without it each (MAX_LOSS); then scored on the fold's own commands. The shipped values (params.yaml infer.guided.gate) are
+the same choice on all 590 train and dev commands, with the ``confidence_scale`` whose pooled cross-fitted ECE is
+least. Prints each fold, the pooled result over the 656 and over the
 590, and the pooled cross-fitted ECE of guided's confidence with the gate (as stages/cv_report.py computes it).
 """
 
@@ -41,10 +42,15 @@ from robocmd.language.command import EMPTY_COMMAND  # noqa: E402
 from robocmd.language.confidence import calibrated  # noqa: E402
 from robocmd.language.semantic_map import SemanticMap  # noqa: E402
 from robocmd.nlu.grammar_nlu import load_grammar_nlu  # noqa: E402
-from robocmd.nlu.lexicon import load_lexicon, training_lexicon  # noqa: E402
+from robocmd.nlu.lexicon import save_lexicon, training_lexicon  # noqa: E402
 
 CONFIDENCES = [None] + [round(0.3 + 0.05 * k, 2) for k in range(15)]   # min_confidence: off, 0.30 .. 1.00
-ABSTAIN_CONFIDENCES = [None] + [round(0.1 * k, 1) for k in range(1, 11)]
+# The grammar abstains at two levels (robocmd.nlu.trust.abstain_confidence): sure (0.9 raw, 0.76 calibrated: no action
+# verb, no statement) or unsure (0.5 raw, 0.17: the shape of an imperative whose verb training lacked, which the
+# decoder may know). Gating the sure ones only: 0.75; off: None.
+ABSTAIN_CONFIDENCES = [None, 0.75]
+# The net loss a choice may cost on the commands it is fitted on: the issue's "at most 2 of the CV's 656".
+MAX_LOSS = 2 / 656
 
 
 class StoredReplies:
@@ -74,21 +80,22 @@ def fold_lexicon(params, fold: int, grammar: dict):
     path = ROOT / f"data/cv/{fold}/lexicon.json"
     if path.exists():
         return load_grammar_nlu(path, **grammar)
-    from robocmd.nlu.grammar_nlu import GrammarNLU
+    import tempfile
 
     prior = yaml.safe_load((ROOT / "params.yaml").read_text())["lexicon"].get("prior_verbs")
     train, _ = fold_records(params, fold)
-    lexicon = load_lexicon(training_lexicon(train, prior and ROOT / prior))
-    return GrammarNLU.from_lexicon(lexicon, **grammar)
+    with tempfile.TemporaryDirectory() as folder:  # counted and written as stages/cv_infer.py does
+        save_lexicon(training_lexicon(train, prior and ROOT / prior), Path(folder) / "lexicon.json")
+        return load_grammar_nlu(Path(folder) / "lexicon.json", **grammar)
 
 
-def observations(replies_dir: Path | None) -> list[dict]:
+def observations(replies_dir: Path | None, folds: list[int] | None = None) -> list[dict]:
     """One row per command and map setting: what the gate sees, and whether each answer is right."""
     params = cv_params()
     guided = yaml.safe_load((ROOT / "params.yaml").read_text())["infer"]["guided"]
     test = {r["id"] for r in read_jsonl(ROOT / "data/split/test.jsonl", required=("id",))}
     rows = []
-    for fold in params.folds:
+    for fold in folds or params.folds:
         _, records = fold_records(params, fold)
         gold = {r["id"]: r for r in records}
         stored = read_jsonl(replies_dir / f"{fold}.jsonl" if replies_dir else
@@ -136,18 +143,32 @@ def tally(rows: list[dict], gate: DecoderGate) -> dict:
 
 
 def choose(rows: list[dict]) -> DecoderGate:
-    """The thresholds that gate the most commands of ``rows`` and lose none net (ties: the stricter)."""
+    """The thresholds that gate the most commands of ``rows`` and lose at most MAX_LOSS of them net, with the map and
+    without it each (ties: the fewer lost, then the stricter confidence, then gating the sure abstentions)."""
     best, best_key = DecoderGate(enabled=True), None
     for confidence in CONFIDENCES:
         for abstain in ABSTAIN_CONFIDENCES:
             gate = DecoderGate(enabled=True, min_confidence=confidence, min_abstain_confidence=abstain)
             t = tally(rows, gate)
-            if t["won"] - t["lost"] < 0:
-                continue
-            key = (t["gated"], t["won"] - t["lost"], confidence or 2.0, abstain or 2.0)
+            settings = [[r for r in rows if r["map"] == m] for m in (True, False)]
+            if any(tally(part, gate)["lost"] - tally(part, gate)["won"] > MAX_LOSS * len(part) for part in settings):
+                continue  # each of guided_map and guided within the loss it may cost
+            key = (t["gated"], t["won"] - t["lost"], confidence or 2.0, abstain is not None)
             if best_key is None or key > best_key:
                 best, best_key = gate, key
     return best
+
+
+SCALES = (1.0, 0.95, 0.9, 0.85, 0.8, 0.75, 0.7)
+
+
+def choose_scale(rows: list[dict], gate: DecoderGate, folds: list[int]) -> DecoderGate:
+    """The gate with the confidence_scale whose pooled cross-fitted ECE over ``rows`` (each map setting apart, summed)
+    is the least."""
+    def cost(scale):
+        scaled = DecoderGate(**{**gate.__dict__, "confidence_scale": scale})
+        return sum(ece([r for r in rows if r["map"] == m], scaled, folds) for m in (True, False))
+    return DecoderGate(**{**gate.__dict__, "confidence_scale": min(SCALES, key=cost)})
 
 
 def ece(rows: list[dict], gate: DecoderGate, folds: list[int]) -> float:
@@ -155,7 +176,8 @@ def ece(rows: list[dict], gate: DecoderGate, folds: list[int]) -> float:
     raw, exact = [], []
     for fold in folds:
         mine = [r for r in rows if r["fold"] == fold]
-        raw.append([(r["confidence"] if gated(r, gate) else r["ungated_confidence"]) or 0.0 for r in mine])
+        raw.append([(r["confidence"] * gate.confidence_scale if gated(r, gate) else r["ungated_confidence"]) or 0.0
+                    for r in mine])
         exact.append([bool(r["parse_right"] if gated(r, gate) else r["ungated_right"]) for r in mine])
     powers = cross_fitted_powers(raw, exact)
     pairs = [(calibrated(c, p), e) for fold_raw, fold_exact, p in zip(raw, exact, powers)
@@ -187,8 +209,9 @@ def noncommands(gate: DecoderGate, part: str) -> dict:
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--replies", type=Path, help="a folder of <fold>.jsonl constrained replies (default: the CV's)")
+    ap.add_argument("--folds", help="the folds to replay, e.g. 0,1 (default: cv.folds)")
     args = ap.parse_args(argv)
-    rows = observations(args.replies)
+    rows = observations(args.replies, [int(f) for f in args.folds.split(",")] if args.folds else None)
     folds = sorted({r["fold"] for r in rows})
     design = [r for r in rows if not r["test"]]
     print("fold | chosen min_confidence, min_abstain_confidence | held-out fold (train+dev, map and no map): "
@@ -203,9 +226,9 @@ def main(argv: list[str] | None = None) -> None:
               f"+{t['won']} -{t['lost']}")
     print(f"out of fold, 590 x 2: gated {total['gated']} of {total['commands']} "
           f"({total['gated'] / total['commands']:.3f}), won {total['won']}, lost {total['lost']}")
-    shipped = choose(design)
+    shipped = choose_scale(design, choose(design), folds)
     print(f"shipped (all 590): min_confidence {shipped.min_confidence}, "
-          f"min_abstain_confidence {shipped.min_abstain_confidence}")
+          f"min_abstain_confidence {shipped.min_abstain_confidence}, confidence_scale {shipped.confidence_scale}")
     for with_map in (True, False):
         name = "guided_map" if with_map else "guided"
         part = [r for r in rows if r["map"] == with_map]
