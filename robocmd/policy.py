@@ -28,9 +28,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from robocmd.grounding.wordnet import WordNet
+from robocmd.grounding.words import PRONOUNS, ROBOT_WORDS, SPEAKER_WORDS
 from robocmd.language.command import CommandError, canonical_text, validate
 from robocmd.language.reading_answer import read_reading_answer
 from robocmd.language.realize import question
+from robocmd.text.verb_forms import ACTION_VERBS
+from robocmd.text.word_classes import ADVERBS, DETERMINERS, FILLERS, MODALS, PREPOSITIONS
 
 MAX_OFFERED = 3
 
@@ -105,18 +109,19 @@ def read_share(command: dict, sentence: str) -> float:
     the kitchen" read as Theme and Manner alone leaves "kitchen" unread (1 of 2). Nouns as ``names_a_thing`` reads
     them, less the action verbs (robocmd.text.verb_forms: "take" is a noun too) and the pronouns (the "you" of
     "could you" names the addressee, which HuRIC annotates in some frames only); no nouns: 1."""
-    from robocmd.grounding.words import PRONOUNS, ROBOT_WORDS, SPEAKER_WORDS
-    from robocmd.text.verb_forms import ACTION_VERBS
-
     said = {w for frame in command["frames"] for value in frame["elements"].values()
             for v in (value if isinstance(value, list) else [value]) for w in v.split()}
-    skipped = ACTION_VERBS | PRONOUNS | ROBOT_WORDS | SPEAKER_WORDS
-    nouns = [w for w in sentence.split() if w not in skipped and names_a_thing(w)]
+    nouns = [w for w in sentence.split() if w not in NOT_READ and names_a_thing(w)]
     return sum(w in said for w in nouns) / len(nouns) if nouns else 1.0
 
 
 def reading_set(ranked: list[dict], threshold: float) -> list[dict]:
     return [r for r in ranked if r["score"] >= threshold]
+
+
+def offered_readings(ranked: list[dict], threshold: float) -> list[dict]:
+    """The readings of the set a question may offer: with frames, every thing-naming element holding a noun."""
+    return [r for r in reading_set(ranked, threshold) if r["command"]["frames"] and _offerable(r["command"])]
 
 
 def decision(result: dict, policy: ActOrAsk, ranked: list[dict] | None = None) -> str:
@@ -126,8 +131,8 @@ def decision(result: dict, policy: ActOrAsk, ranked: list[dict] | None = None) -
     answer = result.get("command") or {}
     if not answer.get("frames"):
         return "none"
-    kept = reading_set(readings(result) if ranked is None else ranked, policy.threshold)
-    offered = [r for r in kept if r["command"]["frames"] and _offerable(r["command"])]
+    ranked = readings(result) if ranked is None else ranked
+    kept, offered = reading_set(ranked, policy.threshold), offered_readings(ranked, policy.threshold)
     if not kept or not offered:
         return "repeat"
     if len(kept) == 1:
@@ -145,16 +150,11 @@ def _offerable(command: dict) -> bool:
 def names_a_thing(value: str) -> bool:
     """A pronoun, or a word WordNet knows as a noun (robocmd.grounding.wordnet); without WordNet, a word of no
     closed class that is no "-ly" adverb."""
-    from robocmd.grounding.wordnet import WordNet
-    from robocmd.grounding.words import PRONOUNS, ROBOT_WORDS, SPEAKER_WORDS
-    from robocmd.text.word_classes import ADVERBS, DETERMINERS, FILLERS, MODALS, PREPOSITIONS
-
-    closed = DETERMINERS | FILLERS | MODALS | PREPOSITIONS | ADVERBS | HEDGES
     wordnet = WordNet.default()
     for word in value.split():
         if word in PRONOUNS or word in SPEAKER_WORDS or word in ROBOT_WORDS:
             return True
-        if word in closed or word.endswith("ly"):
+        if word in CLOSED or word.endswith("ly"):
             continue
         if wordnet is None or wordnet.senses(word):
             return True
@@ -163,6 +163,9 @@ def names_a_thing(value: str) -> bool:
 
 # Words of a hedge or of politeness that no noun is ("could you maybe possibly ...", "kindly")
 HEDGES = frozenset("maybe perhaps possibly probably kindly somehow".split())
+CLOSED = DETERMINERS | FILLERS | MODALS | PREPOSITIONS | ADVERBS | HEDGES   # words of no noun
+# A sentence's words a reading need not hold: its action verbs, and the pronouns (read_share)
+NOT_READ = ACTION_VERBS | PRONOUNS | ROBOT_WORDS | SPEAKER_WORDS
 # Elements that name a person or a thing (a reading whose such element names none is not offered).
 NAMING_ELEMENTS = frozenset({"Agent", "Theme", "Goal", "Beneficiary", "Recipient", "Sought_entity", "Phenomenon",
                              "Containing_object", "Container_portal", "Device", "Item", "Ground", "Location",
@@ -175,7 +178,8 @@ def apply(result: dict, policy: ActOrAsk) -> dict:
     referent question that was open kept under ``clarification_after``."""
     if not policy.active:
         return result
-    verdict = decision(result, policy)
+    ranked = readings(result)
+    verdict = decision(result, policy, ranked)
     if verdict in ("none", "act"):
         return {**result, "policy": verdict} if verdict == "act" else result
     sentence = result.get("stripped") or result.get("normalized")
@@ -183,9 +187,8 @@ def apply(result: dict, policy: ActOrAsk) -> dict:
         asked = {"reason": "repeat", "question": "Sorry, I am not sure what you want me to do. Could you say it again?",
                  "readings": [], "asked": 1}
     else:
-        kept = [r for r in reading_set(readings(result), policy.threshold)
-                if r["command"]["frames"] and _offerable(r["command"])][:MAX_OFFERED]
-        offered = [{"command": r["command"], "score": round(r["score"], 6)} for r in kept]
+        offered = [{"command": r["command"], "score": round(r["score"], 6)}
+                   for r in offered_readings(ranked, policy.threshold)[:MAX_OFFERED]]
         asked = {"reason": "readings", "question": question(offered, sentence), "readings": offered, "asked": 1}
     return {**result, "executable": False, "clarification": asked, "policy": verdict,
             **({"clarification_after": result["clarification"]} if result.get("clarification") else {})}
@@ -284,8 +287,7 @@ def outcome(result: dict, gold: dict, threshold: float, exact, ranked: list[dict
     if verdict == "act":
         return {"verdict": verdict, "acted": True, "right": bool(exact(result["command"], gold))}
     if verdict in ("choose", "confirm"):
-        offered = [r for r in reading_set(ranked, threshold)
-                   if r["command"]["frames"] and _offerable(r["command"])][:MAX_OFFERED]
+        offered = offered_readings(ranked, threshold)[:MAX_OFFERED]
         return {"verdict": verdict, "acted": False, "right": any(exact(r["command"], gold) for r in offered)}
     return {"verdict": verdict, "acted": False, "right": False}
 

@@ -27,21 +27,13 @@ from robocmd.grounding.names import EntityNames
 from robocmd.grounding.relations import NEAR_DISTANCE, distance
 from robocmd.grounding.words import DETERMINERS, PREPOSITIONS, singular, words
 from robocmd.language.semantic_map import Entity
+from robocmd.text import answer_words
 
-# Whole answers (politeness and "oh", "well" set aside) that call the action off.
-CANCELS = frozenset({
-    "no", "nope", "nah", "no no", "cancel", "cancel it", "cancel that", "stop", "stop it", "abort", "never mind",
-    "nevermind", "forget it", "forget about it", "forget that", "leave it", "leave it alone", "nothing",
-    "don t", "do not", "dont", "not now", "skip it", "skip that", "no thanks", "no thank you", "don t bother",
-    "let it be", "no need", "changed my mind", "i changed my mind", "i ve changed my mind", "scratch that",
-    "not anymore", "none of your business", "don t do it", "do nothing", "no don t",
-})
-# Anywhere in an answer, these call it off whatever else it says ("never mind, i'll get it myself", "oh just
-# forget about it"); the short ones above ("no", "stop", "nothing") only as the whole answer ("no, the other one"
-# corrects, it does not cancel).
-STRONG_CANCEL = re.compile(r"\b(?:never ?mind|forget (?:it|about it|that|this)|cancel|abort|changed my mind|"
-                           r"don ?t (?:bother|worry|do (?:it|that|anything))|do not (?:bother|do (?:it|that))|"
-                           r"no need|not needed|scratch that|call it off|i ll do it myself|do nothing)\b")
+# Whole answers (politeness and "oh", "well" set aside) that call the action off, a bare "no" among them; anywhere in
+# an answer, STRONG_CANCEL calls it off whatever else it says ("never mind, i'll get it myself"); the short ones ("no",
+# "stop", "nothing") only as the whole answer ("no, the other one" corrects, it does not cancel).
+CANCELS = answer_words.CANCELS | answer_words.NOES
+STRONG_CANCEL = answer_words.STRONG_CANCEL
 ANY = frozenset({"either", "either one", "either of them", "any", "any one", "anyone", "any of them", "whichever",
                  "whichever one", "whichever you like", "it doesn t matter", "doesn t matter", "does not matter",
                  "it does not matter", "you choose", "you pick", "your choice", "don t care", "i don t care",

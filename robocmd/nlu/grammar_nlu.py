@@ -162,10 +162,10 @@ class GrammarNLU:
         for command in commands:
             if command not in distinct:
                 distinct.append(command)
-        shares = [posterior_share(scores, [c == other for c in commands], covered) if k else None
-                  for k, other in enumerate(distinct[:MAX_ALTERNATIVES + 1])]
-        others = sorted(zip(distinct[1:MAX_ALTERNATIVES + 1], shares[1:]), key=lambda pair: -pair[1])
-        return posterior_share(scores, [c == commands[0] for c in commands], covered), others
+        shares = [(other, posterior_share(scores, [c == other for c in commands], covered))
+                  for other in distinct[1:MAX_ALTERNATIVES + 1]]
+        best = posterior_share(scores, [c == commands[0] for c in commands], covered)
+        return best, sorted(shares, key=lambda pair: -pair[1])
 
     def _command(self, words: list[str], items: tuple) -> dict:
         # the addressee's word: "you" ("can you take ..."), or the "'s" of "let 's go", which HuRIC annotates alike

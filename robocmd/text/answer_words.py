@@ -1,8 +1,8 @@
 """The words of a short answer to a robot's question: calling it off, yes and no, ordinals.
 
 Kept in text/, the bottom layer, so that every layer that reads an answer can share them: the reading question
-(robocmd.language.reading_answer) and the referent question (robocmd.grounding.answer, whose lists these are,
-with its bare "no" kept apart here as NEGATIONS: to "Should I bring the book?" a "no" is a no, not a cancel).
+(robocmd.language.reading_answer) and the referent question (robocmd.grounding.answer, which adds the bare "no",
+NOES, to its cancels: to "Should I bring the book?" a "no" is a no, not a cancel).
 Words are as ``answer_words`` splits them: lower case, apostrophes as spaces ("don't" -> "don t").
 """
 
@@ -12,9 +12,10 @@ import re
 
 MAX_ANSWER_CHARS = 500   # an answer longer than this is read from its first 500 characters: bounded work
 
-# A bare "no" (and its forms): the answer to a yes-or-no question.
-NEGATIONS = frozenset({"no", "nope", "nah", "no no", "no thanks", "no thank you", "not that", "not that one",
-                       "wrong", "that s wrong", "incorrect"})
+# A bare "no" and its forms: to a referent question a cancel (robocmd.grounding.answer), to a yes-or-no question a no.
+NOES = frozenset({"no", "nope", "nah", "no no", "no thanks", "no thank you"})
+# The answers to a yes-or-no question that say no.
+NEGATIONS = NOES | frozenset({"not that", "not that one", "wrong", "that s wrong", "incorrect"})
 # Whole answers (politeness set aside) that call the action off.
 CANCELS = frozenset({
     "cancel", "cancel it", "cancel that", "stop", "stop it", "abort", "never mind", "nevermind", "forget it",

@@ -151,7 +151,7 @@ def choose(rows: list[dict]) -> DecoderGate:
             gate = DecoderGate(enabled=True, min_confidence=confidence, min_abstain_confidence=abstain)
             t = tally(rows, gate)
             settings = [[r for r in rows if r["map"] == m] for m in (True, False)]
-            if any(tally(part, gate)["lost"] - tally(part, gate)["won"] > MAX_LOSS * len(part) for part in settings):
+            if any((c := tally(part, gate))["lost"] - c["won"] > MAX_LOSS * len(part) for part in settings):
                 continue  # each of guided_map and guided within the loss it may cost
             key = (t["gated"], t["won"] - t["lost"], confidence or 2.0, abstain is not None)
             if best_key is None or key > best_key:
