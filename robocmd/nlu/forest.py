@@ -25,7 +25,56 @@ from itertools import product
 from lark import Token
 from lark.parsers.earley_forest import TokenNode
 
-from robocmd.nlu.lexicon import head_word, signature
+from robocmd.nlu.lexicon import PREPOSITIONS, head_word, signature, signature_count
+
+# A reading that English rules out, whatever training counted: its score drops far below any count-based one, so it
+# wins only where every reading is ruled out.
+RULED_OUT = -20.0
+# Words that name a way relative to the one who moves, not a place: "to your left", "back", "straight ahead".
+DIRECTIONS = frozenset("left right back forward forwards backward backwards ahead straight".split())
+DIRECTION_OPENERS = frozenset("to towards toward".split())
+DIRECTION_OWNERS = frozenset("the your my".split())
+# Words that join two phrases of one element
+COORDINATORS = frozenset({"and", "or", ",", "then"})
+# Pronouns, which no phrase modifies, and the words that open a modifier
+PERSONAL_PRONOUNS = frozenset("me him her us you them it".split())
+MODIFIER_OPENERS = PREPOSITIONS | {"that", "which", "who"}
+# The elements of a person who receives something (Beneficiary, Recipient)
+RECEIVERS = frozenset({"Beneficiary", "Recipient"})
+
+
+def modifies_pronoun(words: list[str]) -> bool:
+    """Whether a span has a personal pronoun that a phrase modifies ("me to the laundry room", "it on the table",
+    "you in the bathroom"): English pronouns take no modifier, so the phrase after one is an element of its own.
+
+    Example: modifies_pronoun(["me", "to", "the", "laundry", "room"]) is True; modifies_pronoun(["her", "book"]) is
+             False
+    """
+    words = [w.lower() for w in words]
+    return any(w in PERSONAL_PRONOUNS and after in MODIFIER_OPENERS for w, after in zip(words, words[1:]))
+
+
+def receives_nothing(spans: list, slots: dict) -> bool:
+    """Whether a reading makes a person the one something is brought or given to ("take [me] to the laundry room" as
+    a Beneficiary) in a frame that has a Theme but reads none: the person of "bring me X" receives X; with no X, the
+    person is the one taken."""
+    return "Theme" in slots and all(e != "Theme" for e, _, _ in spans) and any(
+        e in RECEIVERS and len(words) == 1 and words[0].lower() in PERSONAL_PRONOUNS for e, words, _ in spans)
+
+
+def is_direction_phrase(words: list[str]) -> bool:
+    """Whether a span names a direction and nothing else: "left", "to your right", "towards the back".
+    "to the left of the table" names a place (a Goal): the phrase goes on after the direction word.
+
+    Example: is_direction_phrase(["to", "your", "left"]) is True; is_direction_phrase(["to", "the", "left", "of",
+             "the", "sofa"]) is False
+    """
+    words = [w.lower() for w in words]
+    if words and words[0] in DIRECTION_OPENERS and len(words) > 1:
+        words = words[1:]
+    if len(words) == 2 and words[0] in DIRECTION_OWNERS:
+        words = words[1:]
+    return all(w in DIRECTIONS for w in words) and bool(words)
 
 
 class FrameScorer:
@@ -47,10 +96,17 @@ class FrameScorer:
         score += math.log((sets.get(key, 0) + a) / (sum(sets.values()) + a * (len(sets) + 1)))
         heads = lex["heads"].get(frame, {})
         n_elements = max(1, len(lex["slots"].get(frame, {})))
+        has_direction = "Direction" in lex["slots"].get(frame, {})
+        if receives_nothing(spans, lex["slots"].get(frame, {})):
+            score += RULED_OUT
         for element, words, before in spans:
+            if has_direction and element != "Direction" and is_direction_phrase(words):
+                score += RULED_OUT  # English, not a count: "go to your left" goes a way, it reaches no place
+            if modifies_pronoun(words):
+                score += RULED_OUT
             sigs = lex["slots"].get(frame, {}).get(element, {})
             sig = signature(words, before)
-            score += math.log((sigs.get(sig, 0) + a) / (sum(sigs.values()) + a * (len(sigs) + 1)))
+            score += math.log((signature_count(sigs, sig) + a) / (sum(sigs.values()) + a * (len(sigs) + 1)))
             # which element a phrase with this head filled in training: log of P(element |
             # frame, head) against uniform (head_weight chosen by 5-fold CV on train); 0 for a
             # head training never saw with this frame
@@ -126,8 +182,8 @@ class Readings:
             return self._best((s, (("el", element, *_span(items)[1:]),)) for s, items in alts)
         if name.startswith("verb__"):
             return self._best((s, (("verb", *_span(items)[1:]),)) for s, items in alts)
-        if name.startswith("frame__"):
-            frame = self.frame_names[name]
+        if name.startswith(("frame__", "vframe__")):
+            frame = self.frame_names[name.removeprefix("v")]
             return self._best(self._frame(frame, s, items) for s, items in alts)
         if name == "addressee":
             return [(s, (("you", items[0][1]),)) for s, items in alts]
@@ -140,7 +196,20 @@ class Readings:
         elements = tuple(i[1:] for i in items if i[0] == "el")
         verb_text = " ".join(self.words[verb[1]:verb[2]])
         spans = [(e, self.words[s:t], t <= verb[1]) for e, s, t in elements]
-        return score + self.score_frame(frame, verb_text, spans), (("frame", frame, elements, verb[1:]),)
+        score += self.score_frame(frame, verb_text, spans) + RULED_OUT * self._uncoordinated(elements)
+        return score, (("frame", frame, elements, verb[1:]),)
+
+    def _uncoordinated(self, elements: tuple) -> int:
+        """How many of a frame's elements take a second phrase that no coordinator joins to the one before: in
+        English two phrases fill one role only when joined ("the mug and the plate", "to the kitchen and then in
+        the bathroom"); "search [the bedroom] [for my phone]" is a Ground and a Sought_entity, not two of either."""
+        last: dict[str, int] = {}
+        found = 0
+        for element, start, end in sorted(elements, key=lambda e: e[1]):
+            if element in last and self.words[start - 1] not in COORDINATORS:
+                found += 1
+            last[element] = end
+        return found
 
 
 def _span(items: tuple) -> tuple:

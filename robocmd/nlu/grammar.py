@@ -19,11 +19,15 @@ import re
 
 from robocmd.language.command import GRAMMARS_DIR, ActionList
 from robocmd.nlu.lexicon import PREPOSITIONS, PRONOUNS
+from robocmd.nlu.trust import STATEMENT_FRAMES
 
 # Keywords of grammars/nlu.lark that may also be nouns ("the left of", "the top"), always in NOUN.
 NOUN_KEYWORDS = ["left", "right", "front", "top", "back", "side", "close"]
-# A state word implies its opposite (training saw "switch the fan off" but not "... on").
-ANTONYMS = {"on": "off", "off": "on"}
+# The words a one-word slot of training also takes: a state word its opposite (training saw "switch the fan off" but
+# not "... on"), a person's object pronoun the others ("give me the milk" -> "give her the milk"; not "them" or "it",
+# which name things as often as people).
+PERSONS = ("me", "him", "her", "us")
+SAME_SLOT = {"on": ["off"], "off": ["on"], **{p: [q for q in PERSONS if q != p] for p in PERSONS}}
 
 
 def _lit(word: str) -> str:
@@ -89,7 +93,7 @@ def lexicon_rules(lexicon: dict, actions: ActionList, min_verb_count: int = 1, m
     pooled = {e: p for e, p in element_prepositions(lexicon).items() if e in pool_prepositions}
     frames = [f for f in sorted(lexicon["frames"]) if f in actions.element_rules]
     keywords: set[str] = set()
-    lines, frame_alts = [], []
+    lines, frame_alts, run_on_alts = [], [], []
     for frame in frames:
         verbs = sorted(v for v, c in lexicon["verbs"].items() if c.get(frame, 0) >= min_verb_count)
         if not verbs:
@@ -121,9 +125,9 @@ def lexicon_rules(lexicon: dict, actions: ActionList, min_verb_count: int = 1, m
                     if re.fullmatch(r"[a-z]+", prep) and prep not in el_preps:
                         el_preps.append(prep)
                     continue
-                else:  # w:WORD; an operational state seen as "on" also allows "off", and back
+                else:  # w:WORD; "on" also allows "off", and back; "me" allows "her" (SAME_SLOT)
                     word = base[2:]
-                    for w in [word] + ([ANTONYMS[word]] if word in ANTONYMS else []):
+                    for w in [word, *SAME_SLOT.get(word, [])]:
                         keywords.add(w)
                         if _lit(w) not in alts:
                             alts.append(_lit(w))
@@ -158,6 +162,9 @@ def lexicon_rules(lexicon: dict, actions: ActionList, min_verb_count: int = 1, m
         else:
             lines.append(f"frame__{f}: {head}")
         frame_alts.append(f"frame__{f}")
+        if frame not in STATEMENT_FRAMES:  # an imperative, verb first; a copula ("is on the desk") needs its subject
+            lines.append(f"vframe__{f}: verb__{f}" + (f" | verb__{f} slots__{f}" if slot_rules else ""))
+            run_on_alts.append(f"vframe__{f}")
     closed = PREPOSITIONS | PRONOUNS | {"and", "or", "the", "a", "an", "is", "are", "left", "right", "front", "top",
                                          "back", "side", "close"}
     lone = lone_word_counts(lexicon) if lone_words else {}
@@ -165,4 +172,5 @@ def lexicon_rules(lexicon: dict, actions: ActionList, min_verb_count: int = 1, m
                    and re.fullmatch(r"[a-z]+", w))
     lines.append("NOUN: " + " | ".join(_lit(w) for w in NOUN_KEYWORDS + [w for w in nouns if w not in NOUN_KEYWORDS]))
     lines.append("frame: " + (" | ".join(frame_alts) if frame_alts else '"frame__never__"'))
+    lines.append("vframe: " + (" | ".join(run_on_alts) if run_on_alts else '"frame__never__"'))
     return "\n".join(lines) + "\n"

@@ -56,7 +56,7 @@ from robocmd.nlu.earley import build_parser, first_terminals
 from robocmd.nlu.forest import FrameScorer, Readings
 from robocmd.nlu.grammar import grammar_text, rule_names
 from robocmd.nlu.lexicon import load_lexicon
-from robocmd.nlu.tagger import WordTagger, tokenize
+from robocmd.nlu.tagger import WordTagger, tokenize, unknown_clause_verb
 from robocmd.nlu.trust import QUESTION_WORDS, UNSEEN_VERB_CONFIDENCE, CommandGate, posterior_share
 
 __all__ = ["GrammarNLU", "NLUParams", "load_grammar_nlu", "tokenize"]
@@ -139,7 +139,7 @@ class GrammarNLU:
         for k, token in enumerate(tokens):
             if best is not None and len(words) - token.start_pos <= best[2] - best[1]:
                 break
-            if not token.type & self.first_terminals:
+            if not token.type & self.first_terminals or _speaker_wish(words[:token.start_pos]):
                 continue
             readings = self._parse(words, tokens[k:], start="robust")
             if not readings:
@@ -169,17 +169,21 @@ class GrammarNLU:
 
     def _command(self, words: list[str], items: tuple) -> dict:
         # the addressee's word: "you" ("can you take ..."), or the "'s" of "let 's go", which HuRIC annotates alike
-        addressee = next((words[i[1]] for i in items if i[0] == "you"), None)
-        frames, first = [], True
+        # fills the frame after it: the first ("can you take ..."), or one run on to the statement before it ("there
+        # are plastic bags in the drawer can you take one")
+        frames, addressee = [], None
         for item in items:
+            if item[0] == "you":
+                addressee = words[item[1]]
             if item[0] != "frame":
                 continue
             _, name, elements, _ = item
             values: dict[str, list[str]] = {}
-            if first and addressee:
+            if addressee:
                 counts = self.lexicon["addressee"].get(name, {})
                 if counts:
                     values[max(sorted(counts), key=counts.get)] = [addressee]
+                addressee = None
             heads = self.lexicon["heads"].get(name, {})
             for element, s, e in elements:
                 if words[s:e] == ["me"] and "me" not in heads:
@@ -190,8 +194,12 @@ class GrammarNLU:
                 values.setdefault(element, []).append(" ".join(words[s:e]))
             frames.append({"frame": name, "elements": values})
             frames.extend(located_clauses(values))
-            first = False
         return {"frames": frames}
+
+    def _unknown_action_after(self, words: list[str], end: int) -> bool:
+        """Whether the words after ``end`` are "and" (or "then") and a clause whose verb is an action the grammar
+        does not know (robocmd.nlu.tagger.unknown_clause_verb): a command the robot has no frame for."""
+        return end + 1 < len(words) and unknown_clause_verb(words, end + 1, self.tagger.tags(words[end + 1]))
 
     def predict(self, sentence: str, semantic_map=None) -> dict:
         """One command: {"output", "command", "attempts": [{"kind", "output", "error"}, ...], "confidence"}.
@@ -274,9 +282,11 @@ class GrammarNLU:
             readings, first, end = found
             readings = self._rescored(words, readings, fit)
             first, end = _cover(readings[0])
+            # a last clause of an action the grammar has no frame for ("... and clean the mirror") is read, not missed
+            read = len(words) if self._unknown_action_after(words, end) else end
             return ((self._command(words, readings[0][1]), "grammar",
                      f"parsed only words {first + 1}..{end} of {len(words)}: {' '.join(words[first:end])!r}")
-                    + self._confidence(words, readings, (end - first) / len(words)))
+                    + self._confidence(words, readings, (read - first) / len(words)))
         if verb is None:  # a statement's shape, but the grammar reads no statement in it
             return EMPTY_COMMAND, "abstain", "not a command: no action verb", self.gate.abstain_confidence(words)
         return EMPTY_COMMAND, "fallback", "no part of the sentence matches the command grammar", 0.0
@@ -286,6 +296,22 @@ RELATIVES = frozenset({"that", "which"})
 COPULAS = frozenset({"is", "are", "'s"})
 SUBJECTS = frozenset({"it", "they"})
 MODALS = frozenset({"should", "must", "might", "may", "could", "will"})
+
+
+SPEAKERS = frozenset({"i", "we", "he", "she", "they"})
+
+
+def _speaker_wish(before: list[str]) -> bool:
+    """Whether ``before`` ends with a subject's own infinitive, "i want to", "we used to", "she needs to": the verb
+    after it is what that subject does, not a command ("i want to watch tv bring me the remote"). "i want you to"
+    makes the addressee the subject, and is a command (the grammar's prefix).
+
+    Example: _speaker_wish("i really want to".split()) is True; _speaker_wish("i want you to".split()) is False
+    """
+    if not before or before[-1] != "to":
+        return False
+    subject = max((k for k, w in enumerate(before) if w in SPEAKERS), default=None)
+    return subject is not None and "you" not in before[subject:]
 
 
 def separate_located_statement(words: list[str]) -> list[str]:

@@ -53,6 +53,31 @@ PARTICLES = frozenset(
     "straight slowly quickly fast carefully closely fully everywhere close".split())
 
 
+# The prepositions that place a thing ("on", "under", "next to"): an element that names where a thing is takes any
+# of them, whichever ones training happened to see ("find the glasses on the table" beside "... in the kitchen").
+LOCATIVES = frozenset("in inside on at near by beside under below above behind next within onto into".split())
+
+
+def _opener(sig: str) -> tuple[str | None, str]:
+    """(the preposition that opens a signature's phrase, or None; the rest): "pp:on+in" -> ("on", "in")."""
+    base, _, tail = sig.partition("+")
+    return (base[3:] if base.startswith("pp:") else None), tail
+
+
+def signature_count(sigs: dict[str, int], sig: str) -> int:
+    """How often training saw ``sig`` in an element. Where most of the element's phrases that a preposition opens
+    were opened by a locative one (a Ground, a Location, Placing's Goal; not Taking's Source, opened by "from"), a
+    locative phrase counts as all of them with the same inside: "on the table" as often as "in the kitchen" and
+    "on the bed" together."""
+    prep, tail = _opener(sig)
+    if prep not in LOCATIVES:
+        return sigs.get(sig, 0)
+    opened = [(_opener(other), n) for other, n in sigs.items() if _opener(other)[0]]
+    if 2 * sum(n for (q, _), n in opened if q in LOCATIVES) <= sum(n for _, n in opened):
+        return sigs.get(sig, 0)
+    return sum(n for (q, rest), n in opened if q in LOCATIVES and rest == tail)
+
+
 def signature(words: list[str], before_verb: bool = False) -> str:
     """How a span looks, independent of part-of-speech tags (the parser has none).
 

@@ -17,6 +17,8 @@ import re
 
 from lark import Token
 
+from robocmd.text.verb_forms import ACTION_VERBS
+
 _PUNCT = re.compile(r"[.!?;:\"()\[\]{}]+")
 
 
@@ -32,6 +34,24 @@ def tokenize(sentence: str) -> list[str]:
 
 
 _OPEN = frozenset({"WORD", "NOUN"})  # the tags of an open-class word
+# Words before a determiner in one noun phrase: "all the plates", "both the books"
+PREDETERMINERS = frozenset({"all", "both", "half"})
+# Words after which a new clause begins ("and clean the mirror"), and the words that open its object
+_CLAUSE_JOINS = frozenset({"and", "then"})
+_OBJECT_OPENERS = frozenset({"the", "a", "an", "my", "your", "his", "her", "our", "their", "this", "that", "these",
+                             "those", "it", "them", "some"})
+
+
+def unknown_clause_verb(words: list[str], k: int, tags: frozenset) -> bool:
+    """Whether ``words[k]`` is an action verb the grammar does not know that opens a clause of its own: after
+    "and" or "then", before its object ("go to the hall and clean the mirror"). English puts no bare noun there,
+    so it is no noun phrase ("the hall and clean"); the parse stops before it and the clause is skipped, as the
+    command of an action the robot has no frame for.
+
+    Example: unknown_clause_verb("go to the hall and clean the mirror".split(), 5, frozenset({"WORD", "NOUN"})) is True
+    """
+    return (tags == _OPEN and words[k] in ACTION_VERBS and k > 0 and words[k - 1] in _CLAUSE_JOINS
+            and k + 1 < len(words) and words[k + 1] in _OBJECT_OPENERS)
 
 
 class WordTagger:
@@ -63,10 +83,12 @@ class WordTagger:
     def chunks(self, words: list[str]) -> list[tuple[int, int]]:
         """The (start, end) word spans of the tokens: NP runs and single words, in order."""
         tags = [self.tags(w) for w in words]
+        tags = [frozenset() if unknown_clause_verb(words, k, t) else t for k, t in enumerate(tags)]
         out, i, n = [], 0, len(words)
         while i < n:
             j = i
-            while j < n and "DET" in tags[j] and not (j + 1 < n and "PRON" in tags[j] and "DET" in tags[j + 1]):
+            while j < n and ("DET" in tags[j] and not (j + 1 < n and "PRON" in tags[j] and "DET" in tags[j + 1])
+                             or words[j] in PREDETERMINERS and j + 1 < n and "DET" in tags[j + 1]):
                 j += 1
             k = j
             if k < n and "NUMBER" in tags[k]:
@@ -87,6 +109,8 @@ class WordTagger:
         tokens = []
         for s, e in self.chunks(words):
             head = self.tags(words[s])
+            if e - s == 1 and unknown_clause_verb(words, s, head):
+                head = frozenset()  # only ANY: no rule of the grammar reads it
             if e - s > 1:
                 kind = frozenset({"NP"})
             elif head & {"NOUN", "NUMBER"}:

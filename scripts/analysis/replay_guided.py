@@ -19,39 +19,19 @@ from pathlib import Path
 
 import yaml
 
+import sys
+from replay_gate import StoredReplies, frames  # noqa: E402 -- the same stand-in for the decoder
+
 from robocmd.corpus.jsonl import read_jsonl
+from robocmd.decoder_gate import DecoderGate
 from robocmd.evaluation.metrics import exact_match
+from robocmd.grounding.map_index import use_vocabulary
+from robocmd.grounding.type_vocabulary import read_type_vocabulary
 from robocmd.guided import GuidedMethod
-from robocmd.language.command import validate
 from robocmd.language.semantic_map import SemanticMap
 from robocmd.nlu.grammar_nlu import load_grammar_nlu
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def frames(command: dict) -> dict:
-    """A command as exact match compares it with the gold: its frames, without groundings."""
-    return {"frames": command["frames"]}
-
-
-class StoredReplies:
-    """The constrained decoder of one fold, answering with the replies the CV stored."""
-
-    class options:  # noqa: N801 -- GuidedMethod reads decoder.options.draft_hint
-        draft_hint = False
-
-    def __init__(self, rows: list[dict], llm_power: float):
-        self.replies = {}
-        for row in rows:
-            reply = next(a for a in row["attempts"] if a["kind"] == "constrained")
-            select = next(a for a in row["attempts"] if a["kind"] == "select")
-            calibrated = select["confidences"]["constrained"]
-            self.replies[row["stripped"] if "stripped" in row else row["normalized"]] = {
-                "output": reply["output"], "command": validate(reply["output"]), "attempts": [reply],
-                "confidence": calibrated ** (1 / llm_power)}  # side_confidence raises it back to the power
-
-    def predict_many(self, sentences, drafts=None, notes=None):
-        return [self.replies[s] for s in sentences]
 
 
 def main() -> None:
@@ -70,17 +50,21 @@ def main() -> None:
               f"grammar_nlu{name[6:]} replayed": 0}
     changed = []
     for fold in params["cv"]["folds"]:
-        rows = read_jsonl(ROOT / f"data/cv/{fold}/predictions/{name}.jsonl", required=("id", "attempts"))
+        rows = {r["id"]: r for r in read_jsonl(ROOT / f"data/cv/{fold}/predictions/{name}.jsonl", required=("id",))}
         stored_nlu = {r["id"]: r["command"] for r in read_jsonl(ROOT / f"data/cv/{fold}/predictions/grammar_nlu{name[6:]}.jsonl",
                                                                 required=("id",))}
+        replies = read_jsonl(ROOT / f"data/cv/{fold}/predictions/constrained.jsonl", required=("id", "attempts"))
         nlu = load_grammar_nlu(ROOT / f"data/cv/{fold}/lexicon.json", **guided["grammar"])
-        method = GuidedMethod(nlu, StoredReplies(rows, guided["llm_power"]), guided["grammar_power"],
-                              guided["llm_power"])
-        sentences = [r.get("stripped", r["normalized"]) for r in rows]
-        maps = [SemanticMap.from_json(gold[r["id"]]["map"]) if with_map else None for r in rows]
-        replayed = method.predict_many(sentences, maps)
-        parses = nlu.predict_many(sentences, maps)
-        for row, new, parse in zip(rows, replayed, parses):
+        method = GuidedMethod(nlu, StoredReplies(replies), guided["grammar_power"], guided["llm_power"],
+                              DecoderGate.of(guided["gate"]))
+        sentences = [r.get("stripped", r["normalized"]) for r in replies]
+        maps = [SemanticMap.from_json(gold[r["id"]]["map"]) if with_map else None for r in replies]
+        for semantic_map in filter(None, maps):  # the fold's type vocabulary, as the parser gives it (stages/cv_infer.py)
+            use_vocabulary(semantic_map, read_type_vocabulary(nlu.lexicon))
+        replayed = method.predict_many(sentences, maps if with_map else None)
+        parses = nlu.predict_many(sentences, maps if with_map else None)
+        for reply, new, parse in zip(replies, replayed, parses):
+            row = rows[reply["id"]]
             if row["id"] in test:
                 continue
             reference = gold[row["id"]]["command"]
@@ -92,6 +76,7 @@ def main() -> None:
             counts[f"grammar_nlu{name[6:]} replayed"] += exact_match(frames(parse["command"]), reference)
             if old_right != new_right:
                 changed.append((row["id"], "won" if new_right else "lost", row["sentence"]))
+        print(f"fold {fold} replayed", file=sys.stderr, flush=True)
     total = sum(1 for r in gold if r not in test)
     for name, right in counts.items():
         print(f"{name}: {right} of {total}")
