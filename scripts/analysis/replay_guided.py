@@ -6,21 +6,22 @@ SETTING=VALUE: a grammar setting of infer.guided.grammar to try in place of para
 
 A change to the grammar side (robocmd/nlu) moves guided's answers only through the grammar's parse and its
 confidence: the decoder's reply is the same (the parse is only its draft, and speculative decoding keeps the
-greedy output), so its stored reply (the `constrained` attempt of data/cv/<i>/predictions/guided_map.jsonl,
-with the calibrated confidence guided compared) stands in for the model. Each fold's grammar reads its own
-lexicon (data/cv/<i>/lexicon.json, counted on the other folds). Prints, over the train and dev commands (out of
-fold), how many guided_map and grammar_nlu's own parse get right, as stored and as replayed; the replay of an
-unchanged grammar must give the stored figures.
+greedy output), so the reply the CV stored for ``constrained`` (data/cv/<i>/predictions/constrained.jsonl: the same
+decoder, adapter and options as guided's, which the decoder gate leaves without a reply where the grammar stands
+alone) stands in for the model, as in scripts/analysis/replay_gate.py. Each fold's grammar reads its own lexicon
+(data/cv/<i>/lexicon.json, counted on the other folds) and gives the map its type vocabulary, as the stages do; guided
+runs with params.yaml's decoder gate. Prints, over the train and dev commands (out of fold), how many guided_map and
+grammar_nlu's own parse get right, as stored and as replayed, and the commands that moved; the replay of an unchanged
+grammar gives the stored guided figures.
 """
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import yaml
-
-import sys
-from replay_gate import StoredReplies, frames  # noqa: E402 -- the same stand-in for the decoder
+from replay_gate import StoredReplies, frames  # the same stand-in for the decoder (scripts/analysis/)
 
 from robocmd.corpus.jsonl import read_jsonl
 from robocmd.decoder_gate import DecoderGate
@@ -35,8 +36,6 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def main() -> None:
-    import sys
-
     params = yaml.safe_load((ROOT / "params.yaml").read_text())
     guided = params["infer"]["guided"]
     with_map = "--no-map" not in sys.argv
