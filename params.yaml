@@ -168,7 +168,7 @@ trust:  # act or ask (robocmd/policy.py, docs/trust.md): the CV calibrates the r
   policy:              # what CommandParser.from_params (and so the CLI) gives a method; enabled: false = act as before
     guided:
       enabled: false   # off: on the CV the reading sets ask more than a plain threshold at the same error (docs/trust.md)
-      threshold: 0.02  # conformal risk control at epsilon on the CV's 590 train and dev commands (cv_report: shipped_threshold)
+      threshold: 0.74  # conformal risk control at epsilon on the CV's 590 train and dev commands (cv_report: shipped_threshold)
 
 cv:  # k-fold cross-validation over all 656 commands (cv/dvc.yaml; not part of the default `dvc repro`)
   folds: [0, 1, 2, 3, 4]   # the fold ids; k = their number (5). Reduced CI runs: [0, 1]
