@@ -203,12 +203,11 @@ class Readings:
         """How many of a frame's elements take a second phrase that no coordinator joins to the one before: in
         English two phrases fill one role only when joined ("the mug and the plate", "to the kitchen and then in
         the bathroom"); "search [the bedroom] [for my phone]" is a Ground and a Sought_entity, not two of either."""
-        last: dict[str, int] = {}
+        seen: set[str] = set()
         found = 0
-        for element, start, end in sorted(elements, key=lambda e: e[1]):
-            if element in last and self.words[start - 1] not in COORDINATORS:
-                found += 1
-            last[element] = end
+        for element, start, _ in sorted(elements, key=lambda e: e[1]):
+            found += element in seen and self.words[start - 1] not in COORDINATORS
+            seen.add(element)
         return found
 
 

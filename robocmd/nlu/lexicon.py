@@ -53,8 +53,9 @@ PARTICLES = frozenset(
     "straight slowly quickly fast carefully closely fully everywhere close".split())
 
 
-# The prepositions that place a thing ("on", "under", "next to"): an element that names where a thing is takes any
-# of them, whichever ones training happened to see ("find the glasses on the table" beside "... in the kitchen").
+# The prepositions that place a thing ("on", "under", "next to"): in an element that names where a thing is, one is as
+# likely as another, whichever ones training happened to see ("find the glasses on the table" beside "... in the
+# kitchen"; signature_count).
 LOCATIVES = frozenset("in inside on at near by beside under below above behind next within onto into".split())
 
 

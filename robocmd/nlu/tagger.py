@@ -62,8 +62,10 @@ class WordTagger:
     keyword, and a WORD word also carries NOUN. Then each maximal run DET* NUMBER? NOUN? WORD*
     with a head (NUMBER or a noun) becomes one NP token, a base noun phrase; a keyword noun
     may head a run only after a determiner or number ("the can"), and a word that is DET and
-    PRON, like "her", opens a run only when a noun follows it directly. A one-word NP keeps its
-    word's own terminals. Tags are memoized per word; they depend on the grammar only.
+    PRON, like "her", opens a run only when a noun follows it directly, and a predeterminer ("all")
+    opens one before a determiner ("all the plates"). A one-word NP keeps its word's own terminals;
+    an action verb the grammar does not know, opening a clause after "and", keeps none
+    (``unknown_clause_verb``). Tags are memoized per word; they depend on the grammar only.
     """
 
     def __init__(self, terminals):
