@@ -82,10 +82,16 @@ class WordTagger:
             self.cache[word] = tags
         return tags
 
-    def chunks(self, words: list[str]) -> list[tuple[int, int]]:
-        """The (start, end) word spans of the tokens: NP runs and single words, in order."""
-        tags = [self.tags(w) for w in words]
-        tags = [frozenset() if unknown_clause_verb(words, k, t) else t for k, t in enumerate(tags)]
+    def word_tags(self, words: list[str]) -> list[frozenset]:
+        """Each word's terminals in its sentence: ``tags``, but none for an unknown action verb that opens a clause
+        (``unknown_clause_verb``), so that no rule of the grammar reads it."""
+        return [frozenset() if unknown_clause_verb(words, k, t) else t
+                for k, t in enumerate(self.tags(w) for w in words)]
+
+    def chunks(self, words: list[str], tags: list[frozenset] | None = None) -> list[tuple[int, int]]:
+        """The (start, end) word spans of the tokens: NP runs and single words, in order. ``tags``: ``word_tags(words)``,
+        when the caller has them."""
+        tags = self.word_tags(words) if tags is None else tags
         out, i, n = [], 0, len(words)
         while i < n:
             j = i
@@ -108,11 +114,9 @@ class WordTagger:
         return out
 
     def tokens(self, words: list[str]) -> list[Token]:
-        tokens = []
-        for s, e in self.chunks(words):
-            head = self.tags(words[s])
-            if e - s == 1 and unknown_clause_verb(words, s, head):
-                head = frozenset()  # only ANY: no rule of the grammar reads it
+        tokens, tags = [], self.word_tags(words)
+        for s, e in self.chunks(words, tags):
+            head = tags[s]
             if e - s > 1:
                 kind = frozenset({"NP"})
             elif head & {"NOUN", "NUMBER"}:
