@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pytest
 
+import test_nlu
 from test_nlu import rec
 
 import robocmd.nlu.forest as forest
@@ -14,24 +15,17 @@ from robocmd.nlu.grammar_nlu import GrammarNLU, _speaker_wish
 from robocmd.nlu.lexicon import build_lexicon, signature_count
 from robocmd.nlu.tagger import WordTagger, unknown_clause_verb
 
+# test_nlu's training records, and what each rule needs beside them
 TRAIN = [
-    rec("walk to the hall", ("Motion", "walk", [("Goal", "to the hall")])),
+    *test_nlu.TRAIN,
     rec("walk to the door", ("Motion", "walk", [("Goal", "to the door")])),
     rec("walk to the sink", ("Motion", "walk", [("Goal", "to the sink")])),
-    rec("walk into the garage", ("Motion", "walk", [("Goal", "into the garage")])),
     rec("walk forward", ("Motion", "walk", [("Direction", "forward")])),
     rec("walk to your right", ("Motion", "walk", [("Direction", "to your right")])),
-    rec("hand me the towel", ("Giving", "hand", [("Recipient", "me"), ("Theme", "the towel")])),
-    rec("carry me the lamp", ("Bringing", "carry", [("Beneficiary", "me"), ("Theme", "the lamp")])),
     rec("carry me the cup", ("Bringing", "carry", [("Beneficiary", "me"), ("Theme", "the cup")])),
-    rec("carry the mug to the porch", ("Bringing", "carry", [("Theme", "the mug"), ("Goal", "to the porch")])),
     rec("carry the box on the shelf to the porch",
         ("Bringing", "carry", [("Theme", "the box on the shelf"), ("Goal", "to the porch")])),
-    rec("grab the spoon", ("Taking", "grab", [("Theme", "the spoon")])),
     rec("could you grab the plate", ("Taking", "grab", [("Agent", "you"), ("Theme", "the plate")])),
-    rec("grab the mug and walk to the hall",
-        ("Taking", "grab", [("Theme", "the mug")]), ("Motion", "walk", [("Goal", "to the hall")])),
-    rec("the lamp is on the desk", ("Being_located", "is", [("Theme", "the lamp"), ("Location", "on the desk")])),
     rec("search for the keys", ("Locating", "search", [("Sought_entity", "for the keys")])),
     rec("search the den for the keys",
         ("Locating", "search", [("Ground", "the den"), ("Sought_entity", "for the keys")])),
@@ -78,11 +72,11 @@ def test_imperatives_run_on_without_a_separator(lexicon, monkeypatch):
         ("Being_located", {"Theme": "the lamp", "Location": "on the desk"}), ("Taking", {"Agent": "you", "Theme": "it"})]
     # a verbless start is no clause of its own
     assert GrammarNLU(lexicon).predict("grab the cup the lamp is on the desk")["attempts"][0]["error"]
-    monkeypatch.setattr(grammar_nlu, "grammar_text", lambda *a: forest_free_text(*a))
+    monkeypatch.setattr(grammar_nlu, "grammar_text", lambda *a: grammar_without_run_on(*a))
     assert GrammarNLU(lexicon).predict("walk to the porch grab the lamp")["attempts"][0]["error"]
 
 
-def forest_free_text(*args) -> str:
+def grammar_without_run_on(*args) -> str:
     """The grammar without run-on clauses."""
     from robocmd.nlu.grammar import grammar_text
     return grammar_text(*args).replace(" | run_on)*", ")*")
