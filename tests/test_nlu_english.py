@@ -64,6 +64,13 @@ def test_a_slot_of_me_takes_the_other_persons(lexicon, sentence, person):
     assert parse(lexicon, sentence) == [("Giving", {"Recipient": person, "Theme": theme})]
 
 
+def test_a_person_counts_as_me_where_it_takes_its_slot(lexicon):
+    # "her" in Bringing's slot of "me", counted as "me" (robocmd.nlu.lexicon.signature_count): a Beneficiary, not the
+    # one-example Area an unseen word would otherwise favour
+    assert signature_count({"w:me": 12, "np": 3}, "w:her") == 12
+    assert parse(lexicon, "carry her the box") == [("Bringing", {"Beneficiary": "her", "Theme": "the box"})]
+
+
 def test_imperatives_run_on_without_a_separator(lexicon, monkeypatch):
     assert parse(lexicon, "walk to the porch grab the lamp") == [("Motion", {"Goal": "to the porch"}),
                                                                  ("Taking", {"Theme": "the lamp"})]

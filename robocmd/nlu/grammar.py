@@ -18,7 +18,7 @@ import json
 import re
 
 from robocmd.language.command import GRAMMARS_DIR, ActionList
-from robocmd.nlu.lexicon import PREPOSITIONS, PRONOUNS
+from robocmd.nlu.lexicon import PERSONS, PREPOSITIONS, PRONOUNS
 from robocmd.nlu.trust import STATEMENT_FRAMES
 
 # Keywords of grammars/nlu.lark that may also be nouns ("the left of", "the top"), always in NOUN.
@@ -26,7 +26,6 @@ NOUN_KEYWORDS = ["left", "right", "front", "top", "back", "side", "close"]
 # The words a one-word slot of training also takes: a state word its opposite (training saw "switch the fan off" but
 # not "... on"), a person's object pronoun the others ("give me the milk" -> "give her the milk"; not "them" or "it",
 # which name things as often as people).
-PERSONS = ("me", "him", "her", "us")
 SAME_SLOT = {"on": ["off"], "off": ["on"], **{p: [q for q in PERSONS if q != p] for p in PERSONS}}
 
 

@@ -56,6 +56,7 @@ from robocmd.nlu.earley import build_parser, first_terminals
 from robocmd.nlu.forest import FrameScorer, Readings
 from robocmd.nlu.grammar import grammar_text, rule_names
 from robocmd.nlu.lexicon import load_lexicon
+from robocmd.nlu.rewording import Rewording, is_thing
 from robocmd.nlu.tagger import WordTagger, tokenize, unknown_clause_verb
 from robocmd.nlu.trust import QUESTION_WORDS, UNSEEN_VERB_CONFIDENCE, CommandGate, posterior_share
 
@@ -100,6 +101,7 @@ class GrammarNLU:
         # a fallback command starts where a clause or an address can, not at a noun phrase
         self.first_terminals = first_terminals(self.parser.rules, "start") - {"NP", "PRON"}
         self.gate = CommandGate(lexicon, self.tagger.tags)
+        self.rewording = Rewording.from_lexicon(lexicon, self.tagger.tags, is_thing=is_thing)
         self._memo: dict[str, dict] = {}
 
     @classmethod
@@ -196,6 +198,15 @@ class GrammarNLU:
             frames.extend(located_clauses(values))
         return {"frames": frames}
 
+    def _names_someone(self, words: list[str], verb: str) -> bool:
+        """Whether the one word after a verb of going with someone is that someone's name ("follow jordan"): a word
+        the lexicon does not know is a name in a person's slot, while two or more such words are no command ("come
+        stai oggi")."""
+        n = len(verb.split())
+        frames = self.lexicon["verbs"].get(verb, {})
+        return ("Cotheme" in frames and len(words) >= n + 1 and words[-n - 1:-1] == verb.split()
+                and self.tagger.tags(words[-1]) == _OPEN)
+
     def _unknown_action_after(self, words: list[str], end: int) -> bool:
         """Whether the words after ``end`` are "and" (or "then") and a clause whose verb is an action the grammar
         does not know (robocmd.nlu.tagger.unknown_clause_verb): a command the robot has no frame for."""
@@ -234,8 +245,10 @@ class GrammarNLU:
         output = canonical_text(command)
         alternatives = [{"output": canonical_text(validate(canonical_text(c), self.actions)), "confidence": round(share, 6)}
                         for c, share in (others[0] if others else []) if is_valid(c, self.actions)]
+        notes = self.rewording.read(tokenize(sentence)).notes
         attempts = [attempt("grammar" if kind == "fallback" else kind, output, error,
-                            **({"alternatives": alternatives} if alternatives else {}))]
+                            **({"alternatives": alternatives} if alternatives else {}),
+                            **({"reworded": notes} if notes else {}))]
         if kind == "fallback":  # the gate saw an action verb, so {"frames": []} here is a failure, not an answer
             verb = self.gate.action_verb(tokenize(sentence))
             attempts.append(attempt("fallback", None, f"no valid command, though the sentence has the action verb {verb!r}"))
@@ -258,7 +271,8 @@ class GrammarNLU:
 
     def _predict(self, sentence: str, fit: MapFit | None = None) -> tuple:
         """(command, attempt kind, error, confidence[, the other readings' (command, share)]) before validation."""
-        words = tokenize(sentence)
+        said = self.rewording.read(tokenize(sentence))  # the lexicon's words for what people say (rewording)
+        words = said.words
         if not words:
             return EMPTY_COMMAND, "input", "empty input: no words to parse", 1.0
         if len(words) > self.params.max_words:
@@ -269,29 +283,32 @@ class GrammarNLU:
         verb = self.gate.action_verb(words)
         if verb is None and not self.gate.is_statement(words):
             return EMPTY_COMMAND, "abstain", "not a command: no action verb", self.gate.abstain_confidence(words)
-        if verb is not None and self.gate.knows_nothing_after(words, verb):
+        if verb is not None and self.gate.knows_nothing_after(words, verb) and not self._names_someone(words, verb):
             return (EMPTY_COMMAND, "abstain", f"not a command: no word after {verb!r} is one the grammar knows",
                     UNSEEN_VERB_CONFIDENCE)
-        words = separate_located_statement(words)
-        readings = self._rescored(words, self._parse(words), fit)
+        words, shown = separate_located_statement(words), separate_located_statement(said.shown)
+        if len(shown) != len(words):
+            shown = words
+        readings = self._rescored(shown, self._parse(words), fit)
         if readings:
-            return (self._command(words, readings[0][1]), "grammar", None) + self._confidence(words, readings)
+            return (self._command(shown, readings[0][1]), "grammar", None) + self._confidence(shown, readings)
         # The whole sentence does not parse: the reading that skips the fewest words around it.
         found = self._fallback(words)
         if found is not None:
             readings, first, end = found
-            readings = self._rescored(words, readings, fit)
+            readings = self._rescored(shown, readings, fit)
             first, end = _cover(readings[0])
             # a last clause of an action the grammar has no frame for ("... and clean the mirror") is read, not missed
             read = len(words) if self._unknown_action_after(words, end) else end
-            return ((self._command(words, readings[0][1]), "grammar",
-                     f"parsed only words {first + 1}..{end} of {len(words)}: {' '.join(words[first:end])!r}")
-                    + self._confidence(words, readings, (read - first) / len(words)))
+            return ((self._command(shown, readings[0][1]), "grammar",
+                     f"parsed only words {first + 1}..{end} of {len(words)}: {' '.join(shown[first:end])!r}")
+                    + self._confidence(shown, readings, (read - first) / len(words)))
         if verb is None:  # a statement's shape, but the grammar reads no statement in it
             return EMPTY_COMMAND, "abstain", "not a command: no action verb", self.gate.abstain_confidence(words)
         return EMPTY_COMMAND, "fallback", "no part of the sentence matches the command grammar", 0.0
 
 
+_OPEN = frozenset({"WORD", "NOUN"})  # the tagger's tags of a word no grammar terminal names
 RELATIVES = frozenset({"that", "which"})
 COPULAS = frozenset({"is", "are", "'s"})
 SUBJECTS = frozenset({"it", "they"})

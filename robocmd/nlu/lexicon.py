@@ -59,6 +59,11 @@ PARTICLES = frozenset(
 LOCATIVES = frozenset("in inside on at near by beside under below above behind next within onto into".split())
 
 
+# A person's object pronouns, one slot for all (robocmd.nlu.grammar.SAME_SLOT): "give her the milk" like "give me ..."
+PERSONS = ("me", "him", "her", "us")
+PERSON_SIGNATURES = frozenset(f"w:{p}" for p in PERSONS)
+
+
 def _opener(sig: str) -> tuple[str | None, str]:
     """(the preposition that opens a signature's phrase, or None; the rest): "pp:on+in" -> ("on", "in")."""
     base, _, tail = sig.partition("+")
@@ -66,10 +71,13 @@ def _opener(sig: str) -> tuple[str | None, str]:
 
 
 def signature_count(sigs: dict[str, int], sig: str) -> int:
-    """How often training saw ``sig`` in an element. Where most of the element's phrases that a preposition opens
+    """How often training saw ``sig`` in an element; a person's pronoun as often as all of them ("w:her" as "w:me"
+    and "w:her" together). Where most of the element's phrases that a preposition opens
     were opened by a locative one (a Ground, a Location, Placing's Goal; not Taking's Source, opened by "from"), a
     locative phrase counts as all of them with the same inside: "on the table" as often as "in the kitchen" and
     "on the bed" together."""
+    if sig in PERSON_SIGNATURES:  # "her" as often as "me", where the grammar lets one take the other's slot
+        return sum(sigs.get(person, 0) for person in PERSON_SIGNATURES)
     prep, tail = _opener(sig)
     if prep not in LOCATIVES:
         return sigs.get(sig, 0)
