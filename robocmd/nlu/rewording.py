@@ -27,14 +27,16 @@ said (with the speaker's "i" where the grammar read "me"). What was reworded is 
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
+import os
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 from robocmd.grounding.meaning import THING_LEXNAMES
 from robocmd.grounding.wordnet import WordNet
 from robocmd.language.command import GRAMMARS_DIR
-from robocmd.nlu.lexicon import LOCATIVES, head_word, load_prior_verbs
+from robocmd.nlu.lexicon import LOCATIVES, PARTICLES, head_word, load_prior_verbs
 from robocmd.nlu.trust import LEADING_WORDS, STATEMENT_FRAMES
 from robocmd.nlu.verb_meaning import VerbMeaning
 
@@ -50,6 +52,10 @@ WANTS = tuple(tuple(w.split()) for w in (
 # Verbs of going with someone ("go with her"), and the preposition after them
 WITH_VERBS = frozenset({"go", "stay", "walk"})
 PERSON_WORDS = frozenset({"me", "him", "her", "us", "them"})
+# Frames with an element that is a person, whom a name right after the verb names ("lead robin", "hand jordan the cup")
+PERSON_FRAMES = frozenset({"Cotheme", "Giving"})
+MIN_SLIP_LENGTH = 4   # shorter words are one slip from too many others ("fro": "for", "from")
+LETTERS = "abcdefghijklmnopqrstuvwxyz"
 
 
 @dataclass(frozen=True)
@@ -64,10 +70,12 @@ class Reworded:
 class Rewording:
     """Reads ``words`` into the lexicon's words (module docstring). ``known``: the lexicon's verbs -> frames;
     ``units``: verb -> frames of FrameNet's lexical units; ``tags``: a word's grammar terminals (the tagger's);
-    ``is_thing``: whether a noun phrase names a thing (None: every one does)."""
+    ``is_thing``: whether a noun phrase names a thing (None: every one does); ``vocabulary``: the words the lexicon
+    saw inside elements, which a slip of the keys is read as (with the verbs' words)."""
 
     def __init__(self, known: dict[str, dict[str, int]], units: dict[str, list[str]],
-                 tags: Callable[[str], frozenset], is_thing: Callable[[list[str]], bool] | None = None):
+                 tags: Callable[[str], frozenset], is_thing: Callable[[list[str]], bool] | None = None,
+                 vocabulary: Iterable[str] = ()):
         self.known = known
         self.tags = tags
         self.is_thing = is_thing or (lambda phrase: True)
@@ -76,14 +84,16 @@ class Rewording:
         self.units = {verb: frames[0] for verb, frames in units.items()
                       if verb not in known and frames[0] in self.stand_in}
         self.meaning = VerbMeaning.default(self.action_verbs)
+        self.vocabulary = frozenset(w for v in known for w in v.split()) | frozenset(vocabulary)
 
     @classmethod
     def from_lexicon(cls, lexicon: dict, tags: Callable[[str], frozenset], units: str | Path = LEXICAL_UNITS,
                      is_thing: Callable[[list[str]], bool] | None = None) -> Rewording:
-        return cls(lexicon["verbs"], load_prior_verbs(units), tags, is_thing)
+        return cls(lexicon["verbs"], load_prior_verbs(units), tags, is_thing, lexicon.get("span_words", ()))
 
     def read(self, words: list[str]) -> Reworded:
         parsed, shown, notes = list(words), list(words), []
+        self._slips(parsed, shown, notes)
         if self._want(parsed, shown, notes):
             return Reworded(parsed, shown, notes)
         for k in self._verb_positions(words):
@@ -137,9 +147,21 @@ class Rewording:
             frames = {f: n for f, n in self.known[match.known].items() if f not in STATEMENT_FRAMES}
             frame = max(sorted(frames), key=frames.get)
             how = f"{match.how}: {match.known!r}, {frame}"
+        if not self._takes_object(words, k, frame):
+            return False
         words[k] = self.stand_in[frame]
         notes.append({"said": word, "read_as": words[k], "how": how})
         return True
+
+    def _takes_object(self, words: list[str], k: int, frame: str) -> bool:
+        """Whether what follows the verb at ``k`` reads as its object or its phrases: nothing, a word the grammar
+        knows (a determiner, a pronoun, a preposition, a particle) or one the lexicon saw in an element; or, for a
+        frame whose element is a person, a name ("lead robin to the sofa"). "push force origin main" is no command."""
+        if k + 1 >= len(words):
+            return True
+        after = words[k + 1]
+        return (bool(self.tags(after) - OPEN_CLASS) or after in PARTICLES or after in self.vocabulary
+                or frame in PERSON_FRAMES)
 
     def _go_with(self, words: list[str], k: int, notes: list[dict]) -> bool:
         """ "go with her" -> "come with her"; "walk her to the door" -> "follow her to the door"."""
@@ -158,6 +180,29 @@ class Rewording:
             return False
         notes.append({"said": said, "read_as": stand_in, "how": "going with someone: Cotheme"})
         return True
+
+    # -- a slip of the keys
+
+    def _slips(self, words: list[str], shown: list[str], notes: list[dict]) -> None:
+        """A word that neither the grammar, the lexicon nor WordNet knows, of MIN_SLIP_LENGTH letters or more, and one
+        slip (a letter left out, added, changed, or two swapped) away from exactly one word the lexicon knows, is read,
+        and shown, as that word: "the kitchen dawer" -> "the kitchen drawer". Only where it is the sentence's one
+        such word: several are another language, not slips."""
+        if not _english_words(_wordnet_dir()):
+            return  # without WordNet any unknown word may be English
+        slips = []
+        for k, word in enumerate(words):
+            if (len(word) < MIN_SLIP_LENGTH or not word.isalpha() or self.tags(word) != OPEN_CLASS
+                    or word in self.vocabulary or _is_english(word)):
+                continue
+            near = [w for w in _one_slip(word) if w in self.vocabulary]
+            if len(near) == 1:
+                slips.append((k, near[0]))
+        if len(slips) != 1:
+            return  # two or more words near English ones: another language ("breng het boek naar de keuken")
+        for k, word in slips:
+            notes.append({"said": words[k], "read_as": word, "how": "one slip from a word the lexicon knows"})
+            words[k] = shown[k] = word
 
     # -- a want of a thing
 
@@ -201,17 +246,22 @@ def _stand_ins(known: dict[str, dict[str, int]]) -> dict[str, str]:
 
 
 # What a speaker may want brought: the senses of things a map holds, but people and animals, places and body parts;
-# with the top-level senses and belongings ("an object", "my things")
+# with the top-level senses, belongings and measures ("an object", "my things", "a mug" of tea)
 WANTED_LEXNAMES = (THING_LEXNAMES - {"noun.person", "noun.animal", "noun.location", "noun.body"}) | {
-    "noun.Tops", "noun.possession"}
+    "noun.Tops", "noun.possession", "noun.quantity"}
+WANT_SENSES = 3   # a noun's senses that count, most frequent first ("book" is a text first, a volume second)
+# A noun whose most frequent sense is one of these names no thing, whatever its rarer senses ("a break", "some rest")
+ABSTRACT_LEXNAMES = frozenset({"noun.act", "noun.state", "noun.event", "noun.time", "noun.feeling", "noun.cognition",
+                               "noun.motive", "noun.process", "noun.relation", "noun.attribute", "noun.phenomenon"})
 # The nouns English uses for a thing not named ("the smallest thing", "that item"), whatever their first sense
 PLACEHOLDERS = frozenset({"thing", "things", "item", "items", "object", "objects", "stuff", "one", "ones", "something"})
 
 
 def is_thing(phrase: list[str]) -> bool:
-    """Whether a noun phrase names a thing a robot can bring: its head (``head_word``) is a placeholder noun, or
-    WordNet's most frequent sense of it names a thing (WANTED_LEXNAMES); a phrase with a word WordNet does not know
-    names a product ("the choco flakes", "some zorbo"). "some sleep", "help", "a break" and "a hug" are no things."""
+    """Whether a noun phrase names a thing a robot can bring: its head (``head_word``) is a placeholder noun, or one
+    of WordNet's first WANT_SENSES senses of it names a thing (WANTED_LEXNAMES) and the first is no act, state or time
+    (ABSTRACT_LEXNAMES); a phrase with a word WordNet does not know names a product ("the choco flakes"). "some
+    sleep", "help", "a break" and "a hug" are no things."""
     head = head_word(phrase)
     if head in PLACEHOLDERS:
         return True
@@ -221,9 +271,55 @@ def is_thing(phrase: list[str]) -> bool:
     words = phrase[:phrase.index(head) + 1] if head in phrase else phrase
     if any(not wordnet.senses(w) for w in words if w.isalpha() and w not in CLOSED_WORDS):
         return True
-    senses = wordnet.senses(head)
-    return bool(senses) and wordnet.synset(senses[0]).lexname in WANTED_LEXNAMES
+    kinds = [wordnet.synset(o).lexname for o in wordnet.senses(head)[:WANT_SENSES]]
+    return bool(kinds) and kinds[0] not in ABSTRACT_LEXNAMES and any(k in WANTED_LEXNAMES for k in kinds)
 
 
 # Words of a noun phrase that WordNet does not list as nouns, and that say nothing of what it names
 CLOSED_WORDS = frozenset("the a an some any my your his her our their this that these those more most".split())
+
+
+def _one_slip(word: str) -> set[str]:
+    """The words one slip away from ``word``: a letter left out, added, changed, or two neighbours swapped."""
+    cuts = [(word[:i], word[i:]) for i in range(len(word) + 1)]
+    return ({a + b[1:] for a, b in cuts if b} | {a + c + b for a, b in cuts for c in LETTERS}
+            | {a + c + b[1:] for a, b in cuts if b for c in LETTERS} | {a + b[1] + b[0] + b[2:] for a, b in cuts if len(b) > 1}
+            ) - {word}
+
+
+def _is_english(word: str) -> bool:
+    """Whether WordNet lists ``word`` (any part of speech, or an inflection of one that its morphy undoes): no slip
+    to read."""
+    lemmas = _english_words(_wordnet_dir())
+    return any(word in words or any(word.endswith(e) and word[: -len(e)] + b in words for e, b in MORPHY.get(pos, ()))
+               for pos, words in lemmas.items())
+
+
+# WordNet's morphy: per part of speech, the endings of inflected words and what replaces them
+MORPHY = {
+    "noun": (("s", ""), ("ses", "s"), ("xes", "x"), ("zes", "z"), ("ches", "ch"), ("shes", "sh"), ("men", "man"),
+             ("ies", "y")),
+    "verb": (("s", ""), ("ies", "y"), ("es", "e"), ("es", ""), ("ed", "e"), ("ed", ""), ("ing", "e"), ("ing", "")),
+    "adj": (("er", ""), ("est", ""), ("er", "e"), ("est", "e")),
+}
+
+
+def _wordnet_dir() -> str:
+    return os.environ.get("WORDNET_DIR") or "/usr/share/wordnet"
+
+
+@lru_cache(maxsize=None)
+def _english_words(folder: str) -> dict[str, frozenset[str]]:
+    """Per part of speech, the lemmas of WordNet's index file and its irregular forms; {} without WordNet (then no
+    slip is read: every unknown word could be English)."""
+    found: dict[str, frozenset[str]] = {}
+    for pos in ("noun", "verb", "adj", "adv"):
+        words: set[str] = set()
+        for name in (f"index.{pos}", f"{pos}.exc"):
+            path = Path(folder) / name
+            if path.is_file():
+                words.update(line.split(" ", 1)[0] for line in path.read_text(encoding="utf-8").splitlines()
+                             if line and not line.startswith(" "))
+        if words:
+            found[pos] = frozenset(words)
+    return found

@@ -7,9 +7,10 @@ way to "follow"; "hand" (pass, give) shares a sense with "give". A verb the lexi
 listed verb it is linked to, when
 
 - one of its first ``MAX_SENSES`` senses (WordNet orders them most frequent first) is, or reaches within ``MAX_STEPS``
-  hypernym steps, a sense of a listed verb, and
-- that sense is one of the listed verb's own first ``MAX_SENSES``: "take" has 42 senses, and "lead" shares only its
-  third ("take somebody somewhere"), so "lead" is a way to take someone; "cost" shares take's 32nd, so it is not.
+  hypernym step, a sense of a listed verb, and
+- that sense is what the listed verb means first (``KNOWN_SENSES``): "take" has 42 senses, and "lead" shares its third
+  ("take somebody somewhere"), "understand" shares the second of "see": neither is read as that verb;
+- the link does not go up through a sense as general as "move" (more than ``MAX_SPREAD`` senses below it).
 
 The closest link wins: fewest senses down the unknown verb's list, then fewest steps, then fewest down the listed
 verb's. The read is reported (``VerbMatch``), so the trace can say how a verb was understood.
@@ -32,8 +33,9 @@ from pathlib import Path
 
 DEFAULT_DIR = Path("/usr/share/wordnet")
 FILES = ("index.verb", "data.verb", "verb.exc")
-MAX_SENSES = 3   # the senses of a verb that count: WordNet's first three, by frequency
-MAX_STEPS = 2    # hypernym steps from the unknown verb's sense to the listed verb's
+MAX_SENSES = 3   # the senses of the unknown verb that count: WordNet's first three, by frequency
+KNOWN_SENSES = 1  # the senses of the listed verb that count: its most frequent one, what it means first
+MAX_STEPS = 1    # hypernym steps from the unknown verb's sense to the listed verb's
 MAX_SPREAD = 40  # the most senses below a listed verb's sense that a hypernym link may go through
 # WordNet's verb endings (morphy): ending -> what replaces it, tried in order ("carries" -> "carry", "guided" -> "guide")
 VERB_DETACHMENT = (("ies", "y"), ("es", "e"), ("es", ""), ("ed", "e"), ("ed", ""), ("ing", "e"), ("ing", ""), ("s", ""))
@@ -111,7 +113,7 @@ class VerbMeaning:
         self._known_senses: dict[str, dict[str, int]] = {}
         if wordnet:
             for verb in self.known:
-                for rank, offset in enumerate(wordnet.senses(verb)[:MAX_SENSES]):
+                for rank, offset in enumerate(wordnet.senses(verb)[:KNOWN_SENSES]):
                     self._known_senses.setdefault(offset, {})[verb] = rank
 
     @classmethod
@@ -122,8 +124,8 @@ class VerbMeaning:
         """The listed verb that ``word`` means, or None (a listed verb itself, a word WordNet has no verb for, or
         one no close sense links). ``first_sense``: only through the word's most frequent sense, as a sense it
         shares (a phrasal verb, "go_after", whose other senses are its words' own)."""
-        if self.wordnet is None or word in self.known:
-            return None
+        if self.wordnet is None or word in self.known or word not in self.wordnet.index:
+            return None  # a listed verb, or not a verb's base form: a command's verb is ("bringing" names no action)
         key = (word, first_sense)
         if key not in self._memo:
             self._memo[key] = self._match(word, 1 if first_sense else MAX_SENSES, 0 if first_sense else MAX_STEPS)
