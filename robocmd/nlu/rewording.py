@@ -18,7 +18,8 @@ said (with the speaker's "i" where the grammar read "me"). What was reworded is 
    toilet paper can you get me some" is its request, as HuRIC reads it; "i need some sleep" and "i want to go" are
    no want of a thing.
 3. **Going with someone**: "go with X" and "stay with X" read as HuRIC's "come with X" (Cotheme "with X"), and
-   "walk" right before a person as Cotheme's verb ("walk her to the door").
+   "walk" right before a person as Cotheme's verb ("walk her to the door"), as "show" is before a person and a way
+   or a place ("show her the way to the door": to guide her).
 
     >>> reader = Rewording.from_lexicon(lexicon, tags)                 # doctest: +SKIP
     >>> reader.read("please hand me the cup".split()).words             # doctest: +SKIP
@@ -49,6 +50,8 @@ WANTS = tuple(tuple(w.split()) for w in (
     "i want", "i need", "i would like", "i 'd like", "i would love", "i 'd love", "i 'll have", "i will have",
     "i 'll take", "can i have", "could i have", "may i have", "can i get", "could i get", "can i please have",
     "could i please have", "i really want", "i really need", "i would really like", "i 'd really like"))
+# Verbs that take a bare verb after them, whose command it is: "go get the cup", "come see the door"
+SERIAL_VERBS = frozenset({"go", "come"})
 # Verbs of going with someone ("go with her"), and the preposition after them
 WITH_VERBS = frozenset({"go", "stay", "walk"})
 PERSON_WORDS = frozenset({"me", "him", "her", "us", "them"})
@@ -113,6 +116,9 @@ class Rewording:
             if w in CLAUSE_STARTS or (w == "you" and i and "MODAL" in self.tags(words[i - 1])):
                 j = i + 1 + (words[i + 1] == "please" if i + 1 < len(words) else 0)
                 positions.append(j)
+        # a verb after "go" of "go get the cup" (the grammar's lead word): the command is the second verb's
+        positions += [p + 1 for p in positions if p + 1 < len(words) and words[p] in SERIAL_VERBS
+                      and self.tags(words[p + 1]) == OPEN_CLASS]
         return sorted({p for p in positions if p < len(words)})
 
     def _phrasal(self, words: list[str], k: int, notes: list[dict]) -> bool:
@@ -166,9 +172,12 @@ class Rewording:
     def _go_with(self, words: list[str], k: int, notes: list[dict]) -> bool:
         """ "go with her" -> "come with her"; "walk her to the door" -> "follow her to the door"."""
         stand_in = self.stand_in.get("Cotheme")
-        if stand_in is None or words[k] not in WITH_VERBS or k + 1 >= len(words):
+        if stand_in is None or words[k] not in WITH_VERBS | {"show"} or k + 1 >= len(words):
             return False
-        if words[k + 1] == "with" and k + 2 < len(words):
+        if words[k] == "show" and self._shows_the_way(words, k):
+            said = "show"
+            words[k] = stand_in
+        elif words[k + 1] == "with" and k + 2 < len(words):
             if words[k] == "come" or "come" not in self.known:
                 return False
             said = f"{words[k]} with"
@@ -180,6 +189,16 @@ class Rewording:
             return False
         notes.append({"said": said, "read_as": stand_in, "how": "going with someone: Cotheme"})
         return True
+
+    def _shows_the_way(self, words: list[str], k: int) -> bool:
+        """ "show her the way to the door", "show jordan to the sofa", "show him where the sink is": to show a person
+        a way or a place is to guide them. "show me the red cups" shows things: no action the robot has."""
+        if k + 2 >= len(words):
+            return False
+        person, after = words[k + 1], words[k + 2:]
+        if not (person in PERSON_WORDS - {"me", "us"} or self.tags(person) == OPEN_CLASS and person not in self.vocabulary):
+            return False
+        return after[:2] == ["the", "way"] or after[0] in ("to", "where", "around")
 
     # -- a slip of the keys
 
