@@ -28,7 +28,8 @@ LAYERS = [
                                                # the decoder only where it can change the answer; typed options of every
                                                # part; act or ask (the reading sets)
     {"robocmd.parser"},                        # the facade robots call
-    {"robocmd.cli", "robocmd.inputs"},         # the command line
+    {"robocmd.cli", "robocmd.inputs",          # the command line; the GPSR scorer's command line loads a parser,
+     "robocmd.evaluation.gpsr"},               # so it stands here, above the rest of robocmd.evaluation
 ]
 
 
@@ -100,9 +101,10 @@ def test_the_package_has_no_import_cycle():
 
 
 def layer(module: str) -> int:
-    found = [i for i, names in enumerate(LAYERS) for n in names if module == n or module.startswith(n + ".")]
+    """The layer of the most specific LAYERS name that holds the module (robocmd.evaluation.gpsr, not robocmd.evaluation)."""
+    found = [(len(n), i) for i, names in enumerate(LAYERS) for n in names if module == n or module.startswith(n + ".")]
     assert found, f"{module} is in no layer of LAYERS: place it there (and in docs/layout.md)"
-    return found[0]
+    return max(found)[1]
 
 
 def upward(graph: dict[str, set[str]]) -> list[str]:
@@ -112,6 +114,10 @@ def upward(graph: dict[str, set[str]]) -> list[str]:
 def test_the_upward_finder_finds_a_known_upward_import():
     assert upward({"robocmd.text.normalize": {"robocmd.parser"}, "robocmd.parser": {"robocmd.text.normalize"}}) \
         == ["robocmd.text.normalize -> robocmd.parser"]
+
+
+def test_a_module_named_in_a_higher_layer_than_its_package_stands_there():
+    assert layer("robocmd.evaluation.gpsr") > layer("robocmd.parser") > layer("robocmd.evaluation.metrics")
 
 
 def test_no_module_imports_a_layer_above_its_own():
