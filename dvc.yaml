@@ -136,6 +136,17 @@ stages:
       - plots/outcomes.png: {cache: false}
       - plots/reliability.png: {cache: false}
 
+  gpsr:  # grammar_nlu and guided on the GPSR paraphrases' train split (1,245 commands), without and with the arena map
+    cmd: python stages/gpsr.py
+    params: [gpsr, infer.grammar_nlu, infer.guided, trust.policy, lexicon.output, lexicon.prior_verbs]
+    # the GPSR folder is not a DVC dep (as convert's corpus): a missing one then fails with the param to set; after
+    # changing its files, `dvc repro -f gpsr`
+    deps: [stages/gpsr.py, stages/_params.py, robocmd, grammars, data/lexicon.json, "${adapter}", models/base]
+    metrics:
+      - metrics/gpsr.json: {cache: false}   # the headline row: right action and named things kept, no map, per method
+    outs:
+      - metrics/gpsr_figures.json: {cache: false}   # every figure of every run (`dvc metrics show metrics/gpsr_figures.json`)
+
 plots:
   - similarity:
       template: simple

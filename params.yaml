@@ -170,6 +170,13 @@ trust:  # act or ask (robocmd/policy.py, docs/trust.md): the CV calibrates the r
       enabled: false   # off: on the CV the reading sets ask more than a plain threshold at the same error (docs/trust.md)
       threshold: 0.74  # conformal risk control at epsilon on the CV's 590 train and dev commands (cv_report: shipped_threshold)
 
+gpsr:  # the parser on the GPSR paraphrases' train split (stage gpsr, robocmd/evaluation/gpsr.py: the scoring rule)
+  dir: ../shared/gpsr              # para_train.txt + the 2018 generator's knowledge base (its SOURCE file says whence)
+  methods: [grammar_nlu, guided]   # each loaded by CommandParser.from_params with infer.<method>'s settings
+  maps: [false, true]              # each method without a map, then with the knowledge base's arena map
+  batch: 99                        # commands per parse_many call (3 of guided's model batches)
+  limit: null                      # the first N commands only (reduced runs); null = all 1,245
+
 cv:  # k-fold cross-validation over all 656 commands (cv/dvc.yaml; not part of the default `dvc repro`)
   folds: [0, 1, 2, 3, 4]   # the fold ids; k = their number (5). Reduced CI runs: [0, 1]
   seed: 42

@@ -13,7 +13,8 @@ A page holds a table between two comments, which the rendered page does not show
 TABLES names each table and the function that renders it: the metrics folder in, Markdown out. The test split's
 figures come from metrics/details/<method>.json (every figure unrounded; the headline files of `dvc metrics show`
 round them to 4 places), the cross-validation's from metrics/cv.json (stage cv_report), the seed spread from
-metrics/seed_spread.json (skipped, with a line saying so, until that file exists). tests/test_docs_tables.py
+metrics/seed_spread.json (skipped, with a line saying so, until that file exists), the GPSR paraphrases' from
+metrics/gpsr_figures.json (stage gpsr; the same). tests/test_docs_tables.py
 checks that every page matches the committed files.
 """
 
@@ -205,6 +206,60 @@ def cv_errors(root: Path) -> str:
             f"ceiling of {bound['ceiling']:.4f}.")
 
 
+def read_gpsr(root: Path) -> dict | None:
+    path = root / "metrics/gpsr_figures.json"
+    return json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
+
+
+NO_GPSR = "_No GPSR figures yet: metrics/gpsr_figures.json does not exist (`.venv/bin/dvc repro gpsr`)._"
+
+
+def _pair(runs: dict, method: str, pick: Callable[[dict], float | None]) -> str:
+    """A method's figure without and with the map: "0.832 / 0.842" (— for a run not made)."""
+    return " / ".join(f3(pick(runs[name])) if name in runs else "—" for name in (method, f"{method}_map"))
+
+
+def _gpsr_methods(runs: dict) -> list[str]:
+    return list(dict.fromkeys(name.removesuffix("_map") for name in runs))
+
+
+def gpsr(root: Path) -> str:
+    """The README's GPSR table (stage gpsr): per method, without / with the arena map, the framed commands' acted,
+    right action, named things kept and both, and the frame-less commands read as another action."""
+    found = read_gpsr(root)
+    if found is None:
+        return NO_GPSR
+    runs = found["runs"]
+    rows = [[f"`{m}`", *(_pair(runs, m, lambda r, f=f: r[f]) for f in ("acted", "right", "kept", "both")),
+             _pair(runs, m, lambda r: r["frameless"]["another"])] for m in _gpsr_methods(runs)]
+    n, other = found["framed"], found["frameless"]
+    return table(["method: no map / map", f"acted ({n})", "right action", "named things kept", "both",
+                  f"frame-less ({other}) read as another action"], rows)
+
+
+def gpsr_actions(root: Path) -> str:
+    """The GPSR figures per action (a form's first command predicate), per method, without / with the arena map."""
+    found = read_gpsr(root)
+    if found is None:
+        return NO_GPSR
+    runs = found["runs"]
+    first = {}  # action -> its figures in the first run that has it (its count, and whether it is framed)
+    for r in runs.values():
+        for action, row in r["by_action"].items():
+            first.setdefault(action, row)
+    rows = []
+    for action, row in first.items():
+        framed = "right" in row
+        for m in _gpsr_methods(runs):
+            def cell(name: str, action=action, m=m) -> str:
+                return _pair(runs, m, lambda r: r["by_action"].get(action, {}).get(name))
+            rows.append([action, str(row["commands"]), f"`{m}`", cell("acted"),
+                         *(cell(f) if framed else "—" for f in ("right", "kept", "both")),
+                         "—" if framed else cell("another")])
+    return table(["action", "commands", "method: no map / map", "acted", "right action", "named things kept", "both",
+                  "read as another action"], rows)
+
+
 def _count(n: int, noun: str) -> str:
     return f"{n} {noun}" + ("" if n == 1 else "s")
 
@@ -212,6 +267,7 @@ def _count(n: int, noun: str) -> str:
 TABLES: dict[str, Callable[[Path], str]] = {
     "results": results, "seed_spread": seed_spread, "test_split": test_split, "trust": trust, "map_test": map_test,
     "cv_methods": cv_methods, "cv_best": cv_best, "cv_pairs": cv_pairs, "cv_errors": cv_errors,
+    "gpsr": gpsr, "gpsr_actions": gpsr_actions,
 }
 GROUPS = {"cv": ["cv_methods", "cv_best", "cv_pairs"]}
 

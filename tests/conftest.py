@@ -81,6 +81,64 @@ FIXTURE_FILES = {
 }
 
 
+# A GPSR folder (robocmd/evaluation/gpsr.py) in the dataset's format, written for the tests: a knowledge base and a
+# split of four scored commands (bring, follow then go, say with count, put) and one UNKNOWN form.
+GPSR_OBJECTS = """<?xml version="1.0" encoding="utf-8"?>
+<categories>
+    <category name="drinks" defaultLocation="fridge" room="kitchen">
+        <object name="juice"/>
+        <object name="soda water"/>
+    </category>
+    <category name="tableware" defaultLocation="sideboard" room="dining room">
+        <object name="cup"/>
+    </category>
+    <category name="tools" defaultLocation="workbench" room="garage">
+        <object name="hammer"/>
+    </category>
+</categories>
+"""
+GPSR_NAMES = """<?xml version="1.0" encoding="utf-8"?>
+<names>
+    <name>Ada</name>
+    <name>Bo</name>
+    <name gender="Male">Ada</name>
+</names>
+"""
+GPSR_LOCATIONS = """<?xml version="1.0" encoding="utf-8"?>
+<rooms>
+    <room name="kitchen">
+        <location name="fridge" isPlacement="true"/>
+        <location name="table" isBeacon="true" isPlacement="true"/>
+    </room>
+    <room name="dining room">
+        <location name="side table" isPlacement="true"/>
+        <location name="table" isBeacon="true"/>
+    </room>
+</rooms>
+"""
+GPSR_SPLIT = """\
+fetch me the juice
+( bring ( lambda $1 e ( is_a $1 " <object> " ) ) )
+walk behind Ada and then go to the kitchen
+( sequence ( follow ( lambda $1 e ( person $1 ) ( name $1 " <name> " ) ) ) ( go " <room> " ) )
+do the thing
+UNKNOWN
+tell me how many cups there are
+( say ( count ( lambda $1 e ( is_a $1 " <object> " ) ) ) )
+put the cup on the side table
+( put ( lambda $1 e ( is_a $1 " <object> " ) ) " <location> " )
+"""
+
+
+def write_gpsr(folder: Path, split: str | None = None) -> Path:
+    """The GPSR fixture in ``folder`` (``split``: another para_train.txt); returns the folder."""
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, text in (("objects.xml", GPSR_OBJECTS), ("names.xml", GPSR_NAMES), ("locations.xml", GPSR_LOCATIONS),
+                       ("para_train.txt", GPSR_SPLIT if split is None else split)):
+        (folder / name).write_text(text, encoding="utf-8")
+    return folder
+
+
 def write_corpus(folder: Path, files: dict[str, str] = FIXTURE_FILES) -> Path:
     for name, text in files.items():
         path = folder / name

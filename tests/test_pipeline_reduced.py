@@ -15,7 +15,7 @@ import sys
 
 import pytest
 import yaml
-from conftest import ROOT, SHARED_HURIC, venv_env
+from conftest import ROOT, SHARED_HURIC, venv_env, write_gpsr
 
 HURIC = os.environ.get("HURIC_DIR") or str(SHARED_HURIC)
 pytestmark = [
@@ -51,6 +51,7 @@ def project(tmp_path_factory):
     params["infer"]["hybrid"]["max_feedback_rounds"] = 1
     params["evaluate"]["resamples"] = 200
     params["cv"].update(folds=[0, 1], max_commands=20)
+    params["gpsr"]["dir"] = str(write_gpsr(project.parent / "gpsr"))   # the tests' GPSR folder: 4 commands
     (project / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False))
     _run(["git", "init", "-q"], project)
     _run([sys.executable, "-m", "dvc", "init", "-q"], project)
@@ -73,7 +74,7 @@ def _commit(project, message):
 def test_reduced_pipeline_runs_every_stage(reproduced):
     project, out = reproduced
     dvc = [sys.executable, "-m", "dvc"]
-    for stage in ("convert", "split", "lexicon", "base_model", "train", "infer_guided", "report",
+    for stage in ("convert", "split", "lexicon", "base_model", "train", "infer_guided", "report", "gpsr",
                   *(f"infer@{m}" for m in METHODS if m != "guided"), *(f"evaluate@{m}" for m in METHODS)):
         assert f"Running stage '{stage}'" in out, stage
     assert "split: 24 train / 3 dev / 3 test" in out
@@ -93,6 +94,9 @@ def test_reduced_pipeline_runs_every_stage(reproduced):
     failed = json.loads((project / "metrics/failed.json").read_text())
     assert failed["constrained"] == 0.0 and failed["guided"] == 0.0
     assert set(json.loads((project / "metrics/false_action.json").read_text())) == set(METHODS)
+    assert list(json.loads((project / "metrics/gpsr.json").read_text())) == ["grammar_nlu", "guided"]
+    assert list(json.loads((project / "metrics/gpsr_figures.json").read_text())["runs"]) == [
+        "grammar_nlu", "grammar_nlu_map", "guided", "guided_map"]
     assert "up to date" in _run([*dvc, "status", "dvc.yaml"], project).stdout
 
     # dvc plots show draws every method
@@ -105,7 +109,7 @@ def test_reduced_pipeline_runs_every_stage(reproduced):
     _commit(project, "reduced pipeline run")
     out = _run([*dvc, "exp", "run", "-S", "train.lora.r=8"], project).stdout
     assert "Running stage 'train'" in out and "Running stage 'infer@grammar_nlu'" not in out
-    assert "Running stage 'infer_guided'" in out  # it loads the adapter too
+    assert "Running stage 'infer_guided'" in out and "Running stage 'gpsr'" in out  # they load the adapter too
     table = _run([*dvc, "exp", "show", "--csv", "--only-changed"], project).stdout
     assert "train.lora.r" in table.splitlines()[0] and ",8," in table
 

@@ -146,6 +146,10 @@ def check_python(argv: list[str]) -> None:
             from robocmd import config
 
             config.build_parser().parse_args(rest)
+        elif module == "robocmd.evaluation.gpsr":
+            from robocmd.evaluation import gpsr
+
+            gpsr.build_parser().parse_args(rest)
         else:
             assert module == "pytest", f"python -m {module}: not a module this walk knows"
         return

@@ -487,6 +487,8 @@ class Setup:
 
 def load_setup(folder: str | Path, lexicon: str | Path | None, frame_verbs: str | Path | None,
                limit: int | None = None) -> Setup:
+    """The split (its first ``limit`` commands), the knowledge base and the frames' usual verbs (``lexicon``: the
+    lexicon file whose ``verbs`` name them; ``frame_verbs``: grammars/frame_verbs.tsv; None: none)."""
     folder = Path(folder)
     if not folder.is_dir():
         raise GpsrError(f"{folder}: no such folder; set {DIR_PARAM} in params.yaml (or --dir) to the folder holding "
@@ -495,7 +497,11 @@ def load_setup(folder: str | Path, lexicon: str | Path | None, frame_verbs: str 
     if limit is not None:
         commands = commands[:limit]
     kb = read_kb(folder)
-    loaded = json.loads(Path(lexicon).read_text(encoding="utf-8")) if lexicon and Path(lexicon).is_file() else None
+    if lexicon and not Path(lexicon).is_file():
+        raise GpsrError(f"{lexicon}: no such file (the frames' verbs); run `dvc repro lexicon` or set lexicon.output")
+    if frame_verbs and not Path(frame_verbs).is_file():
+        raise GpsrError(f"{frame_verbs}: no such file (FrameNet's verbs of each frame); set lexicon.prior_verbs")
+    loaded = json.loads(Path(lexicon).read_text(encoding="utf-8")) if lexicon else None
     return Setup(commands, unknown, kb, kb.named_things(), usual_verbs(loaded, frame_verbs))
 
 
@@ -532,17 +538,23 @@ def misses(setup: Setup, scores: list[Score], outputs: list[dict]) -> list[dict]
     return found
 
 
+def _f3(value: float | None) -> str:
+    return "—" if value is None else f"{value:.3f}"
+
+
 def format_figures(name: str, result: dict) -> str:
-    lines = [f"{name}: {result['commands']} framed commands: " + ", ".join(f"{f} {result[f]:.3f}" for f in FIGURES),
+    """The figures of one run as lines of text (the CLI's output)."""
+    lines = [f"{name}: {result['commands']} framed commands: " + ", ".join(f"{f} {_f3(result[f])}" for f in FIGURES),
              f"{'':{len(name)}}  {result['frameless']['commands']} frame-less commands: "
-             + ", ".join(f"{f} {result['frameless'][f]:.3f}" for f in FRAMELESS_FIGURES)]
+             + ", ".join(f"{f} {_f3(result['frameless'][f])}" for f in FRAMELESS_FIGURES)]
     for action, row in result["by_action"].items():
         names = FIGURES if action in FRAME_KINDS else FRAMELESS_FIGURES
-        lines.append(f"  {action:7} {row['commands']:4}  " + "  ".join(f"{f} {row[f]:.3f}" for f in names))
+        lines.append(f"  {action:7} {row['commands']:4}  " + "  ".join(f"{f} {_f3(row[f])}" for f in names))
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
+    """``python -m robocmd.evaluation.gpsr``'s parser (tests/test_readme_commands.py parses the pages' lines with it)."""
     ap = argparse.ArgumentParser(prog="python -m robocmd.evaluation.gpsr", description=__doc__.split("\n\n")[0])
     ap.add_argument("--method", default="grammar_nlu", help="a parser method (robocmd.parser.METHODS)")
     ap.add_argument("--params", type=Path, default=Path("params.yaml"), help="the params file (default ./params.yaml)")
@@ -552,7 +564,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--batch", type=int, default=99, help="commands per parse_many call")
     ap.add_argument("--misses", type=Path, default=None, help="write the misses (sentence, form, frames) as JSONL here")
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
-    args = ap.parse_args(argv)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
 
     from robocmd import config
     from robocmd.parser import CommandParser
