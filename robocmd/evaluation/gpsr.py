@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import re
 import sys
 import time
@@ -322,12 +323,11 @@ def arena_map(kb: KnowledgeBase) -> dict:
     """The semantic map (grammars/semantic_map.schema.json) of the knowledge base's arena, as its robot would hold it.
 
     Rooms side by side (ROOM_SIZE squares); each room's places on a circle inside it; each object at the place its
-    category is kept (objects.xml's defaultLocation in its room; the room's centre where that room has no such
-    place), named by its name and its category; each person standing at one of the beacons in turn; the speaker
+    category is kept (objects.xml's defaultLocation in its room, else a place of that name in another room, else the
+    centre of its room, or of the first room when locations.xml has no such room), named by its name and its
+    category; each person standing at one of the beacons in turn; the speaker
     ("me") and the robot ("you") at the first room's centre. Deterministic: the same files give the same map.
     """
-    import math
-
     used: dict[str, int] = {}
     entities: list[dict] = []
 
