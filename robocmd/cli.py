@@ -10,6 +10,7 @@
     robocmd parse --map map.json "take the mug"              # grounded: the atoms of the robot's map (groundings.md)
     robocmd parse --input commands.jsonl                     # a line's own "map" grounds that line (else --map's)
     robocmd parse --map map.json --ask "take the mug"        # ask on stderr, read the answers on stdin, then act
+    robocmd parse --ask "find the cook and tell him a joke"  # "I can't tell him a joke. Should I still find the cook?"
     robocmd parse --map map.json --full "take the mug" > r.json   # the whole result: references, clarification
     robocmd clarify --result r.json --map map.json "the one on the table"   # the result after the answer
 """
@@ -23,6 +24,7 @@ from pathlib import Path
 
 from robocmd.language.command import canonical_text
 from robocmd.parser import DEFAULT_METHOD, METHODS
+from robocmd.text.unable import statement
 
 
 def _score(args) -> int:
@@ -137,6 +139,8 @@ def _parse_one(parser, text: str, semantic_map, args) -> int:
         print(json.dumps(result, ensure_ascii=False))
     else:
         print(canonical_text(result["command"]))
+    if result.get("unable") and not result.get("clarification") and not result.get("answers"):
+        print(f"robocmd parse: {statement(result['unable'])}", file=sys.stderr)  # what it cannot do, in its words
     if result.get("clarification"):
         print(f"robocmd parse: not executable until answered: {result['clarification']['question']} "
               "(--ask to answer here; --full, then robocmd clarify)", file=sys.stderr)
@@ -248,8 +252,10 @@ def build_parser() -> argparse.ArgumentParser:
                        help="calibration: confidence = raw ** power (default: infer.<method>.confidence_power)")
     parse.add_argument("--full", action="store_true", help="one command: print the whole result (references, "
                                                        "clarification, executable), not the command alone")
-    parse.add_argument("--ask", action="store_true", help="one command with --map: print each open question on "
-                                                      "stderr and read its answer from stdin (robocmd.grounding.clarify)")
+    parse.add_argument("--ask", action="store_true", help="one command: print each open question on stderr and "
+                                                      "read its answer from stdin (which thing, with --map: "
+                                                      "robocmd.grounding.clarify; whether to do the rest of a "
+                                                      "command the robot can do only part of: robocmd.policy)")
     parse.set_defaults(run=_parse)
 
     clar = sub.add_parser("clarify", help="answer a result's question: the command grounded, asked again, or cancelled")

@@ -14,6 +14,11 @@
    number of frames, the one the map bears out better (robocmd.grounding.map_fit.MapFit) wins; the
    confidences decide a tie, and answers with more or fewer frames. Where the decoder says "no command" to a
    description of things the map holds ("the fridge is on your right side"), the grammar's description wins.
+5. where the grammar read a clause of an action it has no frame for ("go to the hall and lock the door":
+   ``unable``), the decoder's answer may not name a frame the grammar's reading does not have (``invents``): it
+   would read those words as a frame of another action. It may still correct the elements of the grammar's frames.
+   The parts no frame holds at all ("tell her a joke") never reach guided: the parser takes them out first
+   (robocmd.text.unable).
 
 Designs tried on dev (docs/methods.md, "guided"): stacking, the grammar's parse in the prompt of an
 adapter trained on cross-fitted parses, copied the parse on 56 of 59 dev commands and scored
@@ -21,6 +26,8 @@ below either method; this selector scored above both.
 """
 
 from __future__ import annotations
+
+from collections import Counter
 
 from robocmd.decoder_gate import DecoderGate
 from robocmd.grounding.map_fit import MapFit
@@ -59,6 +66,22 @@ def extends(longer: dict, shorter: dict) -> bool:
             grew |= have != had
         grew |= set(mine["elements"]) != set(other["elements"])
     return grew
+
+
+def invents(reply: dict, parse: dict) -> list[str]:
+    """The frames the decoder's reply names beyond the grammar's parse, where the grammar read a clause of an action
+    it has no frame for ("go to the hall and lock the door": robocmd.nlu.grammar_nlu, ``unable``); [] otherwise. The
+    decoder would read those words as a frame of another action, and a robot that does what it was not asked is
+    worse than one that says no; it may still correct the elements of the frames the grammar has.
+
+    Example: invents({"command": {"frames": [{"frame": "Motion"}, {"frame": "Closure"}]}},
+                     {"command": {"frames": [{"frame": "Motion"}]}, "unable": [{"text": "lock the door"}]})
+             == ["Closure"]
+    """
+    if not parse.get("unable") or is_failure(parse) or is_failure(reply):
+        return []
+    extra = Counter(f["frame"] for f in reply["command"]["frames"]) - Counter(f["frame"] for f in parse["command"]["frames"])
+    return sorted(extra.elements())
 
 
 def _alternatives(parse: dict, power: float) -> dict:
@@ -135,6 +158,11 @@ class GuidedMethod:
             fits = {"grammar_nlu": fit(parse["command"]), "constrained": fit(reply["command"])}
             if fits["grammar_nlu"] != fits["constrained"]:
                 chose = max(fits, key=fits.get)
+        invented = invents(reply, parse)
+        if chose == "constrained" and invented:
+            # the grammar read words as an action it has no frame for ("... and lock the door"), and the decoder
+            # names a frame the grammar's reading does not have: the decoder may not invent the action
+            chose = "grammar_nlu"
         if chose == "constrained" and not is_failure(parse) and not any(a.get("error") for a in parse["attempts"]) \
                 and extends(parse["command"], reply["command"]):
             # the decoder dropped words that the grammar's whole parse reads into its elements ("go quickly to the
@@ -148,7 +176,8 @@ class GuidedMethod:
                             confidence=confidences["grammar_nlu"], **_alternatives(parse, self.grammar_power)),
                     *reply["attempts"],
                     attempt("select", canonical_text(winner["command"]), None, chose=chose, agree=agree,
-                            confidences=confidences, **({"map_fit": fits} if fits else {}))]
+                            confidences=confidences, **({"map_fit": fits} if fits else {}),
+                            **({"invented": invented} if invented else {}))]
         if is_failure(winner):  # both failed: the decoder's fallback stands
             attempts.append(attempt("fallback", None, "neither method gave a valid command"))
         # the answer's confidence: when the two sides agree, their mean; when they differ, half the winner's. On the
@@ -156,7 +185,8 @@ class GuidedMethod:
         # and this rule took the pooled cross-fitted ECE from 0.075 to 0.022
         # (scripts/analysis/guided_calibration_designs.py)
         confidence = (confidences["grammar_nlu"] + confidences["constrained"]) / 2 if agree else confidences[chose] / 2
-        return result(winner["output"], winner["command"], attempts, confidence)
+        answer = result(winner["output"], winner["command"], attempts, confidence)
+        return {**answer, "unable": parse["unable"]} if parse.get("unable") else answer
 
 
 def load_guided(lexicon: str = "data/lexicon.json", grammar: dict | None = None, grammar_power: float = 1.0,

@@ -59,14 +59,17 @@ from robocmd.grounding.reattach import reattach
 from robocmd.grounding.type_vocabulary import read_type_vocabulary
 from robocmd.language.command import EMPTY_COMMAND, canonical_text, is_valid
 from robocmd.language.confidence import calibrated
+from robocmd.language.realize import frame_verbs
 from robocmd.language.results import Result, attempt, refused, result
 from robocmd.language.semantic_map import MapError, SemanticMap
 from robocmd.nlu.lexicon import load_lexicon
-from robocmd.policy import ActOrAsk, take_any_answer
+from robocmd.policy import ActOrAsk, hold_back, take_any_answer
 from robocmd.policy import apply as apply_policy
 from robocmd.text.normalize import normalize
 from robocmd.text.speech_act import classify, explanation
-from robocmd.text.wrappers import commas, strip_wrappers
+from robocmd.text.unable import statement, unable_parts
+from robocmd.text.verb_forms import ACTION_VERBS
+from robocmd.text.wrappers import commas, kept
 
 
 # The methods, by plain imports inside their loaders: a method's code (and torch, for the LLM ones) loads only
@@ -125,6 +128,28 @@ def not_asked(act) -> Result:
     return {**answer, "speech_act": act.kind}  # type: ignore[typeddict-item]
 
 
+def clause_breaks(text: str, normalized) -> frozenset[int]:
+    """The indices of the normalized words that a typed comma, full stop, semicolon, colon, "?" or "!" follows: where
+    a clause may open (robocmd.text.unable), though the normalized words hold no punctuation.
+
+    Example: clause_breaks("Find Tracy. Then say hi", normalize("Find Tracy. Then say hi")) == {1}
+    """
+    return frozenset(i for i, (_, end) in enumerate(normalized.offsets) if text[end:].lstrip()[:1] in ",.;:!?")
+
+
+def doable_verbs() -> frozenset[str]:
+    """The verbs of actions a frame holds, where a part the robot cannot do ends ("tell me a joke AND BRING me a
+    beer"): the action verbs of robocmd.text.verb_forms and the frames' verbs (grammars/frame_verbs.tsv)."""
+    return ACTION_VERBS | frozenset(v.split()[0] for verbs in frame_verbs().values() for v in verbs)
+
+
+def cannot_do(parts: list[dict]) -> Result:
+    """The answer to a command whose every part is one the robot cannot do (robocmd.text.unable): no frames, what it
+    cannot do in ``unable``, the statement in the trace; the method is not asked."""
+    answer = result(canonical_text(EMPTY_COMMAND), EMPTY_COMMAND, [attempt("unable", None, statement(parts))], 1.0)
+    return {**answer, "unable": parts}  # type: ignore[typeddict-item]
+
+
 def _type_vocabulary(source: str | Path | dict | None) -> dict[str, set[str]] | None:
     """The type vocabulary of a lexicon file or dict (robocmd.grounding.type_vocabulary), or None."""
     if source is None:
@@ -171,7 +196,8 @@ class CommandParser:
 
     def __init__(self, method: str = DEFAULT_METHOD, max_chars: int = MAX_CHARS, min_confidence: float = 0.0,
                  strict: bool = False, confidence_power: float = 1.0, speech_act: bool = True, wrappers: bool = True,
-                 type_vocabulary: str | Path | dict | None = None, policy: dict | None = None, **options):
+                 type_vocabulary: str | Path | dict | None = None, policy: dict | None = None, unable: bool = True,
+                 **options):
         if not 0.0 <= min_confidence <= 1.0:
             raise ValueError(f"min_confidence must be between 0 and 1, got {min_confidence}")
         if not confidence_power > 0:
@@ -183,6 +209,8 @@ class CommandParser:
         self.strict = strict
         self.speech_act = bool(speech_act)
         self.wrappers = bool(wrappers)
+        self.unable = bool(unable)
+        self.doable = doable_verbs()
         self.policy = ActOrAsk.of(policy)  # before the model loads: a typo fails at once
         self.method = load_method(method, **options)
         self.type_vocabulary = _type_vocabulary(type_vocabulary or options.get("lexicon"))
@@ -233,7 +261,7 @@ class CommandParser:
             raise ValueError(f"predict_many: {len(maps)} maps for {len(texts)} texts; give one map (or None) per text")
         results: list[dict | None] = [None] * len(texts)
         parsed_maps: list[SemanticMap | None] = [None] * len(texts)
-        todo, marks = [], []  # marks: the words a comma follows ("Anna, ..."), for strip_wrappers
+        todo, marks = [], []  # marks: the words a comma follows ("Anna, ...", for the wrappers) and those any mark follows
         read: dict[int, SemanticMap | MapError] = {}  # one reading (and one index) per map object of this call
         for i, text in enumerate(texts):
             text = str(text)
@@ -261,8 +289,21 @@ class CommandParser:
                 results[i] = {**not_asked(act), "normalized": normalized}
             else:
                 todo.append((i, normalized))
-                marks.append(commas(text, words))
-        seen = [" ".join(strip_wrappers(t.split(), marked)) if self.wrappers else t for (_, t), marked in zip(todo, marks)]
+                marks.append((commas(text, words), clause_breaks(text, words)))
+        kept_words = [kept(t.split(), marked) if self.wrappers else list(range(len(t.split())))
+                      for (_, t), (marked, _) in zip(todo, marks)]
+        seen = [" ".join(t.split()[k] for k in keep) for (_, t), keep in zip(todo, kept_words)]
+        # what the robot cannot do (robocmd.text.unable): said, and kept from the method; the rest goes on to it
+        found = [unable_parts(t.split(), self.doable, frozenset(new for new, old in enumerate(keep) if old in ends))
+                 if self.unable else None for t, keep, (_, ends) in zip(seen, kept_words, marks)]
+        for (i, normalized), stripped, part in zip(todo, seen, found):
+            if part is not None and not part.rest:
+                results[i] = {**cannot_do(part.parts), "normalized": normalized,
+                              **({"stripped": stripped} if stripped != normalized else {})}
+        cannot = {i: part.parts for (i, _), part in zip(todo, found) if part is not None}
+        asked = [(item, " ".join(part.rest) if part is not None else t)
+                 for item, t, part in zip(todo, seen, found) if results[item[0]] is None]
+        todo, seen = [item for item, _ in asked], [t for _, t in asked]
         if todo:
             given = [parsed_maps[i] for i, _ in todo]
             # a method that reads maps gets them only when there is one: without a map, the call of old
@@ -282,13 +323,16 @@ class CommandParser:
                 if parsed_maps[i] is not None and not reads_maps:
                     out = _reattached(out, parsed_maps[i])
                 results[i] = {**out, "normalized": normalized, **({"stripped": stripped} if stripped != normalized else {})}
+                if cannot.get(i) or out.get("unable"):  # the parser's parts, then those the method read (grammar_nlu)
+                    results[i]["unable"] = [*cannot.get(i, []), *out.get("unable", [])]
         for i, semantic_map in enumerate(parsed_maps):
             if semantic_map is not None:  # after the check: the grounder reads a valid command's values
                 # groundings (as ever), references, clarification, executable (robocmd.grounding.clarify)
                 results[i] = {**results[i], **settle(results[i]["command"], results[i].get("normalized", ""), semantic_map)}
         if self.policy.active:  # act or ask (robocmd.policy): after the grounding, whose question it may defer
             results = [apply_policy(r, self.policy) for r in results]
-        return results  # type: ignore[return-value]
+        # a part the robot cannot do holds the rest back until the person confirms it (robocmd.policy.hold_back)
+        return [hold_back(r) for r in results]  # type: ignore[return-value]
 
     def _checked(self, out: dict) -> dict:
         confidence = out.get("confidence")

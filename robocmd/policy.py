@@ -32,7 +32,9 @@ from robocmd.grounding.wordnet import WordNet
 from robocmd.grounding.words import PRONOUNS, ROBOT_WORDS, SPEAKER_WORDS
 from robocmd.language.command import CommandError, canonical_text, validate
 from robocmd.language.reading_answer import read_reading_answer
-from robocmd.language.realize import question
+from robocmd.language.realize import question, still_question
+from robocmd.text.answer_words import NEGATIONS, answer_words
+from robocmd.text.unable import statement
 from robocmd.text.verb_forms import ACTION_VERBS
 from robocmd.text.word_classes import ADVERBS, DETERMINERS, FILLERS, MODALS, PREPOSITIONS
 
@@ -194,21 +196,53 @@ def apply(result: dict, policy: ActOrAsk) -> dict:
             **({"clarification_after": result["clarification"]} if result.get("clarification") else {})}
 
 
+def hold_back(result: dict) -> dict:
+    """A result with parts the robot cannot do (``unable``: robocmd.text.unable) says so, and acts on none of it until
+    the person confirms the rest: not ``executable``; where it has frames, the ``clarification`` "I can't tell her a
+    joke. Should I still find the woman in the bathroom?" (reason "unable", the command as its one reading), the
+    question open before it kept under ``clarification_after``. A reading question of the policy ("Should I ..., or
+    ...?") is asked instead, after the statement. Without ``unable``, the result as it was."""
+    parts = result.get("unable")
+    if not parts:
+        return result
+    said = statement(parts)
+    frames = (result.get("command") or {}).get("frames")
+    if not frames:
+        return {**result, "executable": False, "clarification": None}
+    asked = result.get("clarification")
+    if is_reading_question(result):  # the policy's question: the statement first, "still" in a confirmation
+        words = asked["question"]
+        words = f"Should I still {words[len('Should I '):]}" if words.startswith("Should I ") and \
+            len(asked.get("readings") or []) == 1 else words
+        return {**result, "executable": False, "clarification": {**asked, "question": f"{said} {words}"}}
+    sentence = result.get("stripped") or result.get("normalized")
+    command = {"frames": frames}
+    held = {"reason": "unable", "question": f"{said} {still_question([command], sentence)}",
+            "readings": [{"command": command, "score": round(float(result.get("confidence") or 0.0), 6)}], "asked": 1}
+    return {**result, "executable": False, "clarification": held,
+            **({"clarification_after": asked} if asked else {})}
+
+
 def is_reading_question(result: dict) -> bool:
     asked = result.get("clarification")
-    return isinstance(asked, dict) and asked.get("reason") in ("readings", "repeat")
+    return isinstance(asked, dict) and asked.get("reason") in ("readings", "repeat", "unable")
 
 
 def take_answer(result: dict, answer, settle=None) -> dict:
     """The result after the person's answer to a reading question: the chosen reading (then ``settle(command)``,
     the grounding against the map, may open a referent question), cancelled (no action), or asked again. Never
-    raises. A "repeat" question is answered by a new command: the parser parses it (CommandParser.clarify)."""
+    raises. A "repeat" question is answered by a new command: the parser parses it (CommandParser.clarify). To an
+    "unable" question (``hold_back``) a yes confirms the part the robot can do, and a no calls it off."""
     asked = result["clarification"]
     offered = asked.get("readings") or []
     read = read_reading_answer(offered, answer) if isinstance(answer, str) else {"kind": "none"}
+    if asked.get("reason") == "unable" and read["kind"] == "none" and _says_no(answer):
+        read = {"kind": "cancel"}  # "Should I still find the woman?" "no": nothing is done
     answers = [*result.get("answers", []), {"answer": str(answer)[:1000], "kind": read["kind"]}]
     base = {**result, "answers": answers}
-    base.pop("clarification_after", None)
+    after = base.pop("clarification_after", None)
+    if read["kind"] == "chosen" and asked.get("reason") == "unable" and is_reading_question({"clarification": after}):
+        return {**base, "clarification": after, "executable": False}  # the policy's question was deferred: ask it
     if read["kind"] == "cancel":
         return {**base, "command": {"frames": []}, "clarification": None, "executable": False, "cancelled": True,
                 "references": []}
@@ -217,9 +251,16 @@ def take_answer(result: dict, answer, settle=None) -> dict:
         out = {**base, "command": command, "output": canonical_text(command), "clarification": None,
                "executable": True, "policy": "chosen"}
         return {**out, **settle(command)} if settle is not None else out  # a referent question may follow
+    missed = "I did not get that." if asked.get("reason") == "unable" else "I did not get which one."
     again = dict(asked, asked=asked.get("asked", 1) + 1,
-                 question=f"I did not get which one. {asked['question']}" if offered else asked["question"])
+                 question=f"{missed} {asked['question'].removeprefix(missed + ' ')}" if offered else asked["question"])
     return {**base, "clarification": again, "executable": False}
+
+
+def _says_no(answer) -> bool:
+    """Whether an answer to a yes-or-no question says no ("no", "no thanks", "not now", "no, don't")."""
+    words = answer_words(answer)
+    return bool(words) and (" ".join(words) in NEGATIONS or words[0] in ("no", "nope", "nah"))
 
 
 def take_any_answer(result: dict, answer, semantic_map=None, reparse=None) -> dict:

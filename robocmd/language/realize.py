@@ -30,7 +30,9 @@ sinks" (+1 of 590), "grab" over "take" for Taking (+11 of 590).
 
 ``question(readings)`` asks which reading the person meant, in the robot's voice ("me" becomes "you"):
 "Should I bring the book to the kitchen, or grab the book that is in the kitchen?"; one reading is a confirmation
-question. ``confirmation(command)`` is the line a robot says before it acts: "I will bring the book to the kitchen."
+question, and ``still_question`` the one asked of the part of a command the robot can do when it cannot do the
+rest ("I can't tell her a joke. Should I still find the woman in the bathroom?"). ``confirmation(command)`` is the
+line a robot says before it acts: "I will bring the book to the kitchen."
 Neither raises on a valid command; a frame the action list lacks is said with its name as the verb.
 """
 
@@ -41,7 +43,8 @@ import re
 
 from robocmd.language.command import GRAMMARS_DIR, element_values, load_action_list
 
-__all__ = ["STATEMENT_FRAMES", "VERBS", "confirmation", "frame_verbs", "question", "realize", "verbs_from_lexicon"]
+__all__ = ["STATEMENT_FRAMES", "VERBS", "confirmation", "frame_verbs", "question", "realize", "still_question",
+           "verbs_from_lexicon"]
 
 # The frame's typical verb: ``verbs_from_lexicon`` on the training lexicon (data/lexicon.json), frozen here so that
 # the realizer needs no data file; tests/test_realize.py checks the two agree where the lexicon exists.
@@ -155,6 +158,17 @@ def question(readings: list[dict], sentence: str | None = None) -> str:
         return f"{opening}?"
     return f"{opening}, {', '.join('or ' + a for a in asked[1:])}?" if len(asked) == 2 else \
         f"{opening}, {', '.join(asked[1:-1])}, or {asked[-1]}?"
+
+
+def still_question(readings: list[dict], sentence: str | None = None) -> str:
+    """``question``, asked of the part of a command the robot can do when it cannot do the rest (robocmd.text.unable):
+    "Should I still find the woman in the bathroom?" (the robot has just said "I can't tell her a joke.").
+
+    Example: still_question([{"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}])
+             == "Should I still go to the kitchen?"
+    """
+    asked = question(readings, sentence)
+    return f"Should I still {asked[len('Should I '):]}" if asked.startswith("Should I ") else asked
 
 
 def _command_of(reading: dict) -> dict:

@@ -18,7 +18,7 @@ FALLBACK_KINDS = ("fallback", "guard")
 
 class Attempt(TypedDict, total=False):
     """One step of a method: ``kind`` (prompt, feedback, constrained, grammar, grammar_nlu, select, and the
-    parser's input, unsure, guard, prohibition, abstain, fallback), the text it produced (None: none) and why
+    parser's input, unsure, guard, prohibition, abstain, unable, fallback), the text it produced (None: none) and why
     that text was not taken as it is (None: it was). Methods add their own details (round, new_tokens, ...)."""
     kind: str
     output: str | None
@@ -28,11 +28,12 @@ class Attempt(TypedDict, total=False):
 class Result(TypedDict, total=False):
     """A method's answer: its text, the validated command (always valid: ``{"frames": []}`` when there is
     none), its confidence (None: the method gives none) and its attempts; the parser adds ``normalized``,
-    ``raw_confidence`` and, with a map, the command's groundings."""
+    ``raw_confidence``, ``unable`` (what the robot cannot do, said) and, with a map, the command's groundings."""
     output: str | None
     command: dict
     confidence: float | None
     attempts: list[Attempt]
+    unable: list[dict]   # the parts the robot cannot do (robocmd.text.unable; grammars/clarification.schema.json)
 
 
 def attempt(kind: str, output: str | None = None, error: str | None = None, **details) -> Attempt:

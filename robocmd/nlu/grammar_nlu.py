@@ -58,6 +58,7 @@ from robocmd.nlu.grammar import grammar_text, rule_names
 from robocmd.nlu.lexicon import load_lexicon
 from robocmd.nlu.tagger import WordTagger, tokenize, unknown_clause_verb
 from robocmd.nlu.trust import QUESTION_WORDS, UNSEEN_VERB_CONFIDENCE, CommandGate, posterior_share
+from robocmd.text.unable import unable_part
 
 __all__ = ["GrammarNLU", "NLUParams", "load_grammar_nlu", "tokenize"]
 
@@ -240,7 +241,9 @@ class GrammarNLU:
             verb = self.gate.action_verb(tokenize(sentence))
             attempts.append(attempt("fallback", None, f"no valid command, though the sentence has the action verb {verb!r}"))
             confidence = 0.0
-        return result(output, command, attempts, round(confidence, 6))
+        # the clause of an action the grammar has no frame for, said (robocmd.text.unable); guided keeps this answer
+        unable = {"unable": others[1:]} if kind != "fallback" and len(others) > 1 else {}
+        return {**result(output, command, attempts, round(confidence, 6)), **unable}
 
     def predict_many(self, sentences, maps=None) -> list[dict]:
         """``maps``: one semantic map (or None) per sentence; robocmd.parser passes them when it has them."""
@@ -283,10 +286,12 @@ class GrammarNLU:
             readings = self._rescored(words, readings, fit)
             first, end = _cover(readings[0])
             # a last clause of an action the grammar has no frame for ("... and clean the mirror") is read, not missed
-            read = len(words) if self._unknown_action_after(words, end) else end
+            unknown = self._unknown_action_after(words, end)
+            read = len(words) if unknown else end
             return ((self._command(words, readings[0][1]), "grammar",
                      f"parsed only words {first + 1}..{end} of {len(words)}: {' '.join(words[first:end])!r}")
-                    + self._confidence(words, readings, (read - first) / len(words)))
+                    + self._confidence(words, readings, (read - first) / len(words))
+                    + ((unable_part(words[end + 1:]),) if unknown else ()))
         if verb is None:  # a statement's shape, but the grammar reads no statement in it
             return EMPTY_COMMAND, "abstain", "not a command: no action verb", self.gate.abstain_confidence(words)
         return EMPTY_COMMAND, "fallback", "no part of the sentence matches the command grammar", 0.0
