@@ -234,13 +234,13 @@ def test_grammar_nlu_reads_the_doable_part_and_asks(nlu_parser):
 
 
 def test_grammar_nlu_says_a_clause_of_an_action_verb_it_has_no_frame_for(nlu_parser):
-    """"lock" is an action verb (robocmd.text.verb_forms) that this lexicon gives no frame: the grammar reads the
+    """"unplug" is an action verb (robocmd.text.verb_forms) that this lexicon gives no frame: the grammar reads the
     clause as unknown (issue 42), and now says it."""
-    out = nlu_parser.predict_many(["walk to the hall and lock the gate"])[0]
+    out = nlu_parser.predict_many(["walk to the hall and unplug the lamp"])[0]
     assert out["command"]["frames"] == [{"frame": "Motion", "elements": {"Goal": "to the hall"}}]
-    assert out["unable"] == [{"kind": "action", "verb": "lock", "text": "lock the gate",
-                              "statement": "I can't lock the gate."}]
-    assert out["clarification"]["question"] == "I can't lock the gate. Should I still walk to the hall?"
+    assert out["unable"] == [{"kind": "action", "verb": "unplug", "text": "unplug the lamp",
+                              "statement": "I can't unplug the lamp."}]
+    assert out["clarification"]["question"] == "I can't unplug the lamp. Should I still walk to the hall?"
 
 
 class Decoder:
@@ -261,12 +261,12 @@ def test_guided_never_lets_the_decoder_invent_the_action_the_grammar_read_as_unk
     grammar = nlu_parser.method
     hall = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the hall"}}]}
     shut = {"frames": [*hall["frames"], {"frame": "Closure", "elements": {"Containing_object": "the gate"}}]}
-    out = GuidedMethod(grammar, Decoder(shut)).predict_many(["walk to the hall and lock the gate"])[0]
-    assert out["command"] == hall and out["unable"][0]["text"] == "lock the gate"
+    out = GuidedMethod(grammar, Decoder(shut)).predict_many(["walk to the hall and unplug the lamp"])[0]
+    assert out["command"] == hall and out["unable"][0]["text"] == "unplug the lamp"
     assert out["attempts"][-1]["chose"] == "grammar_nlu" and out["attempts"][-1]["invented"] == ["Closure"]
     better = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the hall", "Manner": "slowly"}}]}
     # a decoder as sure as the grammar (which counts the unknown clause as read: confidence 1) wins the tie
-    fixed = GuidedMethod(grammar, Decoder(better, 1.0)).predict_many(["walk to the hall and lock the gate"])[0]
+    fixed = GuidedMethod(grammar, Decoder(better, 1.0)).predict_many(["walk to the hall and unplug the lamp"])[0]
     assert fixed["command"] == better and "invented" not in fixed["attempts"][-1]   # it may still fix the elements
     assert invents({"command": shut}, {"command": hall}) == []   # no unknown action read: nothing to refuse
 
