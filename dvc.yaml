@@ -136,6 +136,28 @@ stages:
       - plots/outcomes.png: {cache: false}
       - plots/reliability.png: {cache: false}
 
+  probe_sets:  # the probes' sets from the splits: maps made ambiguous or incomplete, and two entities fitting a determiner
+    cmd: python stages/probe_sets.py
+    deps: [stages/probe_sets.py, stages/_params.py, robocmd/evaluation/probe_sets.py, robocmd/__init__.py,
+           robocmd/config.py, robocmd/files.py, robocmd/corpus/__init__.py, robocmd/corpus/huric.py,
+           robocmd/corpus/jsonl.py, robocmd/evaluation/__init__.py, robocmd/grounding/__init__.py,
+           robocmd/grounding/describe.py, robocmd/grounding/determiners.py, robocmd/grounding/ground.py,
+           robocmd/grounding/map_index.py, robocmd/grounding/meaning.py, robocmd/grounding/mention.py,
+           robocmd/grounding/names.py, robocmd/grounding/relations.py, robocmd/grounding/status.py,
+           robocmd/grounding/type_vocabulary.py, robocmd/grounding/wordnet.py, robocmd/grounding/words.py,
+           robocmd/language/__init__.py, robocmd/language/command.py, robocmd/language/semantic_map.py,
+           grammars/actions.yaml, grammars/command.lark, data/split/train.jsonl, data/split/dev.jsonl,
+           data/split/test.jsonl, data/lexicon.json]
+    outs: [data/probes]
+
+  probes:  # the standing probes (about a minute): asking back, determiners, the grounder on gold frames, the realizer
+    cmd: python stages/probes.py
+    params: [infer.grammar_nlu, lexicon.output]
+    deps: [stages/probes.py, stages/_params.py, robocmd, grammars, data/probes, data/split/train.jsonl,
+           data/split/dev.jsonl, data/split/test.jsonl, data/lexicon.json]
+    metrics:
+      - metrics/probes.json: {cache: false}   # counts per probe and split group; docs_tables writes the pages' tables
+
 plots:
   - similarity:
       template: simple

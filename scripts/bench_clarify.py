@@ -1,9 +1,9 @@
 """Benchmark ``CommandParser.clarify``: milliseconds per answer, on the constructed dev cases (issue 28's target: 5 ms).
 
-    python scripts/build_clarify_set.py && python scripts/bench_clarify.py
+    .venv/bin/python stages/probe_sets.py && python scripts/bench_clarify.py
     python scripts/bench_clarify.py --split train --repeats 5
 
-Each ambiguous or absent case of data/clarify/<split>.jsonl is parsed once (grammar_nlu, params.yaml) with its
+Each ambiguous or absent case of data/probes/clarify/<split>.jsonl is parsed once (grammar_nlu, params.yaml) with its
 map, read and indexed once as a robot does; then every answer of the case is taken --repeats times, timed one by
 one. Printed, never asserted: the CPU, the mean, median, 95th percentile and maximum ms per answer, per kind.
 """
@@ -26,13 +26,13 @@ from robocmd.parser import CommandParser
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--split", default="dev")
-    ap.add_argument("--set-dir", type=Path, default=Path("data/clarify"))
+    ap.add_argument("--set-dir", type=Path, default=Path("data/probes/clarify"))
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--params", type=Path, default=Path("params.yaml"))
     args = ap.parse_args(argv)
     path = args.set_dir / f"{args.split}.jsonl"
     if not path.is_file():
-        print(f"bench_clarify: {path} is missing; run `python scripts/build_clarify_set.py`", file=sys.stderr)
+        print(f"bench_clarify: {path} is missing; run `python stages/probe_sets.py` (stage probe_sets)", file=sys.stderr)
         return 1
     print(describe())
     cases = [c for c in read_jsonl(path) if c.get("follow_ups")]

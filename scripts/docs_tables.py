@@ -209,9 +209,89 @@ def _count(n: int, noun: str) -> str:
     return f"{n} {noun}" + ("" if n == 1 else "s")
 
 
+def read_probes(root: Path) -> dict:
+    return json.loads((root / "metrics/probes.json").read_text(encoding="utf-8"))
+
+
+def share(n: dict, right: str, total: str) -> str:
+    """Example: share({"a": 3953, "b": 3957}, "a", "b") == "0.999 (3953/3957)"; "n/a" with no case."""
+    return f"{n.get(right, 0) / n[total]:.3f} ({n.get(right, 0)}/{n[total]})" if n.get(total) else "n/a"
+
+
+RESOLVING = ("landmark", "room", "demonstrative", "ordinal", "name", "located", "cancel")
+# train+dev with the grounder of HEAD f7c1b12 (listed words only), on the set it built: history, not metrics/
+CLARIFY_BEFORE = ("1.000 (1608/1608)", "0 of 1608", "1.000 (1608/1608)", "0.025 (18/721)", "0.973 (253/260)",
+                  "0.991 (2263/2284)", "0.999 (3964/3968)", "0 of 1173")
+
+
+def clarify(root: Path) -> str:
+    """Asking back (metrics/probes.json clarify): grammar_nlu end to end on the constructed set, beside f7c1b12."""
+    groups = read_probes(root)["clarify"]
+    for n in groups.values():
+        n["resolved"] = sum(n.get(f"answer_{k}", 0) for k in RESOLVING)
+        n["resolved_ok"] = sum(n.get(f"answer_{k}_ok", 0) for k in RESOLVING)
+    rows = [("ambiguous by construction: asks", "≥ 0.95", lambda n: share(n, "asks", "ambiguous")),
+            ("ambiguous: guesses an atom", "0", lambda n: f"{n.get('guesses', 0)} of {n.get('ambiguous', 0)}"),
+            ("ambiguous: both candidates named in the question", "≥ 0.95", lambda n: share(n, "both_named", "ambiguous")),
+            ("unique referent (HuRIC's maps): asks", "≤ 0.02", lambda n: share(n, "unique_asked", "unique")),
+            ("the words pick one: grounded, not asked", "≥ 0.90", lambda n: share(n, "picked_right", "picked")),
+            ("absent and ambiguous told apart", "≥ 0.95", lambda n: share(n, "told_right", "told")),
+            ("resolved after one answer", "≥ 0.90", lambda n: share(n, "resolved_ok", "resolved")),
+            ("cancels that act", "0", lambda n: f"{n.get('cancel_acted', 0)} of {n.get('answer_cancel', 0)}")]
+    body = table(["figure", "target", "train+dev before (f7c1b12)", "train+dev", "test"],
+                 [[what, target, before, cell(groups["train+dev"]), cell(groups["test"])]
+                  for (what, target, cell), before in zip(rows, CLARIFY_BEFORE)])
+    n = groups["train+dev"]
+    return (body + f"\n\nLeft out of train+dev: {n.get('not_reached', 0)} cases not reached (frames without the element), "
+            f"{n.get('determiner', 0)} twins whose determiners decide, {n.get('attachment', 0)} with a landmark elsewhere "
+            f"in the sentence.")
+
+
+# the grounder of HEAD f7c1b12 (listed words only) on the same splits: accuracy, in the map, wrong atoms
+GROUNDING_BEFORE = {"train": ("0.916", "0.967", "36"), "dev": ("0.911", "0.981", "6"),
+                    "train+dev": ("0.916", "0.968", "42"), "test": ("0.909", "0.948", "2")}
+
+
+def grounding_gold(root: Path) -> str:
+    """The grounder alone on gold frames (metrics/probes.json grounding), beside the grounder of f7c1b12."""
+    rows = []
+    for split, g in read_probes(root)["grounding"].items():
+        accuracy, in_map, wrong = GROUNDING_BEFORE[split]
+        name = {"train+dev": "train + dev", "test": "test (once, at the end; never tuned on)"}.get(split, split)
+        rows.append([name, str(g["elements"]), f"{accuracy} -> {g['accuracy']:.3f}",
+                     f"{in_map} -> {g['in_map_right'] / g['in_map']:.3f} ({g['in_map_right']} of {g['in_map']})",
+                     f"{wrong} -> {g['wrong']} (in the map: {g['wrong_in_map']})"])
+    return table(["split", "gold elements with a grounded head", "grounding accuracy", "on gold atoms in the map",
+                  "wrong atoms"], rows)
+
+
+def determiners(root: Path) -> str:
+    """The determiner cases (metrics/probes.json determiners): grammar_nlu end to end, and the grounder alone."""
+    probes = read_probes(root)
+    end, gold = probes["determiners"], probes["determiners_gold_spans"]
+    what = {"indefinite": "indefinites with several fitting entities act, grounded to one of them",
+            "plural": 'plurals and "both" ground every fitting entity',
+            "superlative": "superlatives of place pick the nearest (farthest), the map holding the robot",
+            "definite": "definite singulars still ask"}
+    rows = [[text, "≥ 0.95", share(end["train+dev"], f"{k}_right", k), share(end["test"], f"{k}_right", k),
+             share(gold["train+dev"], f"{k}_right", k)] for k, text in what.items()]
+    return (table(["figure", "target", "train+dev", "test", "train+dev, the grounder alone (gold spans)"], rows)
+            + f"\n\n{end['train+dev']['not_reached']} of {end['train+dev']['cases']} train+dev cases are not reached "
+            f"end to end (grammar_nlu's frames lack the element), {end['test']['not_reached']} of {end['test']['cases']} "
+            "of test.")
+
+
+def realizer(root: Path) -> str:
+    """The realizer's round trip (metrics/probes.json realizer): same frames, per split."""
+    rows = [[split, f"{r['right']} of {r['commands']}", f3(r["right"] / r["commands"])]
+            for split, r in read_probes(root)["realizer"].items()]
+    return table(["split", "same frames", "share"], rows)
+
+
 TABLES: dict[str, Callable[[Path], str]] = {
     "results": results, "seed_spread": seed_spread, "test_split": test_split, "trust": trust, "map_test": map_test,
     "cv_methods": cv_methods, "cv_best": cv_best, "cv_pairs": cv_pairs, "cv_errors": cv_errors,
+    "clarify": clarify, "grounding_gold": grounding_gold, "determiners": determiners, "realizer": realizer,
 }
 GROUPS = {"cv": ["cv_methods", "cv_best", "cv_pairs"]}
 

@@ -24,9 +24,9 @@ Any method's frames will do: only the element values are read. Per value:
    pronoun is too (no atom: it is the same unknown thing, never an older one); "me" and "you"
    name the map's speaker (an entity answering to "me") and robot (type Robot, or answering to "you").
 
-Built on HuRIC's train split (scripts/check_grounding.py gives the figures on gold spans). The map is read
-through its index (robocmd.grounding.map_index), built once per SemanticMap object: pass the same object for
-every command and a map of thousands of entities grounds in milliseconds.
+Built on HuRIC's train split (stage probes gives the figures on gold spans: robocmd/evaluation/probes.py). The map
+is read through its index (robocmd.grounding.map_index), built once per SemanticMap object: pass the same object
+for every command and a map of thousands of entities grounds in milliseconds.
 """
 
 from __future__ import annotations

@@ -25,8 +25,8 @@ How a frame is said:
   the frame before it ("take the book that is in the kitchen") is not said again; one whose Theme is a relative
   pronoun and whose place is not said yet becomes a relative clause of that frame's object.
 Frames are joined with "and then" (the robot does them in this order), a statement and an action with "," / "and".
-On train and dev, the round trip (scripts/check_realizer.py) chose these: "two sinks are" over "there are two
-sinks" (+1 of 590), "grab" over "take" for Taking (+11 of 590).
+On train and dev, the round trip (stage probes: robocmd/evaluation/probes.py) chose these: "two sinks are" over
+"there are two sinks" (+1 of 590), "grab" over "take" for Taking (+11 of 590).
 
 ``question(readings)`` asks which reading the person meant, in the robot's voice ("me" becomes "you"):
 "Should I bring the book to the kitchen, or grab the book that is in the kitchen?"; one reading is a confirmation

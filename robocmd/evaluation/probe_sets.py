@@ -1,7 +1,7 @@
-"""Build issue 28's evaluation set from the corpus: maps made ambiguous or incomplete, and answers to the question.
+"""The probe sets, built from the splits by stage `probe_sets` (stages/probe_sets.py), scored by stage `probes`
+(robocmd.evaluation.probes): clarification (issue 28) and determiners (issue 40).
 
-    python scripts/build_clarify_set.py                 # data/clarify/{train,dev,test}.jsonl from data/split/
-    python scripts/eval_clarify.py                      # the figures (train and dev choose; test only reports)
+Clarification, ``clarify_cases``: maps made ambiguous or incomplete, and answers to the question.
 
 For each gold element of a split whose head is linked to an entity of the command's map (not a pronoun, not "me" or
 "you", not a state or a manner):
@@ -16,8 +16,8 @@ and, when the grounder names it on the gold spans of the unchanged map:
   sentence (gold: "take the cover" + Goal "on the bed"), a method may attach it to the element: ``attachment``,
   in neither rate; when the element's determiners decide among the two ("find a cup", "take the plates": an
   indefinite, a plural, a superlative; robocmd.grounding.determiners), ``determiner``, in neither rate either
-  (scripts/build_determiner_set.py measures those); each element is tagged ``bare`` (its
-  words are the head phrase alone: "the vase") or ``modified``;
+  (determiner_cases measures those); each element is tagged ``bare`` (its words are the head phrase alone:
+  "the vase") or ``modified``;
 - ``named``: the same twin, which has one more name, an adjective before its first name ("red mug"), so that
   a name tells the two apart;
 - ``triple``: two twins side by side, far away, and a new landmark between them, for "still several";
@@ -37,19 +37,31 @@ Answers (``follow_ups``; ``expect``: the atom it should ground, "cancel", "again
 - malformed: "", 42 (an error, never a crash);
 - absent: "it is on the L" / "it's in the R" (located), "never mind".
 Seeded; every choice is a function of the record, so the set is the same on every run.
+
+Determiners, ``determiner_cases``: maps where two entities fit the words, and what the words say.
+
+For each gold element of a split on which clarify_cases builds its twins (a gold element linked to a thing of the
+map, grounded right on the gold spans), whose value is a bare definite ("the vase": "the" and the head phrase, nothing
+after it, its last word not a plural: "the plates" is already "every one") in a frame with no Source, Location or
+Ground (a landmark there would pick one), the map gets a twin of the gold entity (same type and names, a new atom, far
+from every entity: _twin), and the sentence one of four rewrites of the value:
+- ``indefinite``: "a vase" / "an apple": expect an action, grounded to one of the two;
+- ``plural``: "both vases": expect both atoms, a list;
+- ``superlative``: "the closest vase" and "the farthest vase", only where the map holds one robot: expect the
+  one nearer (farther from) the robot;
+- ``definite``: "the vase", unchanged: expect a question, as before.
+The gold frames carry the rewritten value, so the cases serve the grounder alone (--spans gold) and end to end.
+Deterministic: every case is a function of its record.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import random
 import re
-import sys
-from pathlib import Path
 
 from robocmd.corpus.huric import gold_command
-from robocmd.corpus.jsonl import read_jsonl
+from robocmd.grounding.describe import spoken_name
 from robocmd.grounding.determiners import quantity
 from robocmd.grounding.ground import WHERE_ROLES, ground
 from robocmd.grounding.map_index import use_vocabulary
@@ -57,15 +69,11 @@ from robocmd.grounding.mention import read_mention
 from robocmd.grounding.names import EntityNames
 from robocmd.grounding.relations import NEAR_DISTANCE, distance
 from robocmd.grounding.status import NOT_THINGS
-from robocmd.grounding.type_vocabulary import read_type_vocabulary
-from robocmd.grounding.words import ROBOT_WORDS, SPEAKER_WORDS, entity_names, is_person, is_room
+from robocmd.grounding.words import (ROBOT_WORDS, SPEAKER_WORDS, entity_names, is_person, is_robot, is_room, singular,
+                                     words)
 from robocmd.language.command import element_values
 from robocmd.language.semantic_map import SemanticMap
 
-# the type vocabulary the parser grounds with (the lexicon stage's, counted on train): an absent thing is one no
-# entity names by it either
-LEXICON = Path("data/lexicon.json")
-VOCABULARY = read_type_vocabulary(json.loads(LEXICON.read_text(encoding="utf-8"))) if LEXICON.is_file() else None
 ADJECTIVES = ("red", "blue", "old", "small", "big", "green", "white", "black")
 CANCELS = ("never mind", "forget it", "no", "cancel that", "no thanks, forget it", "stop", "nevermind",
            "forget about it", "don't bother")
@@ -91,7 +99,10 @@ def targets(record: dict, semantic_map: SemanticMap):
                 yield gold, i, element, k, value, entity, k < len(said) and said[k] == entity.atom
 
 
-def build(records: list[dict], split: str, seed: int = 28) -> list[dict]:
+def clarify_cases(records: list[dict], split: str, vocabulary: dict[str, set[str]] | None,
+                  seed: int = 28) -> list[dict]:
+    """The clarification cases of one split (module docstring), numbered ``<split>-<n>``; ``vocabulary``: the
+    lexicon's type vocabulary, which the parser grounds with (an absent thing is one no entity names by it either)."""
     cases = []
     for record in records:
         semantic_map = SemanticMap.from_json(record["map"])
@@ -108,7 +119,7 @@ def build(records: list[dict], split: str, seed: int = 28) -> list[dict]:
             if not right:  # the twins and the absent cases are built on what the grounder names as it is
                 continue
             cases += _twins(base, record, semantic_map, entity, element, i, shape, rng)
-            cases.append(_absent(base, record, semantic_map, entity, mention, rng))
+            cases.append(_absent(base, record, semantic_map, entity, mention, rng, vocabulary))
     for n, case in enumerate(cases):
         case["case"] = f"{split}-{n}"
     return cases
@@ -181,13 +192,13 @@ def _answers(semantic_map: SemanticMap, entity, twin: dict, rng) -> list[dict]:
     return out
 
 
-def _absent(base, record, semantic_map: SemanticMap, entity, mention, rng) -> dict:
+def _absent(base, record, semantic_map: SemanticMap, entity, mention, rng, vocabulary) -> dict:
     gone = {id(entity)} | {id(e) for e in semantic_map.entities if entity_names(e) & entity_names(entity)}
     # every entity the head names, listed or by meaning (robocmd.grounding.meaning): once the listed ones are gone
     # a synonym, a kind of it or a word of its type may name another, so again until nothing is named
     for _ in range(8):
         left = SemanticMap(tuple(e for e in semantic_map.entities if id(e) not in gone))
-        use_vocabulary(left, VOCABULARY)
+        use_vocabulary(left, vocabulary)
         named = EntityNames(left, {}).named(mention.head)[0]
         if not named:
             break
@@ -267,7 +278,6 @@ def _name_words(entity, mention) -> tuple[str, ...]:
 
 
 def _say(entity) -> str:
-    from robocmd.grounding.describe import spoken_name
     return spoken_name(entity)
 
 
@@ -276,27 +286,58 @@ def _dist_xyz(entity, xyz: dict) -> float:
     return ((c.x - xyz["x"]) ** 2 + (c.y - xyz["y"]) ** 2 + (c.z - xyz["z"]) ** 2) ** 0.5
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--split-dir", type=Path, default=Path("data/split"))
-    ap.add_argument("--out", type=Path, default=Path("data/clarify"))
-    args = ap.parse_args(argv)
-    args.out.mkdir(parents=True, exist_ok=True)
-    for split in ("train", "dev", "test"):
-        path = args.split_dir / f"{split}.jsonl"
-        if not path.is_file():
-            print(f"build_clarify_set: {path} is missing; run `python stages/convert.py && python stages/split.py`",
-                  file=sys.stderr)
-            return 1
-        cases = build(read_jsonl(path), split)
-        (args.out / f"{split}.jsonl").write_text("".join(json.dumps(c) + "\n" for c in cases), encoding="utf-8")
-        kinds = {}
-        for c in cases:
-            kinds[c["kind"]] = kinds.get(c["kind"], 0) + 1
-        print(f"{split}: {len(cases)} cases ({', '.join(f'{k} {v}' for k, v in sorted(kinds.items()))}), "
-              f"{sum(len(c.get('follow_ups', [])) for c in cases)} answers -> {args.out / (split + '.jsonl')}")
-    return 0
+# ---- determiners
+
+WHERE = ("Source", "Location", "Ground")
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def plural(word: str) -> str:
+    """Example: plural("glass") == "glasses", plural("battery") == "batteries", plural("mug") == "mugs"."""
+    if word.endswith(("s", "x", "z", "ch", "sh")):
+        return word + "es"
+    if word.endswith("y") and word[-2:-1] not in tuple("aeiou"):
+        return word[:-1] + "ies"
+    return word + "s"
+
+
+def determiner_cases(records: list[dict], split: str) -> list[dict]:
+    """The determiner cases of one split (module docstring), numbered ``<split>-<n>``."""
+    cases = []
+    for record in records:
+        semantic_map = SemanticMap.from_json(record["map"])
+        robots = [e for e in semantic_map.entities if is_robot(e)]
+        for gold, i, element, k, value, entity, right in targets(record, semantic_map):
+            said = words(value)
+            mention = read_mention(value)
+            # a plural already ("the plates", "the keys") has no singular to rewrite: left out
+            if not right or said != ["the", *mention.head] or mention.rest or singular(said[-1]) != said[-1] or isinstance(
+                    gold["frames"][i]["elements"][element], list) or set(WHERE) & set(gold["frames"][i]["elements"]):
+                continue
+            found = re.search(r"(?<![a-z])" + re.escape(value) + r"(?![a-z])", record["sentence"], flags=re.IGNORECASE)
+            if found is None:
+                continue
+            twin = _twin(entity, semantic_map, 1)
+            raw_map = _map_with(record["map"], [twin])
+            head = " ".join(mention.head)
+            last = mention.head[-1]
+            variants = [("indefinite", f"{'an' if head[0] in 'aeiou' else 'a'} {head}", "one"),
+                        ("plural", "both " + " ".join([*mention.head[:-1], plural(last)]), "both"),
+                        ("definite", f"the {head}", "ask")]
+            if len(robots) == 1:
+                twin_entity = SemanticMap.from_json({"entities": [twin]}).entities[0]
+                near = sorted([entity, twin_entity], key=lambda e: distance(e, robots[0]))
+                if distance(near[0], robots[0]) != distance(near[1], robots[0]):
+                    variants += [("superlative", f"the closest {head}", near[0].atom),
+                                 ("superlative", f"the farthest {head}", near[1].atom)]
+            for kind, new_value, expect in variants:
+                sentence = record["sentence"][: found.start()] + new_value + record["sentence"][found.end():]
+                frames = json.loads(json.dumps(gold["frames"]))
+                frames[i]["elements"][element] = new_value
+                cases.append({"split": split, "id": record["id"], "kind": kind, "sentence": sentence,
+                              "gold": {"frames": frames}, "map": raw_map,
+                              "target": {"frame": i, "element": element, "index": k, "value": new_value,
+                                         "atom": entity.atom},
+                              "twin": twin["atom"], "expect": expect})
+    for n, case in enumerate(cases):
+        case["case"] = f"{split}-{n}"
+    return cases
