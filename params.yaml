@@ -18,7 +18,7 @@ lexicon:
   train: data/split/train.jsonl   # the grammar NLU's lexicon is counted on the TRAINING split only
   output: data/lexicon.json
   prior_verbs: grammars/frame_verbs.tsv   # FrameNet's verbs of each frame, added where training never saw the verb
-                                          # (5-fold CV on train, scripts/cv_nlu.py: EM 0.736 -> 0.753, with the map
+                                          # (5-fold CV on train, scripts/cv_nlu.py of 096c889: EM 0.736 -> 0.753, with the map
                                           # 0.761 -> 0.778; commands without frames 1.9 % -> 0)
 
 train:  # LoRA SFT with TRL (robocmd/llm/training.py: TrainConfig documents every field)
@@ -73,7 +73,7 @@ infer:
     lone_words: true    # a word training saw only as a whole one-word element ("quickly", a Manner) does not end a noun
                         # phrase ("walk to the stairs quickly"): guided_map +2, none lost (CV, as above)
     map_weight: 3.0     # with the robot's map: weight of the readings' map consistency (robocmd/grounding/map_fit.py); 0 = off.
-                        # 5-fold CV on train (scripts/cv_nlu.py --map): EM 0.736 at 0, 0.750 at 1, 0.761 at 3 and 4, 0.755 at 6
+                        # 5-fold CV on train (scripts/cv_nlu.py --map, last in 096c889): EM 0.736 at 0, 0.750 at 1, 0.761 at 3 and 4, 0.755 at 6
     confidence_power: 2.6    # calibration: confidence = raw ** power, fitted on dev commands (scripts/tune_confidence.py)
     min_confidence: 0.0574     # chosen on dev (calibrated scale) among the thresholds that turn away <= 0.03 of the
                                # training commands out of fold (scripts/tune_confidence.py): dev false action 0.011,

@@ -154,7 +154,7 @@ class GuidedMethod:
         # the answer's confidence: when the two sides agree, their mean; when they differ, half the winner's. On the
         # 5-fold CV the winner of a disagreement is right half the time (106 of 210, against 411 of 446 agreements),
         # and this rule took the pooled cross-fitted ECE from 0.075 to 0.022
-        # (scripts/analysis/guided_calibration_designs.py)
+        # (scripts/analysis/guided_calibration_designs.py, last in 506882d)
         confidence = (confidences["grammar_nlu"] + confidences["constrained"]) / 2 if agree else confidences[chose] / 2
         return result(winner["output"], winner["command"], attempts, confidence)
 

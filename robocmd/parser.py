@@ -27,7 +27,7 @@ What the parser adds to every method:
   (robocmd.llm.training.sft_examples) and the lexicon count (stages/lexicon.py, stages/cv_infer.py) strip
   them too, so that the methods learn the surface they are given. The trace keeps the normalized
   text as ``normalized``, and what the method saw as ``stripped`` when it differs. ``wrappers=False``
-  leaves them (measurements: scripts/measure_wrappers.py);
+  leaves them (measurements: scripts/measure_wrappers.py, last in 13fd520);
 - groundings, when the robot gives its semantic map (robocmd.grounding; grammars/groundings.md): the
   checked command gains ``"groundings"``, the atom of each element the map names. A malformed map
   answers ``{"frames": []}`` with an attempt of kind "input" saying what is wrong. Without a map the

@@ -25,7 +25,7 @@ The order of the tests is the design:
    first ("did you ..."), a subject with a past tense, a perfect or a progressive ("i closed", "he has taken",
    "mom is cooking"), a habit, an ability, an infinitive or a gerund subject.
 The cues are linguistic (verb forms, closed word classes), so that commands stay commands: every HuRIC train
-and dev command is a "request" here (scripts/check_speech_acts.py prints the figures).
+and dev command is a "request" here (scripts/check_speech_acts.py, last in 5bf66b6, printed the figures).
 
 Example:
     >>> classify("do n't open the fridge".split())
