@@ -68,7 +68,7 @@ infer:
     memo_size: 4096     # per-sentence result cache
     pool_prepositions: [Path]  # an element whose prepositions in one frame open it in every frame that has it opened by
                                # one: "by", "via" open Motion's Paths, so an Arriving Path too. Chosen on the CV's out-of-fold
-                               # train+dev answers (scripts/analysis/replay_guided.py): guided_map +1, none lost; every
+                               # train+dev answers (stages/cv_replay.py): guided_map +1, none lost; every
                                # element ([]: all) lost 3 Goals ("follow the person in front of you")
     lone_words: true    # a word training saw only as a whole one-word element ("quickly", a Manner) does not end a noun
                         # phrase ("walk to the stairs quickly"): guided_map +2, none lost (CV, as above)
@@ -149,7 +149,7 @@ infer:
     speculative: true
     draft_hint: true       # the grammar's parse as the decoder's draft (speculative decoding: same output, fewer passes)
     gate:                  # the decoder only where it can change the answer (robocmd/decoder_gate.py); enabled: false = on every command
-      enabled: true        # chosen out of fold on the CV's 590 train and dev commands (scripts/analysis/replay_gate.py)
+      enabled: true        # chosen out of fold on the CV's 590 train and dev commands (stages/cv_replay.py)
       min_confidence: 0.95         # a whole parse at or above it (the grammar's calibrated confidence) stands alone
       min_map_fit: 0               # ... unless the map contradicts it (a fit below this)
       min_abstain_confidence: 0.75 # the grammar's sure abstention (no action verb, no statement) stands alone

@@ -49,3 +49,12 @@ stages:
       - plots/cv_reliability.png: {cache: false}   # accuracy against cross-fitted confidence, per method
       - plots/cv_trust_risk.png: {cache: false}
       - plots/cv_trust_epsilon.png: {cache: false}
+  cv_replay:  # guided replayed on the stored decoder replies: its decoder gate chosen out of fold, and the replay check
+    wdir: ..
+    cmd: python stages/cv_replay.py
+    params: [cv, infer.guided, infer.grammar_nlu, lexicon.prior_verbs]
+    deps: [stages/cv_replay.py, stages/_cv.py, stages/_params.py, robocmd, grammars, data/cv, data/huric.jsonl,
+           data/split/test.jsonl, data/split/noncommands_dev.jsonl, data/split/noncommands_test.jsonl,
+           data/lexicon.json]
+    metrics:
+      - metrics/cv_replay.json: {cache: false}   # the gate per fold, out of fold, shipped; stored against replayed

@@ -12,7 +12,7 @@ decides, from the grammar's side alone and before the decoder runs, whether the 
   confidence is at least ``min_abstain_confidence``: the decoder could only turn a non-command into an action.
   Prohibitions, reports and mentions never reach guided (robocmd.text.speech_act runs first in the parser).
 
-The thresholds are chosen out of fold on the CV's 590 train and dev commands (scripts/analysis/replay_gate.py)
+The thresholds are chosen out of fold on the CV's 590 train and dev commands (stages/cv_replay.py)
 and live in params.yaml (``infer.guided.gate``); ``enabled: false`` runs the decoder on every command, as before.
 A gated answer is the parse, exactly. Its confidence is the grammar's calibrated one times ``confidence_scale``, the
 share the unseen decoder would have taken off (guided's confidence is the mean of its two sides where they agree,

@@ -130,7 +130,7 @@ class GuidedMethod:
                 and len(parse["command"]["frames"]) == len(reply["command"]["frames"]):
             # chosen on dev with maps (docs/grounding.md): 47 of 59 against 46 for confidence alone. The fit is a
             # sum over frames, so only answers with as many frames compare: on the CV's out-of-fold train+dev
-            # answers 2 won, 0 lost (scripts/analysis/replay_guided.py)
+            # answers 2 won, 0 lost (stages/cv_replay.py)
             fit = MapFit(semantic_map)
             fits = {"grammar_nlu": fit(parse["command"]), "constrained": fit(reply["command"])}
             if fits["grammar_nlu"] != fits["constrained"]:
@@ -139,7 +139,7 @@ class GuidedMethod:
                 and extends(parse["command"], reply["command"]):
             # the decoder dropped words that the grammar's whole parse reads into its elements ("go quickly to the
             # corner": no Manner); HuRIC annotates every word of a span. Out of fold on the 590 train and dev
-            # commands, with the map: 3 commands changed, 2 won, 0 lost (scripts/analysis/replay_guided.py)
+            # commands, with the map: 3 commands changed, 2 won, 0 lost (stages/cv_replay.py)
             chose = "grammar_nlu"
         winner = parse if chose == "grammar_nlu" else reply
         # each side's trace is kept under its method's name: a grammar no-parse is not a failure of guided
