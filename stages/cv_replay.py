@@ -60,7 +60,7 @@ class StoredReplies:
     """One fold's constrained decoder, answering with the replies the CV stored (its raw, uncalibrated confidence:
     guided's side_confidence raises it to llm_power)."""
 
-    class options:  # noqa: N801 -- GuidedMethod reads decoder.options.draft_hint
+    class options:
         draft_hint = False
 
     def __init__(self, rows: list[dict]):

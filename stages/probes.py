@@ -20,8 +20,15 @@ from _params import PARAMS, ROOT
 
 from robocmd import config
 from robocmd.corpus.jsonl import read_jsonl, write_json
-from robocmd.evaluation.probes import (clarify_counts, determiner_counts, frame_names, gold_results,
-                                       grounding_counts, grounding_failures, round_trip_counts)
+from robocmd.evaluation.probes import (
+    clarify_counts,
+    determiner_counts,
+    frame_names,
+    gold_results,
+    grounding_counts,
+    grounding_failures,
+    round_trip_counts,
+)
 from robocmd.grounding.type_vocabulary import read_type_vocabulary
 from robocmd.language.semantic_map import SemanticMap
 from robocmd.nlu.grammar_nlu import GrammarNLU

@@ -12,9 +12,9 @@ from conftest import ROOT
 
 sys.path.insert(0, str(ROOT / "stages"))
 
-import cv_replay  # noqa: E402
+import cv_replay
 
-from robocmd.decoder_gate import DecoderGate  # noqa: E402
+from robocmd.decoder_gate import DecoderGate
 
 PARSE = {"attempts": [{"kind": "grammar"}], "command": {"frames": [{"frame": "Taking", "elements": {}}]}}
 

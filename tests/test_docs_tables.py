@@ -14,6 +14,8 @@ import shutil
 import pytest
 from conftest import ROOT
 
+from robocmd.evaluation import tables
+
 spec = importlib.util.spec_from_file_location("docs_tables", ROOT / "scripts/docs_tables.py")
 docs_tables = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(docs_tables)
@@ -79,7 +81,7 @@ def test_the_seed_spread_table(project):
     """Skipped with a line until metrics/seed_spread.json exists; then mean [min, max] per method, by hand:
     test EM values 0.697, 0.712, 0.682 -> mean 0.697, min 0.682, max 0.712."""
     (project / "metrics/seed_spread.json").unlink(missing_ok=True)   # the committed sweep, if any, set aside
-    assert docs_tables.seed_spread(project).startswith("_No seed spread yet")
+    assert tables.seed_spread(project).startswith("_No seed spread yet")
     spread = {"seeds": [42, 43, 44], "precision": "fp32",
               "methods": {"finetuned": {"test_em": {"mean": 0.697, "min": 0.682, "max": 0.712,
                                                     "values": [0.697, 0.712, 0.682]},
@@ -87,7 +89,7 @@ def test_the_seed_spread_table(project):
                                                    "values": [0.678, 0.712, 0.712]}},
                           "guided": {"test_em": {"mean": 0.7, "min": 0.7, "max": 0.7, "values": [0.7, 0.7, 0.7]}}}}
     (project / "metrics/seed_spread.json").write_text(json.dumps(spread))
-    assert docs_tables.seed_spread(project) == (
+    assert tables.seed_spread(project) == (
         "Training seeds 42, 43, 44, fp32; mean [min, max] over the seeds:\n\n"
         "| method | test EM mean [min, max] | dev EM mean [min, max] |\n|---|---|---|\n"
         "| `finetuned` | 0.697 [0.682, 0.712] | 0.701 [0.678, 0.712] |\n"
@@ -97,11 +99,29 @@ def test_the_seed_spread_table(project):
 
 def test_known_answers():
     """interval and f3 round half the usual way on the unrounded figure: 43/66 = 0.65151... -> 0.652."""
-    assert docs_tables.f3(43 / 66) == "0.652" and docs_tables.f3(None) == "—"
-    assert docs_tables.interval(46 / 66, 39 / 66, 53 / 66) == "0.697 [0.591, 0.803]"
-    assert docs_tables.table(["a", "b"], [["1", "2"]]) == "| a | b |\n|---|---|\n| 1 | 2 |"
+    assert tables.f3(43 / 66) == "0.652" and tables.f3(None) == "—"
+    assert tables.interval(46 / 66, 39 / 66, 53 / 66) == "0.697 [0.591, 0.803]"
+    assert tables.table(["a", "b"], [["1", "2"]]) == "| a | b |\n|---|---|\n| 1 | 2 |"
 
 
 def test_an_unknown_table_fails_naming_the_page(tmp_path):
     with pytest.raises(SystemExit, match="docs/x.md: table 'nope' is unknown"):
         docs_tables.render_page("<!-- table nope: x -->\n<!-- end table nope -->", tmp_path, "docs/x.md")
+
+
+def test_a_moved_probe_count_is_caught(project):
+    """One ambiguous twin of train+dev no longer asked: the clarification table is stale, and only it; its cell reads
+    asks of ambiguous, three places and the counts."""
+    path = project / "metrics/probes.json"
+    probes = json.loads(path.read_text())
+    n = probes["clarify"]["train+dev"]
+    n["asks"] -= 1
+    path.write_text(json.dumps(probes))
+    assert docs_tables.stale(project) == ["README.md: table clarify"]
+    row = next(line for line in docs_tables.TABLES["clarify"](project).splitlines() if line.startswith("| ambiguous by"))
+    assert f"| {(n['asks']) / n['ambiguous']:.3f} ({n['asks']}/{n['ambiguous']}) |" in row
+
+
+def test_share_by_hand():
+    assert tables.share({"right": 3953, "total": 3957}, "right", "total") == "0.999 (3953/3957)"
+    assert tables.share({"total": 0}, "right", "total") == "n/a"

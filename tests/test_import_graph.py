@@ -28,7 +28,7 @@ LAYERS = [
                                                # the decoder only where it can change the answer; typed options of every
                                                # part; act or ask (the reading sets)
     {"robocmd.parser"},                        # the facade robots call
-    {"robocmd.cli", "robocmd.inputs"},         # the command line
+    {"robocmd.cli", "robocmd.inputs", "robocmd.benchmark"},   # the command line; the benchmarks' harness (scripts/bench.py)
 ]
 
 

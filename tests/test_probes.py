@@ -11,8 +11,14 @@ from conftest import entity_xml, hrc, semantic_map_xml, write_corpus
 
 from robocmd.corpus.huric import read_corpus
 from robocmd.evaluation.probe_sets import clarify_cases, determiner_cases, plural
-from robocmd.evaluation.probes import (clarify_counts, determiner_counts, gold_results, grounding_counts,
-                                       round_trip_counts, target_ref)
+from robocmd.evaluation.probes import (
+    clarify_counts,
+    determiner_counts,
+    gold_results,
+    grounding_counts,
+    round_trip_counts,
+    target_ref,
+)
 
 MAP = semantic_map_xml([entity_xml("mug_1484050000001", "Mug", ["mug"], (1.0, 0.0, 0.0)),
                         entity_xml("table_1484050000002", "Table", ["table"], (1.5, 0.0, 0.0), support="true"),

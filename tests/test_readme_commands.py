@@ -132,8 +132,9 @@ def params_key_exists(key: str) -> bool:
 
 
 @cache
-def script_help(script: str) -> str:
-    done = subprocess.run([sys.executable, script, "--help"], cwd=ROOT, capture_output=True, text=True, timeout=300,
+def script_help(script: str, *subcommand: str) -> str:
+    done = subprocess.run([sys.executable, script, *subcommand, "--help"], cwd=ROOT, capture_output=True, text=True,
+                          timeout=300,
                           env={"PATH": "/usr/bin:/bin"})  # scripts import the installed (editable) package
     assert done.returncode == 0, f"{script} --help failed: {done.stderr[-500:]}"
     return done.stdout
@@ -153,7 +154,9 @@ def check_python(argv: list[str]) -> None:
     assert (ROOT / script).is_file(), f"{script} does not exist"
     flags = [w.split("=")[0] for w in rest if w.startswith("--")]
     if flags and script.startswith("scripts/"):
-        missing = [f for f in flags if f not in script_help(script)]
+        # a script of subcommands (scripts/bench.py nlu --repeat 3): the flags are the subcommand's
+        subcommand = rest[:1] if rest and not rest[0].startswith("-") and "=" not in rest[0] else []
+        missing = [f for f in flags if f not in script_help(script, *subcommand)]
         assert not missing, f"{script} has no option {missing}"
 
 
@@ -204,7 +207,7 @@ def test_the_walk_finds_the_commands_of_every_page():
     assert any(line.startswith("bash scripts/setup.sh ") for line in readme)
     lines = [line for _, line in page_commands()]
     assert any(line.startswith(".venv/bin/robocmd parse --input one.txt") for line in lines)   # an indented $ line
-    assert any(line.startswith("taskset -c 0 .venv/bin/python scripts/bench_nlu.py") for line in lines)   # a table's
+    assert any(line.startswith("taskset -c 0 .venv/bin/python scripts/bench.py nlu") for line in lines)   # a table's
     assert commands("X=1 python a.py --n 3 && echo hi  # note") == [["python", "a.py", "--n", "3"], ["echo", "hi"]]
     assert commands("taskset -c 0 .venv/bin/python a.py") == [[".venv/bin/python", "a.py"]]
 

@@ -6,7 +6,7 @@ stopping, padding and caching rules, and one place where the constraint plugs in
 
 Prompts are rendered with the tokenizer's chat template (``add_generation_prompt``), sorted
 by length and generated in batches, then returned in input order. Speed on a small CPU
-comes from these, measured in scripts/bench_latency.py and scripts/bench_infer.py:
+comes from these, measured in scripts/bench.py latency and scripts/bench.py infer:
 - batching: one forward pass serves ``batch_size`` commands;
 - the shared prefix: every prompt starts with the same system turn (~80 of ~100 prompt
   tokens). Its key/value cache is computed once per process and model (``warm_prefix``, or
@@ -140,7 +140,7 @@ def _progress(total: int, desc: str, enabled: bool | None):
 # do not draft at all (a batch of 656 HuRIC commands took 92 s with drafts, 68 s without), and a batch's last rows do.
 SPECULATION_POSITIONS = 64
 
-# The cost of one forward pass beyond its token positions, in positions (bench_latency.py: a pass of
+# The cost of one forward pass beyond its token positions, in positions (scripts/bench.py latency: a pass of
 # one 33-row step costs about as much as ~12 extra positions). A step feeds each row up to ``width``
 # of its forced tokens; a wide step pads the rows that have fewer, so the width is the one that
 # feeds the most tokens per unit of cost: one command alone takes all its forced tokens at once.

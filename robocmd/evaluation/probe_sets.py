@@ -69,8 +69,16 @@ from robocmd.grounding.mention import read_mention
 from robocmd.grounding.names import EntityNames
 from robocmd.grounding.relations import NEAR_DISTANCE, distance
 from robocmd.grounding.status import NOT_THINGS
-from robocmd.grounding.words import (ROBOT_WORDS, SPEAKER_WORDS, entity_names, is_person, is_robot, is_room, singular,
-                                     words)
+from robocmd.grounding.words import (
+    ROBOT_WORDS,
+    SPEAKER_WORDS,
+    entity_names,
+    is_person,
+    is_robot,
+    is_room,
+    singular,
+    words,
+)
 from robocmd.language.command import element_values
 from robocmd.language.semantic_map import SemanticMap
 
