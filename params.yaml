@@ -18,7 +18,7 @@ lexicon:
   train: data/split/train.jsonl   # the grammar NLU's lexicon is counted on the TRAINING split only
   output: data/lexicon.json
   prior_verbs: grammars/frame_verbs.tsv   # FrameNet's verbs of each frame, added where training never saw the verb
-                                          # (5-fold CV on train, scripts/cv_nlu.py: EM 0.736 -> 0.753, with the map
+                                          # (5-fold CV on train, scripts/cv_nlu.py of 096c889: EM 0.736 -> 0.753, with the map
                                           # 0.761 -> 0.778; commands without frames 1.9 % -> 0)
 
 train:  # LoRA SFT with TRL (robocmd/llm/training.py: TrainConfig documents every field)
@@ -68,12 +68,12 @@ infer:
     memo_size: 4096     # per-sentence result cache
     pool_prepositions: [Path]  # an element whose prepositions in one frame open it in every frame that has it opened by
                                # one: "by", "via" open Motion's Paths, so an Arriving Path too. Chosen on the CV's out-of-fold
-                               # train+dev answers (scripts/analysis/replay_guided.py): guided_map +1, none lost; every
+                               # train+dev answers (stages/cv_replay.py): guided_map +1, none lost; every
                                # element ([]: all) lost 3 Goals ("follow the person in front of you")
     lone_words: true    # a word training saw only as a whole one-word element ("quickly", a Manner) does not end a noun
                         # phrase ("walk to the stairs quickly"): guided_map +2, none lost (CV, as above)
     map_weight: 3.0     # with the robot's map: weight of the readings' map consistency (robocmd/grounding/map_fit.py); 0 = off.
-                        # 5-fold CV on train (scripts/cv_nlu.py --map): EM 0.736 at 0, 0.750 at 1, 0.761 at 3 and 4, 0.755 at 6
+                        # 5-fold CV on train (scripts/cv_nlu.py --map, last in 096c889): EM 0.736 at 0, 0.750 at 1, 0.761 at 3 and 4, 0.755 at 6
     confidence_power: 2.6    # calibration: confidence = raw ** power, fitted on dev commands (scripts/tune_confidence.py)
     min_confidence: 0.0574     # chosen on dev (calibrated scale) among the thresholds that turn away <= 0.03 of the
                                # training commands out of fold (scripts/tune_confidence.py): dev false action 0.011,
@@ -149,7 +149,7 @@ infer:
     speculative: true
     draft_hint: true       # the grammar's parse as the decoder's draft (speculative decoding: same output, fewer passes)
     gate:                  # the decoder only where it can change the answer (robocmd/decoder_gate.py); enabled: false = on every command
-      enabled: true        # chosen out of fold on the CV's 590 train and dev commands (scripts/analysis/replay_gate.py)
+      enabled: true        # chosen out of fold on the CV's 590 train and dev commands (stages/cv_replay.py)
       min_confidence: 0.95         # a whole parse at or above it (the grammar's calibrated confidence) stands alone
       min_map_fit: 0               # ... unless the map contradicts it (a fit below this)
       min_abstain_confidence: 0.75 # the grammar's sure abstention (no action verb, no statement) stands alone

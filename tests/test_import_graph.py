@@ -28,8 +28,8 @@ LAYERS = [
                                                # the decoder only where it can change the answer; typed options of every
                                                # part; act or ask (the reading sets)
     {"robocmd.parser"},                        # the facade robots call
-    {"robocmd.cli", "robocmd.inputs",          # the command line; the GPSR scorer's command line loads a parser,
-     "robocmd.evaluation.gpsr"},               # so it stands here, above the rest of robocmd.evaluation
+    {"robocmd.cli", "robocmd.inputs",          # the command line; the benchmarks' harness (scripts/bench.py); the GPSR
+     "robocmd.benchmark", "robocmd.evaluation.gpsr"},  # scorer's command line loads a parser, so it stands here too
 ]
 
 
