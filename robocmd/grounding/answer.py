@@ -40,12 +40,6 @@ ANY = frozenset({"either", "either one", "either of them", "any", "any one", "an
                  "either is fine", "any is fine", "any will do", "either will do", "whatever"})
 NONE = frozenset({"none", "neither", "none of them", "neither of them", "neither one", "not those", "not these",
                   "another one", "a different one", "some other one", "none of those", "neither of those"})
-ORDINALS = {"first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5, "sixth": 6, "seventh": 7, "eighth": 8,
-            "ninth": 9, "tenth": 10, "1st": 1, "2nd": 2, "3rd": 3, "4th": 4, "5th": 5, "former": 1}
-LAST = frozenset({"last", "latter", "final"})
-NUMBERED = frozenset({"number", "option", "no", "choice"})  # "number two", "option 2"
-COUNT_WORDS = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
-               "nine": 9, "ten": 10}
 NEAREST = frozenset({"closest", "nearest", "closer", "nearer"})
 FARTHEST = frozenset({"farthest", "furthest", "farther", "further"})
 # Words around the content of an answer that say nothing about which one ("i mean the one ...", "yes, it's ...").
@@ -76,7 +70,7 @@ def read_answer(answer: str, clarification: dict, names: EntityNames) -> Answer:
     if _strip(core) in NONE:
         return Answer("none", (), f"None of them, then. I can't see another {clarification['words']}.")
     if candidates:
-        position = _ordinal(said, len(candidates))
+        position = answer_words.ordinal(said, len(candidates))
         if position is not None:
             if not 1 <= position <= len(candidates):
                 return Answer("none", (), f"There are only {len(candidates)}.")
@@ -159,23 +153,6 @@ def _phrases(said: list[str]) -> tuple[list[str], list[tuple[str, list[str]]]]:
         elif word not in FILLERS and word not in DETERMINERS:
             (places[-1][1] if places else head).append(word)
     return head, [(link, p) for link, p in places if p]
-
-
-def _ordinal(said: list[str], count: int) -> int | None:
-    for i, word in enumerate(said):
-        if word in ORDINALS:
-            return ORDINALS[word]
-        if word in LAST:
-            return count
-        if word in NUMBERED and i + 1 < len(said):
-            following = said[i + 1]
-            if following.isdigit():
-                return int(following)
-            if following in COUNT_WORDS:
-                return COUNT_WORDS[following]
-    if len(said) == 1 and said[0].isdigit():
-        return int(said[0])
-    return None
 
 
 def _at_landmark(candidates: list[Entity], landmarks: list[Entity], described: dict) -> list[Entity]:

@@ -42,6 +42,9 @@ import functools
 import re
 
 from robocmd.language.command import GRAMMARS_DIR, element_values, load_action_list
+from robocmd.text.unable import VOICE
+from robocmd.text.word_classes import PARTICLES as ENGLISH_PARTICLES
+from robocmd.text.word_classes import PREPOSITIONS as ENGLISH_PREPOSITIONS
 
 __all__ = ["STATEMENT_FRAMES", "VERBS", "confirmation", "frame_verbs", "question", "realize", "still_question",
            "verbs_from_lexicon"]
@@ -60,23 +63,18 @@ STATEMENT_FRAMES = frozenset({"Being_located", "Being_in_category"})
 ADDRESSEE_WORDS = frozenset({"you", "'s"})   # "can you bring ...", "let 's go ..."
 DOERS = frozenset({"Agent", "Donor", "Inspector", "Perceiver", "Cognizer", "Theme"})
 RECEIVERS = frozenset({"Beneficiary", "Recipient"})
-# Words that open an element as a preposition ("to me" against the bare "me").
-PREPOSITIONS = frozenset("to into onto in inside on at near from for with towards toward next by through along "
-                         "across around over under below above behind beside between via past off within outside "
-                         "of".split())
-# One-word elements that English says next to the verb, as the particle of a phrasal verb.
-PARTICLES = frozenset("on off up down back forward forwards backward backwards around away out in over left right "
-                      "straight".split())
+# Words that open an element as a preposition ("to me" against the bare "me"): English's, but "up", "down" and "out",
+# which open no element of a valid command ("pick up the cup": a particle), nor "besides".
+PREPOSITIONS = ENGLISH_PREPOSITIONS - {"up", "down", "out", "besides"}
+# One-word elements that English says next to the verb, as the particle of a phrasal verb: English's particles with
+# "over" ("turn over"), but not its adverbs of place and manner ("here", "slowly"), which an element says as words.
+PARTICLES = (ENGLISH_PARTICLES | {"over"}) - {"here", "there", "slowly", "quickly", "fast", "carefully", "closely",
+                                              "fully", "everywhere", "close"}
 OBJECT_PRONOUNS = frozenset("it them him her me us this that these those one".split())
 RELATIVE_PRONOUNS = frozenset({"that", "which", "who"})
 # The first words of a subject that take "are": "two sinks are in the kitchen", "you are in the bedroom".
 PLURAL_SUBJECTS = frozenset("you they we these those two three four five six seven eight nine ten few several many"
                             .split())
-# The robot's voice: the person's words about the person and the robot, turned round.
-VOICE = {"me": "you", "my": "your", "mine": "yours", "myself": "yourself", "i": "you", "you": "me",
-         "your": "my", "yours": "mine", "yourself": "myself", "us": "you", "our": "your", "ours": "yours"}
-
-
 @functools.cache
 def frame_verbs() -> dict[str, frozenset[str]]:
     """frame -> the verbs grammars/frame_verbs.tsv (FrameNet's lexical units of the frame) lists for it."""

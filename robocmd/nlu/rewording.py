@@ -28,8 +28,8 @@ said (with the speaker's "i" where the grammar read "me"). What was reworded is 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
 import os
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path

@@ -33,11 +33,14 @@ YES = frozenset({"yes", "yeah", "yep", "yup", "sure", "ok", "okay", "right", "co
                  "that one", "that s it", "sounds good", "affirmative", "fine", "alright", "all right"})
 NONE = frozenset({"none", "neither", "none of them", "neither of them", "neither one", "none of those",
                   "neither of those", "something else", "another one", "a different one"})
-ORDINALS = {"first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5, "1st": 1, "2nd": 2, "3rd": 3, "4th": 4,
-            "5th": 5, "former": 1}
+# One list for both questions, which of the readings (robocmd.language.reading_answer: at most three) and which of
+# the things (robocmd.grounding.answer: as many as the map holds, so up to the tenth).
+ORDINALS = {"first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5, "sixth": 6, "seventh": 7, "eighth": 8,
+            "ninth": 9, "tenth": 10, "1st": 1, "2nd": 2, "3rd": 3, "4th": 4, "5th": 5, "former": 1}
 LAST = frozenset({"last", "latter", "final"})
 NUMBERED = frozenset({"number", "option", "no", "choice", "reading"})  # "number two", "option 2"
-COUNT_WORDS = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5}
+COUNT_WORDS = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
+               "nine": 9, "ten": 10}
 POLITENESS = frozenset({"please", "thanks", "thank", "oh", "well", "um", "uh", "er", "hmm", "robot", "so", "just"})
 
 

@@ -106,10 +106,11 @@ _CONTROL = frozenset("want wants wanted wanna need needs needed like love hate p
 _OBJECT_CONTROL = frozenset("get got ask asked tell told want wants need needs like force allow let help remind expect "
                             "teach invite persuade convince order wait cause make".split())
 
-# The robot's voice: the person's words about the person and the robot, turned round.
-_TURN = {"me": "you", "my": "your", "mine": "yours", "myself": "yourself", "us": "you", "our": "your",
-         "ours": "yours", "ourselves": "yourselves", "we": "you", "i": "you",
-         "your": "my", "yours": "mine", "yourself": "myself"}
+# The robot's voice: the person's words about the person and the robot, turned round (the realizer's too). Saying
+# what it cannot do, the robot also turns "we" round, and says "you" as "me" or "I" by its place (robot_voice).
+VOICE = {"me": "you", "my": "your", "mine": "yours", "myself": "yourself", "i": "you", "you": "me",
+         "your": "my", "yours": "mine", "yourself": "myself", "us": "you", "our": "your", "ours": "yours"}
+_TURN = {**VOICE, "we": "you", "ourselves": "yourselves"}
 _BE_AFTER_I = {"are": "am", "'re": "'m", "were": "was"}       # you are -> I am
 _BE_AFTER_YOU = {"am": "are", "'m": "'re", "was": "were"}     # i am -> you are
 QUESTION_STATEMENT = "I can't answer questions."
