@@ -37,6 +37,7 @@ GARAGE = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the garage"}}]
     ("remind me where i parked the car", "I can't remind you where you parked the car."),
     ("describe the painting above the fireplace", "I can't describe the painting above the fireplace."),
     ("count the spoons in the second drawer", "I can't count the spoons in the second drawer."),
+    ("show me the way you fold a napkin", "I can't show you the way I fold a napkin."),   # the speaker: no guiding
     ("let me know when the kettle boils", "I can't let you know when the kettle boils."),
     ("say what 's on the menu tonight", "I can't say what's on the menu tonight."),
     ("whisper the password to my brother", "I can't whisper the password to your brother."),
@@ -64,7 +65,7 @@ def test_a_mixed_command_keeps_the_doable_words_for_the_method(words, part, rest
 @pytest.mark.parametrize("words", [
     "how many chairs are in the garage", "which of the lamps in the attic is the brightest",
     "who is sleeping in the guest room", "is there any soup left in the pot", "what 's the tallest plant on the balcony",
-    "i want to know how old the fridge is",
+    "i want to know how old the fridge is", "when does the bakery on the corner open",
 ])
 def test_a_question_about_the_world_is_no_action(words):
     found = unable_parts(words.split())
@@ -86,6 +87,10 @@ def test_a_place_said_before_the_question_is_part_of_it():
     "switch on the heater",
     "how about you grab the spoon",           # a suggestion: a request
     "a robot that can cook and clean",        # the verbs of one clause after a modal
+    "show grandma the way to the porch",      # to show someone a way is to guide them: Cotheme
+    "go up to the attic and show him the way",
+    "show lucas where the attic stairs are",
+    "when the kettle clicks off carry the teapot to the porch",   # a clause of time, not a question
 ])
 def test_words_that_are_no_such_part_are_left_alone(words):
     assert unable_parts(words.split()) is None

@@ -40,7 +40,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from robocmd.text.verb_forms import ACTION_VERBS
-from robocmd.text.word_classes import CLAUSE_WORDS, DETERMINERS, MODALS, NEGATIONS, PREPOSITIONS, WH_WORDS
+from robocmd.text.word_classes import AUXILIARIES, CLAUSE_WORDS, DETERMINERS, MODALS, NEGATIONS, PREPOSITIONS, WH_WORDS
 
 # Verbs of actions that no frame of the command language holds. Saying, asking, answering, describing (WordNet
 # verb.communication), counting and working things out (verb.cognition), performing, and the household chores that
@@ -145,6 +145,8 @@ def unable_parts(words: list[str], doable: frozenset[str] = ACTION_VERBS,
     i = spans[0][2] if spans else 0
     while i < len(words):
         verb, length = _verb_at(words, i)
+        if verb == "show" and _shows_the_way(words, i):
+            verb = None   # guiding: a frame holds it (robocmd.nlu.rewording)
         opens = verb is not None and _opens_clause(words, i, length, verb, breaks)
         purpose = verb is not None and not opens and _purpose(words, i)
         cause = None if verb is None or opens or purpose else _causative(words, i, breaks)
@@ -226,6 +228,15 @@ def _verb_at(words: list[str], i: int) -> tuple[str | None, int]:
         if tuple(words[i:i + len(phrase)]) == phrase:
             return name, len(phrase)
     return (words[i], 1) if words[i] in UNABLE_VERBS else (None, 0)
+
+
+def _shows_the_way(words: list[str], i: int) -> bool:
+    """ "show her the way to the door", "show jordan to the sofa", "show him where the sink is": to show someone (not
+    the speaker) a way or a place is to guide them, which Cotheme holds; "show me the red cups" is no action."""
+    person, after = (words[i + 1], words[i + 2:]) if i + 2 < len(words) else ("", [])
+    if not person or person in ("me", "us") or person in DETERMINERS - PERSONS or person in PREPOSITIONS:
+        return False
+    return after[:2] == ["the", "way"] or after[0] in ("to", "where", "around")
 
 
 def _request_start(words: list[str], i: int, breaks: frozenset[int] = frozenset()) -> int:
@@ -342,6 +353,8 @@ def _question_start(words: list[str], breaks: frozenset[int]) -> tuple[int | Non
         return None, 0
     if words[i] in ("is", "are", "am") and (i + 1 >= len(words) or words[i + 1] in ("you", "we", "i")):
         return None, 0  # "are you ready", "is it": talk to the robot, for the methods' own gates
+    if words[i] == "when" and i + 1 < len(words) and words[i + 1] not in AUXILIARIES:
+        return None, 0  # "when you see her, give her the cup": a clause of time, not "when is dinner?"
     return i, i
 
 
