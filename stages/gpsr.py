@@ -8,7 +8,8 @@ robocmd/evaluation/gpsr.py. What it writes:
 - metrics/gpsr.json, the headline row of `dvc metrics show` (one key per method, in the method columns): the share
   of the framed commands scored right action and named things kept, without a map;
 - metrics/gpsr_figures.json, every figure of every run (``<method>`` and ``<method>_map``): acted, right, kept, both,
-  per action, and the frame-less commands' acted and read-as-another-action shares (`dvc metrics show
+  per action; the frame-less commands' acted, read-as-another-action and says-what-it-cannot-do shares, and the
+  share of the mixed ones (a part the frames hold, one they do not) whose doable frames are held back (`dvc metrics show
   metrics/gpsr_figures.json`; the README's table, scripts/docs_tables.py).
 """
 
@@ -64,7 +65,7 @@ def main() -> None:
         for with_map in params.maps:
             name = run_name(method, with_map)
             started = time.perf_counter()
-            scores, _ = run(parser.parse_many, setup, with_map, params.batch,
+            scores, _ = run(parser.predict_many, setup, with_map, params.batch,
                             progress=lambda line, name=name: print(f"gpsr {name}: {line}", flush=True))
             seconds[name] = round(time.perf_counter() - started, 1)
             runs[name] = figures(scores)

@@ -264,31 +264,64 @@ def test_names_kept_in_an_element_of_several_values_or_another_frame(kb, verbs):
 def test_a_frameless_command_read_as_another_action_when_no_usual_verb_is_in_its_words(kb, verbs):
     things = kb.named_things()
     say = command("tell me how many cups there are", '( say ( count ( lambda $1 e ( is_a $1 " <object> " ) ) ) )')
-    assert gpsr.score(say, {"frames": []}, things, verbs) == Score("say", False, False, another=False)
+    assert gpsr.score(say, {"frames": []}, things, verbs) == Score("say", False, False, another=False, stated=False)
     brought = {"frames": [frame("Bringing", Theme="cups")]}
-    assert gpsr.score(say, brought, things, verbs) == Score("say", False, True, another=True)
+    assert gpsr.score(say, brought, things, verbs) == Score("say", False, True, another=True, stated=False)
     being = {"frames": [frame("Being_located", Theme="cups")]}   # no "is" in these words either
     assert gpsr.score(say, being, things, verbs).another
     said = command("say what you brought", '( say ( answer " q " ) )')   # "brought": Bringing's verb, inflected
-    assert gpsr.score(said, brought, things, verbs) == Score("say", False, True, another=False)
+    assert gpsr.score(said, brought, things, verbs) == Score("say", False, True, another=False, stated=False)
     picked = command("tell me what you picked up", '( say ( answer " q " ) )')
     assert not gpsr.score(picked, {"frames": [frame("Taking", Theme="what")]}, things, verbs).another
     unknown_frame = {"frames": [frame("Closure", Container_portal="the door")]}   # a frame with no usual verbs
     assert gpsr.score(picked, unknown_frame, things, verbs).another
 
 
+def test_a_mixed_command_is_held_when_its_doable_frames_wait_for_the_persons_yes(kb, verbs):
+    things = kb.named_things()
+    mixed = command("find ada and tell her a joke", '( say " <joke> " ( lambda $1 e ( person $1 ) ( name $1 " ada " ) ) )')
+    found = {"frames": [frame("Locating", Sought_entity="ada")]}
+    unable = [{"kind": "action", "verb": "tell", "text": "tell her a joke", "statement": "I can't tell her a joke."}]
+    asked = {"reason": "unable", "question": "I can't tell her a joke. Should I still find ada?"}
+    held = {"command": found, "unable": unable, "clarification": asked, "executable": False}
+    assert gpsr.score(mixed, held, things, verbs) == Score("say", False, True, another=False, stated=True, held=True)
+    acts = {"command": found, "unable": unable, "clarification": None, "executable": True}   # acts without asking
+    assert gpsr.score(mixed, acts, things, verbs).held is False
+    lost = {**held, "command": {"frames": []}}   # asks, but holds no frame of the part it can do
+    assert gpsr.score(mixed, lost, things, verbs).held is False
+    other = {**held, "command": {"frames": [*found["frames"], frame("Bringing", Theme="a joke")]}}   # and invents one
+    assert gpsr.score(mixed, other, things, verbs).held is False
+    say = command("tell me a joke", '( say " <joke> " )')   # no verb of a framed kind: no held figure
+    assert gpsr.score(say, {**held, "command": {"frames": []}}, things, verbs).held is None
+
+
+@pytest.mark.parametrize("sentence, mixed", [
+    ("Find Ada and tell her a joke", True),
+    ("go to the cellar, then say hello to the man there", True),
+    ("please fetch a cup, and count the forks", True),
+    ("say what you brought", False),                           # the verb of a relative clause
+    ("tell the man you will find in the cellar a joke", False),
+    ("go tell the woman in the cellar a joke", False),         # the going is the telling's
+    ("find out who is in the cellar", False),                  # to learn, not to locate
+])
+def test_a_frameless_command_is_mixed_when_a_clause_opens_with_a_doable_verb(verbs, sentence, mixed):
+    assert gpsr.opens_doable_clause(sentence, verbs) is mixed
+
+
 def test_figures_are_shares_over_framed_and_frameless_commands_and_per_action():
     scores = [Score("bring", True, True, True, True, True), Score("bring", True, True, False, True, False),
               Score("go", True, False, False, False, False), Score("bring", True, True, True, False, False),
-              Score("say", False, True, another=True), Score("say", False, False, another=False),
-              Score("pour", False, False, another=False)]
+              Score("say", False, True, another=True, stated=False, held=False),
+              Score("say", False, False, another=False, stated=True),
+              Score("pour", False, False, another=False, stated=True)]
     assert gpsr.figures(scores) == {
         "commands": 4, "acted": 0.75, "right": 0.5, "kept": 0.5, "both": 0.25,
-        "frameless": {"commands": 3, "acted": 0.3333, "another": 0.3333},
+        "frameless": {"commands": 3, "acted": 0.3333, "another": 0.3333, "stated": 0.6667},
+        "mixed": {"commands": 1, "held": 0.0},
         "by_action": {"bring": {"commands": 3, "acted": 1.0, "right": 0.6667, "kept": 0.6667, "both": 0.3333},
                       "go": {"commands": 1, "acted": 0.0, "right": 0.0, "kept": 0.0, "both": 0.0},
-                      "say": {"commands": 2, "acted": 0.5, "another": 0.5},
-                      "pour": {"commands": 1, "acted": 0.0, "another": 0.0}}}
+                      "say": {"commands": 2, "acted": 0.5, "another": 0.5, "stated": 0.5},
+                      "pour": {"commands": 1, "acted": 0.0, "another": 0.0, "stated": 1.0}}}
     assert gpsr.figures([])["acted"] is None
 
 
@@ -315,18 +348,21 @@ class FakeParser:
                 out.append({"frames": []})
         return out
 
+    def predict_many(self, texts, maps=None):   # robocmd.parser's results, as the stage and the CLI take them
+        return [{"command": c, "executable": bool(c["frames"])} for c in self.parse_many(texts, maps)]
+
 
 def test_run_parses_in_batches_and_scores_every_command(folder, tmp_path):
     setup = gpsr.load_setup(folder, None, None)
     fake, lines = FakeParser(), []
-    scores, outputs = gpsr.run(fake.parse_many, setup, batch=3, progress=lines.append)
+    scores, outputs = gpsr.run(fake.predict_many, setup, batch=3, progress=lines.append)
     assert [len(texts) for texts, _ in fake.calls] == [3, 1] and all(maps is None for _, maps in fake.calls)
     assert [line.split(",")[0] for line in lines] == ["3/4 commands", "4/4 commands"]
     result = gpsr.figures(scores)
     # put: "side table" lies in no element ("on the table"): right, not kept
     assert (result["commands"], result["acted"], result["right"], result["kept"], result["both"]) == (
         3, 1.0, 1.0, 0.6667, 0.6667)
-    assert result["frameless"] == {"commands": 1, "acted": 0.0, "another": 0.0}
+    assert result["frameless"] == {"commands": 1, "acted": 0.0, "another": 0.0, "stated": 0.0}
     found = gpsr.misses(setup, scores, outputs)
     assert [(m["line"], m["score"]["kept"]) for m in found] == [(9, False)]
     assert found[0]["frames"] == outputs[3]["frames"] and found[0]["form"].startswith("( put")
@@ -335,7 +371,7 @@ def test_run_parses_in_batches_and_scores_every_command(folder, tmp_path):
 def test_run_with_the_map_gives_every_command_the_same_arena_map(folder):
     setup = gpsr.load_setup(folder, None, None, limit=2)
     fake = FakeParser()
-    gpsr.run(fake.parse_many, setup, with_map=True)
+    gpsr.run(fake.predict_many, setup, with_map=True)
     (texts, maps), = fake.calls
     assert len(texts) == len(maps) == 2 and maps[0] is maps[1] and isinstance(maps[0], SemanticMap)
     assert "ada" in {r for e in maps[0].entities for r in e.lexical_references}

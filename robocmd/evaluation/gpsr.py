@@ -46,6 +46,7 @@ from pathlib import Path
 from robocmd.language.command import element_values
 from robocmd.text.normalize import normalize
 from robocmd.text.verb_forms import IRREGULAR, regular_forms
+from robocmd.text.word_classes import PREPOSITIONS
 
 SPLIT_FILE = "para_train.txt"
 KB_FILES = ("objects.xml", "names.xml", "locations.xml")
@@ -60,11 +61,13 @@ FRAME_KINDS: dict[str, tuple[str, ...]] = {
     "guide": ("Cotheme", "Bringing"),
     "go": ("Motion", "Arriving", "Entering"),
 }
+DOABLE_FRAMES = frozenset(f for frames in FRAME_KINDS.values() for f in frames)
 FRAMELESS_KINDS = ("say", "count", "pour", "answer")  # the command predicates no HuRIC frame expresses
 COMMAND_PREDICATES = frozenset(FRAME_KINDS) | frozenset(FRAMELESS_KINDS)
 UNKNOWN = "UNKNOWN"
 FIGURES = ("acted", "right", "kept", "both")          # framed commands
-FRAMELESS_FIGURES = ("acted", "another")              # frame-less commands
+FRAMELESS_FIGURES = ("acted", "another", "stated")    # frame-less commands
+MIXED_FIGURES = ("held",)   # frame-less commands whose words hold a framed part ("find the woman and tell her a joke")
 
 
 class GpsrError(ValueError):
@@ -298,6 +301,35 @@ def _contains(words: Sequence[str], phrase: Sequence[str]) -> bool:
     return any(tuple(words[i:i + n]) == tuple(phrase) for i in range(len(words) - n + 1))
 
 
+# Words that open a clause of the command ("..., find ada and ..."), and the requests that may come before its verb.
+CLAUSE_BREAK = re.compile(r"[,.;:!?]|\b(?:and|then)\b")
+REQUEST_WORDS = frozenset("please can could would will you robot also now first just".split())
+# After "go" / "come", the words of going somewhere; "go tell her a joke" is the telling alone.
+GOING_WORDS = PREPOSITIONS | frozenset("the back home there here inside outside upstairs downstairs".split())
+
+
+def opens_doable_clause(sentence: str, verbs: dict[str, set[tuple[str, ...]]]) -> bool:
+    """Whether a clause of the sentence opens with a usual verb of a frame the framed kinds take: "go to the bedroom,
+    find the woman and tell her a joke" (the part the robot can do of a frame-less command), not "tell the man you
+    find in the kitchen a joke" (a relative clause) nor "go tell her a joke" (the going is the telling's).
+
+    Example: opens_doable_clause("Find Ada and tell her a joke", {"Locating": {("find",)}}) is True
+    """
+    forms = [form for frame in DOABLE_FRAMES for form in verbs.get(frame, ())]
+    for clause in CLAUSE_BREAK.split(sentence):
+        words = normalize(clause).text.split()
+        while words and words[0] in REQUEST_WORDS:
+            words = words[1:]
+        for form in forms:
+            if tuple(words[:len(form)]) == tuple(form):
+                after = words[len(form)] if len(words) > len(form) else ""
+                if after == "out" and form[0] in ("find", "found", "finds", "finding"):
+                    continue   # "find out what ...": to learn, not to locate
+                if form[0] not in ("go", "goes", "going", "went", "come", "comes", "came") or after in GOING_WORDS:
+                    return True
+    return False
+
+
 # ---------------------------------------------------------------- the arena map
 
 ROOM_SIZE = 10.0      # map units: rooms are squares side by side, three to a row
@@ -417,6 +449,8 @@ class Score:
     kept: bool | None = None
     both: bool | None = None
     another: bool | None = None   # frame-less commands
+    stated: bool | None = None    # the result says what the robot cannot do (its ``unable``)
+    held: bool | None = None      # mixed: the doable kinds' frames, held back until the person confirms them
     missing: tuple[str, ...] = field(default=())   # the names no element holds
 
 
@@ -439,18 +473,33 @@ def right_action(kinds: Sequence[str], frames: Sequence[str]) -> bool:
 
 def score(command: Command, output: dict, things: dict[tuple[str, ...], str],
           verbs: dict[str, set[tuple[str, ...]]]) -> Score:
-    """One result (``{"frames": [...]}``) against its command's form and words."""
-    frames = output.get("frames") or []
+    """One result (robocmd.parser's, or a bare command ``{"frames": [...]}``) against its command's form and words.
+
+    A frame-less command has ``stated`` when the result says what the robot cannot do. One whose words also hold a
+    usual verb of a frame the framed kinds take ("go to the bedroom, find the woman and tell her a joke": the form
+    holds only the say) is mixed; it has ``held`` when the result has frames whose verbs the words hold and asks
+    before it acts on them (its clarification's reason "unable", not executable).
+    """
+    frames = _command(output).get("frames") or []
     acted = bool(frames)
     words = normalize(command.sentence).text.split()
     if not command.framed:
-        another = any(not any(_contains(words, form) for form in verbs.get(f.get("frame"), ())) for f in frames)
-        return Score(command.action, False, acted, another=another)
+        named = [any(_contains(words, form) for form in verbs.get(f.get("frame"), ())) for f in frames]
+        another = not all(named)
+        mixed = opens_doable_clause(command.sentence, verbs)
+        asked = output.get("clarification") or {}
+        held = (acted and not another and asked.get("reason") == "unable" and output.get("executable") is False) \
+            if mixed else None
+        return Score(command.action, False, acted, another=another, stated=bool(output.get("unable")), held=held)
     right = right_action(command.kinds, [f.get("frame") for f in frames])
     values = [str(one).split() for f in frames for v in (f.get("elements") or {}).values() for one in element_values(v)]
     missing = tuple(" ".join(n) for n in names_in(words, things) if not any(_contains(v, n) for v in values))
     kept = not missing
     return Score(command.action, True, acted, right, kept, right and kept, missing=missing)
+
+
+def _command(output: dict) -> dict:
+    return output["command"] if "command" in output else output
 
 
 def _share(scores: list[Score], name: str) -> float | None:
@@ -462,8 +511,10 @@ def figures(scores: Iterable[Score]) -> dict:
     scores = list(scores)
     framed = [s for s in scores if s.framed]
     frameless = [s for s in scores if not s.framed]
+    mixed = [s for s in frameless if s.held is not None]
     out: dict = {"commands": len(framed), **{f: _share(framed, f) for f in FIGURES},
                  "frameless": {"commands": len(frameless), **{f: _share(frameless, f) for f in FRAMELESS_FIGURES}},
+                 "mixed": {"commands": len(mixed), **{f: _share(mixed, f) for f in MIXED_FIGURES}},
                  "by_action": {}}
     for action in (*FRAME_KINDS, *FRAMELESS_KINDS):
         some = [s for s in scores if s.action == action]
@@ -509,7 +560,8 @@ def run(parse_many: Callable[[list[str], list | None], list[dict]], setup: Setup
         batch: int = 99, progress: Callable[[str], None] | None = None) -> tuple[list[Score], list[dict]]:
     """Every command parsed (in batches of ``batch``, through ``parse_many(texts, maps)``) and scored.
 
-    Returns the scores and the outputs (``{"frames": ...}``), in the split's order.
+    ``parse_many`` gives robocmd.parser's results (CommandParser.predict_many) or bare commands. Returns the scores
+    and the commands (``{"frames": ...}``), in the split's order.
     """
     semantic_map = arena_map(setup.kb) if with_map else None
     if semantic_map is not None:
@@ -524,7 +576,7 @@ def run(parse_many: Callable[[list[str], list | None], list[dict]], setup: Setup
             done = len(outputs)
             progress(f"{done}/{len(setup.commands)} commands, {time.perf_counter() - started:.0f} s")
     scores = [score(c, o, setup.things, setup.verbs) for c, o in zip(setup.commands, outputs)]
-    return scores, outputs
+    return scores, [_command(o) for o in outputs]
 
 
 def misses(setup: Setup, scores: list[Score], outputs: list[dict]) -> list[dict]:
@@ -546,7 +598,9 @@ def format_figures(name: str, result: dict) -> str:
     """The figures of one run as lines of text (the CLI's output)."""
     lines = [f"{name}: {result['commands']} framed commands: " + ", ".join(f"{f} {_f3(result[f])}" for f in FIGURES),
              f"{'':{len(name)}}  {result['frameless']['commands']} frame-less commands: "
-             + ", ".join(f"{f} {_f3(result['frameless'][f])}" for f in FRAMELESS_FIGURES)]
+             + ", ".join(f"{f} {_f3(result['frameless'][f])}" for f in FRAMELESS_FIGURES),
+             f"{'':{len(name)}}  {result['mixed']['commands']} of them with a part the frames hold: "
+             + ", ".join(f"{f} {_f3(result['mixed'][f])}" for f in MIXED_FIGURES)]
     for action, row in result["by_action"].items():
         names = FIGURES if action in FRAME_KINDS else FRAMELESS_FIGURES
         lines.append(f"  {action:7} {row['commands']:4}  " + "  ".join(f"{f} {_f3(row[f])}" for f in names))
@@ -587,7 +641,7 @@ def main(argv: list[str] | None = None) -> int:
           f"({sum(c.framed for c in setup.commands)} framed), {setup.unknown} UNKNOWN forms left out", file=sys.stderr)
     parser = CommandParser.from_params(args.method, args.params)
     started = time.perf_counter()
-    scores, outputs = run(parser.parse_many, setup, args.map, args.batch,
+    scores, outputs = run(parser.predict_many, setup, args.map, args.batch,
                           progress=lambda line: print(f"  {line}", file=sys.stderr, flush=True))
     result = figures(scores)
     name = args.method + ("_map" if args.map else "")

@@ -208,16 +208,20 @@ def _gpsr_methods(runs: dict) -> list[str]:
 
 def gpsr(root: Path) -> str:
     """The README's GPSR table (stage gpsr): per method, without / with the arena map, the framed commands' acted,
-    right action, named things kept and both, and the frame-less commands read as another action."""
+    right action, named things kept and both; the frame-less commands read as another action and those that say
+    what the robot cannot do; the mixed ones whose doable part is held back until confirmed."""
     found = read_gpsr(root)
     if found is None:
         return NO_GPSR
     runs = found["runs"]
     rows = [[f"`{m}`", *(_pair(runs, m, lambda r, f=f: r[f]) for f in ("acted", "right", "kept", "both")),
-             _pair(runs, m, lambda r: r["frameless"]["another"])] for m in _gpsr_methods(runs)]
+             *(_pair(runs, m, lambda r, f=f: r["frameless"].get(f)) for f in ("another", "stated")),
+             _pair(runs, m, lambda r: r.get("mixed", {}).get("held"))] for m in _gpsr_methods(runs)]
     n, other = found["framed"], found["frameless"]
+    mixed = next((r["mixed"]["commands"] for r in runs.values() if "mixed" in r), "?")
     return table(["method: no map / map", f"acted ({n})", "right action", "named things kept", "both",
-                  f"frame-less ({other}) read as another action"], rows)
+                  f"frame-less ({other}): another action", "says what it cannot do",
+                  f"mixed ({mixed}): held back"], rows)
 
 
 def gpsr_actions(root: Path) -> str:
