@@ -14,7 +14,10 @@
    number of frames, the one the map bears out better (robocmd.grounding.map_fit.MapFit) wins; the
    confidences decide a tie, and answers with more or fewer frames. Where the decoder says "no command" to a
    description of things the map holds ("the fridge is on your right side"), the grammar's description wins.
-5. where the grammar read a clause of an action it has no frame for ("go to the hall and lock the door":
+5. where the grammar read words HuRIC never had by their meaning (a verb by WordNet or FrameNet, a want, going with
+   someone: ``reads_new_words``), the decoder's answer wins only with the grammar's frames: it may correct their
+   elements. The decoder was trained on HuRIC too and has not seen those words.
+6. where the grammar read a clause of an action it has no frame for ("go to the hall and lock the door":
    ``unable``), the decoder's answer may not name a frame the grammar's reading does not have (``invents``): it
    would read those words as a frame of another action. It may still correct the elements of the grammar's frames.
    The parts no frame holds at all ("tell her a joke") never reach guided: the parser takes them out first
@@ -82,6 +85,25 @@ def invents(reply: dict, parse: dict) -> list[str]:
         return []
     extra = Counter(f["frame"] for f in reply["command"]["frames"]) - Counter(f["frame"] for f in parse["command"]["frames"])
     return sorted(extra.elements())
+
+
+def reads_new_words(parse: dict) -> bool:
+    """Whether the grammar read words its training never had by their meaning (robocmd.nlu.rewording: a verb by its
+    WordNet senses or FrameNet's lexical units, a want of a thing, going with someone), not only a slip of the keys.
+    The decoder was trained on the same commands: it has not seen those words either, and its frame for them is a
+    guess ("guide tracy to the table" read as Motion, "show peyton the way" as Perception_active).
+
+    Example: reads_new_words({"attempts": [{"kind": "grammar", "reworded": [{"said": "lead", "read_as": "follow",
+             "how": "FrameNet: a lexical unit of Cotheme"}]}]}) is True
+    """
+    return any(not note["how"].startswith(SLIP) for a in parse.get("attempts", []) for note in a.get("reworded", []))
+
+
+SLIP = "one slip"   # robocmd.nlu.rewording's note of a slip: the words the decoder reads are the lexicon's anyway
+
+
+def _frame_names(command: dict) -> list[str]:
+    return [f["frame"] for f in command["frames"]]
 
 
 def _alternatives(parse: dict, power: float) -> dict:
@@ -162,6 +184,12 @@ class GuidedMethod:
         if chose == "constrained" and invented:
             # the grammar read words as an action it has no frame for ("... and lock the door"), and the decoder
             # names a frame the grammar's reading does not have: the decoder may not invent the action
+            chose = "grammar_nlu"
+        if chose == "constrained" and not is_failure(parse) and reads_new_words(parse) \
+                and _frame_names(reply["command"]) != _frame_names(parse["command"]):
+            # the grammar read words HuRIC never had by their meaning; the decoder may correct the elements of its
+            # frames, not the frames (GPSR's train split: guided's right action 0.845 -> RIGHT; no HuRIC command of
+            # the CV's 656 is reworded, out of fold)
             chose = "grammar_nlu"
         if chose == "constrained" and not is_failure(parse) and not any(a.get("error") for a in parse["attempts"]) \
                 and extends(parse["command"], reply["command"]):

@@ -62,7 +62,8 @@ from robocmd.language.confidence import calibrated
 from robocmd.language.realize import frame_verbs
 from robocmd.language.results import Result, attempt, refused, result
 from robocmd.language.semantic_map import MapError, SemanticMap
-from robocmd.nlu.lexicon import load_lexicon
+from robocmd.nlu.lexicon import load_lexicon, load_prior_verbs
+from robocmd.nlu.rewording import LEXICAL_UNITS
 from robocmd.policy import ActOrAsk, hold_back, take_any_answer
 from robocmd.policy import apply as apply_policy
 from robocmd.text.normalize import normalize
@@ -139,8 +140,11 @@ def clause_breaks(text: str, normalized) -> frozenset[int]:
 
 def doable_verbs() -> frozenset[str]:
     """The verbs of actions a frame holds, where a part the robot cannot do ends ("tell me a joke AND BRING me a
-    beer"): the action verbs of robocmd.text.verb_forms and the frames' verbs (grammars/frame_verbs.tsv)."""
-    return ACTION_VERBS | frozenset(v.split()[0] for verbs in frame_verbs().values() for v in verbs)
+    beer"): the action verbs of robocmd.text.verb_forms, the frames' verbs (grammars/frame_verbs.tsv) and their
+    other lexical units (grammars/frame_lexical_units.tsv: "greet her and GUIDE her to the door")."""
+    units = load_prior_verbs(LEXICAL_UNITS)
+    return ACTION_VERBS | frozenset(v.split()[0] for verbs in frame_verbs().values() for v in verbs) \
+        | frozenset(v.split()[0] for v in units)
 
 
 def cannot_do(parts: list[dict]) -> Result:

@@ -159,3 +159,19 @@ def test_the_whole_parse_wins_where_the_decoder_dropped_words_it_reads():
 ])
 def test_extends(longer, shorter, expected):
     assert extends(longer, shorter) is expected
+
+
+def test_the_grammars_frames_stand_where_it_read_words_by_their_meaning():
+    """"escort the visitor to the porch" with "escort" read by its FrameNet unit: the decoder (0.9), trained on the
+    same commands, reads it as Motion; the grammar's Cotheme stands. Its elements the decoder may still correct, and
+    a slip of the keys is no new word."""
+    cotheme = {"frames": [{"frame": "Cotheme", "elements": {"Cotheme": "the visitor", "Goal": "to the porch"}}]}
+    motion = {"frames": [{"frame": "Motion", "elements": {"Goal": "to the porch"}}]}
+    grammar = result(cotheme, 0.5)
+    grammar["attempts"][0]["reworded"] = [{"said": "escort", "read_as": "follow", "how": "FrameNet: a lexical unit of Cotheme"}]
+    assert run(grammar, result(motion, 0.9, "constrained"))[0]["command"] == cotheme
+    fixed = {"frames": [{"frame": "Cotheme", "elements": {"Cotheme": "the visitor", "Goal": "to the back porch"}}]}
+    assert run(grammar, result(fixed, 0.9, "constrained"))[0]["command"] == fixed
+    slip = result(cotheme, 0.5)
+    slip["attempts"][0]["reworded"] = [{"said": "porhc", "read_as": "porch", "how": "one slip from a word the lexicon knows"}]
+    assert run(slip, result(motion, 0.9, "constrained"))[0]["command"] == motion

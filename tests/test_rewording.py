@@ -195,6 +195,13 @@ def test_going_with_someone_is_cotheme(nlu):
     assert parse(nlu, "walk to the hall") == [("Motion", {"Goal": "to the hall"})]   # walking alone is Motion
 
 
+def test_a_verb_of_motion_with_a_thing_as_its_object_moves_the_thing(lexicon):
+    said = read(lexicon, "walk the crate to the garage")
+    assert said.words[0] == "carry" and said.notes[0]["how"].startswith("a verb of motion with a thing")
+    assert read(lexicon, "walk to the garage").notes == []                       # the robot moves
+    assert read(lexicon, "walk the crate", is_thing=lambda phrase: False).notes == []   # no thing, no Bringing
+
+
 def test_a_name_after_a_verb_of_going_with_someone_is_that_someone(nlu):
     assert parse(nlu, "escort zorblax") == [("Cotheme", {"Cotheme": "zorblax"})]
     assert parse(nlu, "grab zorblax quux") == []   # no verb of a person: words the grammar does not know

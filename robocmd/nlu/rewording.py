@@ -100,7 +100,7 @@ class Rewording:
         if self._want(parsed, shown, notes):
             return Reworded(parsed, shown, notes)
         for k in self._verb_positions(words):
-            self._go_with(parsed, k, notes) or self._verb(parsed, k, notes)
+            self._go_with(parsed, k, notes) or self._moves_a_thing(parsed, k, notes) or self._verb(parsed, k, notes)
         return Reworded(parsed, shown, notes)
 
     # -- where a verb stands
@@ -168,6 +168,20 @@ class Rewording:
         after = words[k + 1]
         return (bool(self.tags(after) - OPEN_CLASS) or after in PARTICLES or after in self.vocabulary
                 or frame in PERSON_FRAMES)
+
+    def _moves_a_thing(self, words: list[str], k: int, notes: list[dict]) -> bool:
+        """ "move the bag to the shelf": a verb the lexicon reads as Motion, with a thing as its object, moves that
+        thing: Bringing, as HuRIC annotates "move the trash bin from the kitchen to the studio". Motion's Theme is
+        the one who moves (HuRIC's every one is "you"), said before the verb."""
+        stand_in = self.stand_in.get("Bringing")
+        frames = self.known.get(words[k], {})
+        if stand_in is None or not frames or max(sorted(frames), key=frames.get) != "Motion" or k + 2 >= len(words) \
+                or words[k + 1] not in OBJECT_DETERMINERS or not self.is_thing(_noun_phrase(words[k + 1:])):
+            return False
+        notes.append({"said": words[k], "read_as": stand_in, "how": "a verb of motion with a thing as its object: "
+                                                                    "Bringing"})
+        words[k] = stand_in
+        return True
 
     def _go_with(self, words: list[str], k: int, notes: list[dict]) -> bool:
         """ "go with her" -> "come with her"; "walk her to the door" -> "follow her to the door"."""
@@ -292,6 +306,21 @@ def is_thing(phrase: list[str]) -> bool:
         return True
     kinds = [wordnet.synset(o).lexname for o in wordnet.senses(head)[:WANT_SENSES]]
     return bool(kinds) and kinds[0] not in ABSTRACT_LEXNAMES and any(k in WANTED_LEXNAMES for k in kinds)
+
+
+# Determiners that open a verb's object ("move THE bag"), not a place ("move to", "move forward") or the mover
+OBJECT_DETERMINERS = frozenset("the a an this that these those my your his her our their some".split())
+
+
+def _noun_phrase(words: list[str]) -> list[str]:
+    """The noun phrase that opens ``words``: up to the first preposition, or the end ("the bag from the shelf")."""
+    for i, word in enumerate(words):
+        if i and word in NP_ENDS:
+            return words[:i]
+    return words
+
+
+NP_ENDS = frozenset("to into onto in on at from for with towards toward near by over under and then".split())
 
 
 # Words of a noun phrase that WordNet does not list as nouns, and that say nothing of what it names
