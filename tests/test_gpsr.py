@@ -291,6 +291,8 @@ def test_a_mixed_command_is_held_when_its_doable_frames_wait_for_the_persons_yes
     assert gpsr.score(mixed, lost, things, verbs).held is False
     other = {**held, "command": {"frames": [*found["frames"], frame("Bringing", Theme="a joke")]}}   # and invents one
     assert gpsr.score(mixed, other, things, verbs).held is False
+    poured = command("fetch the bowl and put cereal in it", '( pour " <object> " " <object> " )')
+    assert gpsr.score(poured, held, things, verbs).held is None   # a pour said as a put: nothing to say no to
     say = command("tell me a joke", '( say " <joke> " )')   # no verb of a framed kind: no held figure
     assert gpsr.score(say, {**held, "command": {"frames": []}}, things, verbs).held is None
 

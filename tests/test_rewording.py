@@ -196,10 +196,12 @@ def test_going_with_someone_is_cotheme(nlu):
 
 
 def test_a_verb_of_motion_with_a_thing_as_its_object_moves_the_thing(lexicon):
-    said = read(lexicon, "walk the crate to the garage")
+    carried = {**lexicon, "verbs": {**lexicon["verbs"], "walk": {"Motion": 3, "Bringing": 1}}}   # once with a thing
+    said = read(carried, "walk the crate to the garage")
     assert said.words[0] == "carry" and said.notes[0]["how"].startswith("a verb of motion with a thing")
-    assert read(lexicon, "walk to the garage").notes == []                       # the robot moves
-    assert read(lexicon, "walk the crate", is_thing=lambda phrase: False).notes == []   # no thing, no Bringing
+    assert read(carried, "walk to the garage").notes == []                       # the robot moves
+    assert read(carried, "walk the crate", is_thing=lambda phrase: False).notes == []   # no thing, no Bringing
+    assert read(lexicon, "walk the crate to the garage").notes == []   # never seen with a thing: "go the bathroom"
 
 
 def test_a_name_after_a_verb_of_going_with_someone_is_that_someone(nlu):

@@ -61,6 +61,7 @@ FRAME_KINDS: dict[str, tuple[str, ...]] = {
     "guide": ("Cotheme", "Bringing"),
     "go": ("Motion", "Arriving", "Entering"),
 }
+SAYING_KINDS = ("say", "count", "answer")   # the frame-less kinds a robot can only refuse: it cannot say or count
 DOABLE_FRAMES = frozenset(f for frames in FRAME_KINDS.values() for f in frames)
 FRAMELESS_KINDS = ("say", "count", "pour", "answer")  # the command predicates no HuRIC frame expresses
 COMMAND_PREDICATES = frozenset(FRAME_KINDS) | frozenset(FRAMELESS_KINDS)
@@ -477,7 +478,7 @@ def score(command: Command, output: dict, things: dict[tuple[str, ...], str],
 
     A frame-less command has ``stated`` when the result says what the robot cannot do. One whose words also hold a
     usual verb of a frame the framed kinds take ("go to the bedroom, find the woman and tell her a joke": the form
-    holds only the say) is mixed; it has ``held`` when the result has frames whose verbs the words hold and asks
+    holds only the say), and whose form says or counts, is mixed; it has ``held`` when the result has frames whose verbs the words hold and asks
     before it acts on them (its clarification's reason "unable", not executable).
     """
     frames = _command(output).get("frames") or []
@@ -486,7 +487,8 @@ def score(command: Command, output: dict, things: dict[tuple[str, ...], str],
     if not command.framed:
         named = [any(_contains(words, form) for form in verbs.get(f.get("frame"), ())) for f in frames]
         another = not all(named)
-        mixed = opens_doable_clause(command.sentence, verbs)
+        # a pour form said with "put" ("put the cereal in the bowl") is a put, whole: nothing in it to say no to
+        mixed = opens_doable_clause(command.sentence, verbs) and any(k in SAYING_KINDS for k in command.kinds)
         asked = output.get("clarification") or {}
         held = (acted and not another and asked.get("reason") == "unable" and output.get("executable") is False) \
             if mixed else None

@@ -170,12 +170,14 @@ class Rewording:
                 or frame in PERSON_FRAMES)
 
     def _moves_a_thing(self, words: list[str], k: int, notes: list[dict]) -> bool:
-        """ "move the bag to the shelf": a verb the lexicon reads as Motion, with a thing as its object, moves that
-        thing: Bringing, as HuRIC annotates "move the trash bin from the kitchen to the studio". Motion's Theme is
-        the one who moves (HuRIC's every one is "you"), said before the verb."""
+        """ "move the bag to the shelf": a verb the lexicon reads as Motion, and as Bringing at least once (training
+        saw it with a thing to carry: no "go the bathroom", a slip for "go to"), with a thing as its object, moves
+        that thing: Bringing, as HuRIC annotates "move the trash bin from the kitchen to the studio". Motion's Theme
+        is the one who moves (HuRIC's every one is "you"), said before the verb."""
         stand_in = self.stand_in.get("Bringing")
         frames = self.known.get(words[k], {})
-        if stand_in is None or not frames or max(sorted(frames), key=frames.get) != "Motion" or k + 2 >= len(words) \
+        if stand_in is None or not frames.get("Bringing") or max(sorted(frames), key=frames.get) != "Motion" \
+                or k + 2 >= len(words) \
                 or words[k + 1] not in OBJECT_DETERMINERS or not self.is_thing(_noun_phrase(words[k + 1:])):
             return False
         notes.append({"said": words[k], "read_as": stand_in, "how": "a verb of motion with a thing as its object: "
