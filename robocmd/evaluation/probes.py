@@ -126,7 +126,9 @@ def _follow_ups(case: dict, result: dict, ref: dict, clarify, n: dict) -> None:
     question = result.get("clarification")
     for follow in case.get("follow_ups", []):
         kind = follow["kind"]
-        if not question or (question["frame"], question["element"], question["index"]) != \
+        # a question about something else comes first: another referent, or whether to do the part the robot can
+        # ("I can't clean the mirror. Should I still ...?", robocmd.policy.hold_back)
+        if not question or (question.get("frame"), question.get("element"), question.get("index")) != \
                 (ref["frame"], ref["element"], ref["index"]):
             n["answers_not_first"] += 1
             continue
