@@ -31,6 +31,7 @@ import yaml
 from _cv import cv_params, fold_records
 from _params import ROOT
 
+from robocmd.config import parse_assignment
 from robocmd.corpus.jsonl import read_jsonl, write_json
 from robocmd.decoder_gate import DecoderGate
 from robocmd.evaluation.metrics import exact_match
@@ -270,8 +271,9 @@ def main(argv: list[str] | None = None) -> None:
     test = {r["id"] for r in read_jsonl(ROOT / "data/split/test.jsonl", required=("id",))}
     if args.settings:  # attach_weight=1.0 lone_words=true pool_prepositions=Path
         for setting in args.settings:
-            key, value = setting.split("=")
-            guided["grammar"][key] = yaml.safe_load(value) if key != "pool_prepositions" else value.split(",")
+            key, value = parse_assignment(setting, "cv_replay")
+            guided["grammar"][key] = str(value).split(",") if key == "pool_prepositions" and not isinstance(value, list) \
+                else value
         print(guided_replay(guided, test, not args.no_map))
         return
     figures = {"gate": gate_figures(observations(guided, test)),
