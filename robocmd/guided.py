@@ -188,7 +188,7 @@ class GuidedMethod:
         if chose == "constrained" and not is_failure(parse) and reads_new_words(parse) \
                 and _frame_names(reply["command"]) != _frame_names(parse["command"]):
             # the grammar read words HuRIC never had by their meaning; the decoder may correct the elements of its
-            # frames, not the frames (GPSR's train split: guided's right action 0.845 -> RIGHT; no HuRIC command of
+            # frames, not the frames (GPSR's train split: guided's right action 0.845 -> 0.879; no HuRIC command of
             # the CV's 656 is reworded, out of fold)
             chose = "grammar_nlu"
         if chose == "constrained" and not is_failure(parse) and not any(a.get("error") for a in parse["attempts"]) \
