@@ -87,6 +87,9 @@ def invents(reply: dict, parse: dict) -> list[str]:
     return sorted(extra.elements())
 
 
+SLIP = "one slip"   # robocmd.nlu.rewording's note of a slip: the words the decoder reads are the lexicon's anyway
+
+
 def reads_new_words(parse: dict) -> bool:
     """Whether the grammar read words its training never had by their meaning (robocmd.nlu.rewording: a verb by its
     WordNet senses or FrameNet's lexical units, a want of a thing, going with someone), not only a slip of the keys.
@@ -97,9 +100,6 @@ def reads_new_words(parse: dict) -> bool:
              "how": "FrameNet: a lexical unit of Cotheme"}]}]}) is True
     """
     return any(not note["how"].startswith(SLIP) for a in parse.get("attempts", []) for note in a.get("reworded", []))
-
-
-SLIP = "one slip"   # robocmd.nlu.rewording's note of a slip: the words the decoder reads are the lexicon's anyway
 
 
 def _frame_names(command: dict) -> list[str]:

@@ -147,6 +147,19 @@ def write_corpus(folder: Path, files: dict[str, str] = FIXTURE_FILES) -> Path:
     return folder
 
 
+@pytest.fixture(scope="module")
+def nlu_parser(tmp_path_factory):
+    """grammar_nlu on a lexicon of tests/test_nlu.py's hand-written training commands (tests/test_parser.py,
+    tests/test_unable.py)."""
+    from test_nlu import TRAIN
+
+    from robocmd.nlu.lexicon import build_lexicon, save_lexicon
+    from robocmd.parser import CommandParser
+    path = tmp_path_factory.mktemp("lexicon") / "lexicon.json"
+    save_lexicon(build_lexicon(TRAIN), path)
+    return CommandParser("grammar_nlu", lexicon=str(path))
+
+
 @pytest.fixture
 def corpus_dir(tmp_path: Path) -> Path:
     return write_corpus(tmp_path / "huric")

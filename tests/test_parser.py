@@ -96,17 +96,6 @@ HOUSE = {"entities": [_entity("mug_1", "Mug", ["mug", "cup"]), _entity("hall_1",
                       _entity("lamp_1", "Light", ["lamp", "light"], (9, 9, 0))]}
 
 
-@pytest.fixture(scope="module")
-def nlu_parser(tmp_path_factory):
-    """grammar_nlu on a lexicon of tests/test_nlu.py's hand-written training commands."""
-    from test_nlu import TRAIN
-
-    from robocmd.nlu.lexicon import build_lexicon, save_lexicon
-    path = tmp_path_factory.mktemp("lexicon") / "lexicon.json"
-    save_lexicon(build_lexicon(TRAIN), path)
-    return CommandParser("grammar_nlu", lexicon=str(path))
-
-
 def test_a_map_adds_groundings_and_leaves_the_frames(nlu_parser):
     import json
 

@@ -219,17 +219,6 @@ def test_still_question_uses_the_realizer():
 # ---------------------------------------------------------------- grammar_nlu and guided
 
 
-@pytest.fixture(scope="module")
-def nlu_parser(tmp_path_factory):
-    """grammar_nlu on a lexicon of tests/test_nlu.py's hand-written training commands."""
-    from test_nlu import TRAIN
-
-    from robocmd.nlu.lexicon import build_lexicon, save_lexicon
-    path = tmp_path_factory.mktemp("lexicon") / "lexicon.json"
-    save_lexicon(build_lexicon(TRAIN), path)
-    return CommandParser("grammar_nlu", lexicon=str(path))
-
-
 def test_grammar_nlu_reads_the_doable_part_and_asks(nlu_parser):
     out = nlu_parser.predict_many(["Locate the keys in the den and tell me who left them there."])[0]
     assert out["command"]["frames"] == [{"frame": "Locating", "elements": {"Sought_entity": "the keys",

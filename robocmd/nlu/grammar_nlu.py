@@ -56,7 +56,7 @@ from robocmd.nlu.earley import build_parser, first_terminals
 from robocmd.nlu.forest import FrameScorer, Readings
 from robocmd.nlu.grammar import grammar_text, rule_names
 from robocmd.nlu.lexicon import load_lexicon
-from robocmd.nlu.rewording import Rewording, is_thing
+from robocmd.nlu.rewording import Reworded, Rewording, is_thing
 from robocmd.nlu.tagger import WordTagger, tokenize, unknown_clause_verb
 from robocmd.nlu.trust import QUESTION_WORDS, UNSEEN_VERB_CONFIDENCE, CommandGate, posterior_share
 from robocmd.text.unable import unable_part
@@ -238,7 +238,8 @@ class GrammarNLU:
         return copy.deepcopy(hit)
 
     def _predict_uncached(self, sentence: str, fit: MapFit | None = None) -> dict:
-        command, kind, error, confidence, *others = self._predict(sentence, fit)
+        said = self.rewording.read(tokenize(sentence))  # the lexicon's words for what people say (rewording)
+        command, kind, error, confidence, *others = self._predict(sentence, said, fit)
         try:
             command = validate(canonical_text(command), self.actions)
         except CommandError as err:
@@ -246,10 +247,9 @@ class GrammarNLU:
         output = canonical_text(command)
         alternatives = [{"output": canonical_text(validate(canonical_text(c), self.actions)), "confidence": round(share, 6)}
                         for c, share in (others[0] if others else []) if is_valid(c, self.actions)]
-        notes = self.rewording.read(tokenize(sentence)).notes
         attempts = [attempt("grammar" if kind == "fallback" else kind, output, error,
                             **({"alternatives": alternatives} if alternatives else {}),
-                            **({"reworded": notes} if notes else {}))]
+                            **({"reworded": said.notes} if said.notes else {}))]
         if kind == "fallback":  # the gate saw an action verb, so {"frames": []} here is a failure, not an answer
             verb = self.gate.action_verb(tokenize(sentence))
             attempts.append(attempt("fallback", None, f"no valid command, though the sentence has the action verb {verb!r}"))
@@ -272,9 +272,9 @@ class GrammarNLU:
         scored = [(score + self.params.map_weight * fit(self._command(words, items)), items) for score, items in readings]
         return sorted(scored, key=lambda r: (-(_cover(r)[1] - _cover(r)[0]), -r[0], r[1]))
 
-    def _predict(self, sentence: str, fit: MapFit | None = None) -> tuple:
-        """(command, attempt kind, error, confidence[, the other readings' (command, share)]) before validation."""
-        said = self.rewording.read(tokenize(sentence))  # the lexicon's words for what people say (rewording)
+    def _predict(self, sentence: str, said: Reworded, fit: MapFit | None = None) -> tuple:
+        """(command, attempt kind, error, confidence[, the other readings' (command, share)]) before validation;
+        ``said``: the sentence's words reworded (robocmd.nlu.rewording)."""
         words = said.words
         if not words:
             return EMPTY_COMMAND, "input", "empty input: no words to parse", 1.0
