@@ -32,7 +32,7 @@ from robocmd.grounding.wordnet import WordNet
 from robocmd.grounding.words import PRONOUNS, ROBOT_WORDS, SPEAKER_WORDS
 from robocmd.language.command import CommandError, canonical_text, validate
 from robocmd.language.reading_answer import read_reading_answer
-from robocmd.language.realize import question, still_question
+from robocmd.language.realize import question, still, still_question
 from robocmd.text.answer_words import NEGATIONS, answer_words
 from robocmd.text.unable import statement
 from robocmd.text.verb_forms import ACTION_VERBS
@@ -211,9 +211,7 @@ def hold_back(result: dict) -> dict:
         return {**result, "executable": False, "clarification": None}
     asked = result.get("clarification")
     if is_reading_question(result):  # the policy's question: the statement first, "still" in a confirmation
-        words = asked["question"]
-        words = f"Should I still {words[len('Should I '):]}" if words.startswith("Should I ") and \
-            len(asked.get("readings") or []) == 1 else words
+        words = still(asked["question"]) if len(asked.get("readings") or []) == 1 else asked["question"]
         return {**result, "executable": False, "clarification": {**asked, "question": f"{said} {words}"}}
     sentence = result.get("stripped") or result.get("normalized")
     command = {"frames": frames}

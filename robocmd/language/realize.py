@@ -46,7 +46,7 @@ from robocmd.text.unable import VOICE
 from robocmd.text.word_classes import PARTICLES as ENGLISH_PARTICLES
 from robocmd.text.word_classes import PREPOSITIONS as ENGLISH_PREPOSITIONS
 
-__all__ = ["STATEMENT_FRAMES", "VERBS", "confirmation", "frame_verbs", "question", "realize", "still_question",
+__all__ = ["STATEMENT_FRAMES", "VERBS", "confirmation", "frame_verbs", "question", "realize", "still", "still_question",
            "verbs_from_lexicon"]
 
 # The frame's typical verb: ``verbs_from_lexicon`` on the training lexicon (data/lexicon.json), frozen here so that
@@ -165,7 +165,12 @@ def still_question(readings: list[dict], sentence: str | None = None) -> str:
     Example: still_question([{"frames": [{"frame": "Motion", "elements": {"Goal": "to the kitchen"}}]}])
              == "Should I still go to the kitchen?"
     """
-    asked = question(readings, sentence)
+    return still(question(readings, sentence))
+
+
+def still(asked: str) -> str:
+    """A confirmation question asked again of what is left: "Should I go?" -> "Should I still go?"; another question
+    as it is."""
     return f"Should I still {asked[len('Should I '):]}" if asked.startswith("Should I ") else asked
 
 
