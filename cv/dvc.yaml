@@ -58,3 +58,25 @@ stages:
            data/lexicon.json]
     metrics:
       - metrics/cv_replay.json: {cache: false}   # the gate per fold, out of fold, shipped; stored against replayed
+  cv_verifier:  # act or ask on the CV: the verifier trained out of fold (nested), each form cross-fitted; the shipped verifier
+    wdir: ..
+    cmd: python stages/cv_verifier.py
+    params: [cv, trust]
+    deps: [stages/cv_verifier.py, stages/_verifier.py, stages/_cv.py, stages/_params.py, robocmd, data/cv,
+           data/huric.jsonl, data/split/test.jsonl]
+    outs:
+      - models/verifier.json: {cache: false}   # git-tracked: CommandParser.from_params reads it (trust.policy.guided)
+      - plots/cv_verifier_risk.csv: {cache: false}
+    metrics:
+      - metrics/cv_verifier.json: {cache: false}
+    plots:
+      - plots/cv_verifier_risk.png: {cache: false}
+  act_or_ask:  # the shipped policy on dev and test, as a robot integrator runs it (from_params("guided"), with maps)
+    wdir: ..
+    cmd: python stages/act_or_ask.py
+    params: [trust.policy, infer.guided, infer.grammar_nlu, infer.constrained]
+    deps: [stages/act_or_ask.py, stages/_params.py, robocmd, grammars, models/verifier.json, data/lexicon.json,
+           data/split/dev.jsonl, data/split/test.jsonl, data/split/noncommands_dev.jsonl,
+           data/split/noncommands_test.jsonl, models/base, models/adapters/smollm2-lora]
+    metrics:
+      - metrics/act_or_ask.json: {cache: false}

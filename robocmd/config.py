@@ -197,7 +197,9 @@ def parser_options(method: str, params: dict, overrides: Iterable[str] = (), fol
                     "base_model": BASE_MODEL_DIR}
         for name in ARTEFACTS.get(method, ()):
             options.setdefault(name, pipeline[name])
-        policy = section(params, "trust.policy").get(method)
+        policy = dict(section(params, "trust.policy").get(method) or {})
+        if folder is not None and isinstance(policy.get("verifier"), str) and not Path(policy["verifier"]).is_absolute():
+            policy["verifier"] = str(Path(folder) / policy["verifier"])  # the artefact, beside the params file
         if policy:
             options.setdefault("policy", policy)
     if folder is not None:

@@ -71,6 +71,7 @@ from robocmd.text.speech_act import classify, explanation
 from robocmd.text.unable import statement, unable_parts
 from robocmd.text.verb_forms import ACTION_VERBS
 from robocmd.text.wrappers import commas, kept
+from robocmd.verifier import Verifier
 
 
 # The methods, by plain imports inside their loaders: a method's code (and torch, for the LLM ones) loads only
@@ -216,6 +217,9 @@ class CommandParser:
         self.unable = bool(unable)
         self.doable = doable_verbs()
         self.policy = ActOrAsk.of(policy)  # before the model loads: a typo fails at once
+        # the verifier's score, in place of the confidence, decides when to act (robocmd.verifier)
+        self.verifier = (Verifier.load(self.policy.verifier, lexicon=options.get("lexicon"))
+                         if self.policy.active and self.policy.form == "threshold" and self.policy.verifier else None)
         self.method = load_method(method, **options)
         self.type_vocabulary = _type_vocabulary(type_vocabulary or options.get("lexicon"))
 
@@ -256,13 +260,18 @@ class CommandParser:
     def parse_many(self, texts: list[str], maps: list | None = None) -> list[dict]:
         return [r["command"] for r in self.predict_many(texts, maps)]
 
-    def predict_many(self, texts: list[str], maps: list | None = None) -> list[dict]:
+    def predict_many(self, texts: list[str], maps: list | None = None, referents: list | None = None) -> list[dict]:
         """Full results (output, command, confidence, attempts, normalized) in input order; always a valid command.
 
         ``maps``: one semantic map per text (a SemanticMap, its JSON object or text, or None for none).
+        ``referents``: per text, the atom a caller's dialogue last named, or None: what a pronoun of no antecedent
+        ("put it on the table") stands for; without it the policy asks (robocmd.word_questions).
         """
         if maps is not None and len(maps) != len(texts):
             raise ValueError(f"predict_many: {len(maps)} maps for {len(texts)} texts; give one map (or None) per text")
+        if referents is not None and len(referents) != len(texts):
+            raise ValueError(f"predict_many: {len(referents)} referents for {len(texts)} texts; give one (or None) "
+                             "per text")
         results: list[dict | None] = [None] * len(texts)
         parsed_maps: list[SemanticMap | None] = [None] * len(texts)
         todo, marks = [], []  # marks: the words a comma follows ("Anna, ...", for the wrappers) and those any mark follows
@@ -334,7 +343,10 @@ class CommandParser:
                 # groundings (as ever), references, clarification, executable (robocmd.grounding.clarify)
                 results[i] = {**results[i], **settle(results[i]["command"], results[i].get("normalized", ""), semantic_map)}
         if self.policy.active:  # act or ask (robocmd.policy): after the grounding, whose question it may defer
-            results = [apply_policy(r, self.policy) for r in results]
+            scores = [self.verifier.score(r, m) if self.verifier is not None and (r.get("command") or {}).get("frames")
+                      else None for r, m in zip(results, parsed_maps)]
+            results = [apply_policy(r, self.policy, score, referent)
+                       for r, score, referent in zip(results, scores, referents or [None] * len(results))]
         # a part the robot cannot do holds the rest back until the person confirms it (robocmd.policy.hold_back)
         return [hold_back(r) for r in results]  # type: ignore[return-value]
 

@@ -1,44 +1,46 @@
-"""Act or ask: the robot acts on a reading only when it is the one reading a calibrated threshold keeps.
+"""Act or ask: the robot acts on a reading only when it is sure enough of it; else it asks, in plain words.
 
-A method's answer is one reading of the command; the methods make others on the way (guided's two sides, the
-grammar's other readings: robocmd.guided, robocmd.nlu.grammar_nlu). ``readings(result)`` gathers them, each with a
-score on one scale: the calibrated confidence its source gave it (the answer's own: the parser's calibrated
-confidence), the highest where several sources give the same frames, times the share of the sentence's nouns the
-reading holds. The *reading set* of a command is every reading whose score reaches the threshold
-(``ActOrAsk.threshold``, chosen by conformal risk control on the
-CV's out-of-fold answers, ``risk_threshold``: stages/_trust.py, docs/trust.md), and then:
+Two forms (``ActOrAsk.form``), ranked on the CV's out-of-fold answers (stage cv_verifier, docs/trust.md):
 
-- one reading in the set, and it is the answer: act (``executable`` as the grounding says: a referent question
-  may still be open);
-- several: ask the person to choose, offering at most three, in plain words (robocmd.language.realize.question):
-  "Should I bring the book to the kitchen, or grab the book that is in the kitchen?"; the set's one reading with
-  frames beside a reading of no frames is offered to confirm ("Should I bring the book to the kitchen?");
-- none: ask the person to say it again.
+- "threshold" (the shipped one): act when the answer's score reaches ``threshold``, the score being the verifier's
+  (robocmd.verifier: what confidence does not hold, trained out of fold) or else the calibrated confidence, and the
+  answer leaves no content word out of every element (robocmd.reading_words.left_out). Below it, ask
+  (``threshold_decision``): where guided's two sides disagree and both reach ``offer_min``, offer both ("Should I
+  bring the book to the kitchen, or grab the book that is in the kitchen?"); else offer the best reading to confirm
+  ("Should I bring the book to the kitchen?"), and after a "no" the other side's, then ask to say it again; with
+  nothing to offer, ask to say it again.
+- "reading_sets": every reading a result holds (guided's two sides, the grammar's other readings: ``readings``),
+  scored on one scale (the calibrated confidence its source gave it, times the share of the sentence's nouns it
+  holds). The set is every reading whose score reaches the threshold: one, the answer: act; several: ask to choose
+  (at most three); one with frames beside none: confirm; none: say it again.
 
-A reading of no frames (not a command, a prohibition) is never offered, and an answer of no frames is never
-questioned: the robot does nothing, as before. A reading whose element holds no noun where the element names a
-thing ("maybe possibly" as an Agent) is not offered either. The reading question comes before a referent question
-("Which mug?"): which things a command names depends on its reading, so the referent is asked once the reading is
-known (``take_answer`` settles the chosen reading against the map, and a referent question may follow).
+The threshold is chosen by conformal risk control on the CV's out-of-fold answers (``risk_threshold``). In both
+forms, a reading of no frames (not a command, a prohibition) is never offered, and an answer of no frames is never
+questioned: the robot does nothing, as before. A reading whose element holds no noun where the element names a thing
+("maybe possibly" as an Agent) is not offered. A pronoun of no antecedent ("put it on the table") is a question first
+(robocmd.word_questions). The reading question comes before a referent question ("Which mug?"): which things a command
+names depends on its reading, so the referent is asked once the reading is known (``take_answer`` settles the chosen
+reading against the map, and a referent question may follow).
 
-``ActOrAsk(enabled=False)`` (params.yaml ``infer.<method>.policy``) leaves every result as the method gave it.
+``ActOrAsk(enabled=False)`` (params.yaml ``trust.policy.<method>``) leaves every result as the method gave it.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from robocmd.grounding.wordnet import WordNet
-from robocmd.grounding.words import PRONOUNS, ROBOT_WORDS, SPEAKER_WORDS
 from robocmd.language.command import CommandError, canonical_text, validate
 from robocmd.language.reading_answer import read_reading_answer
 from robocmd.language.realize import question, still, still_question
+from robocmd.reading_words import left_out, offerable, read_share
 from robocmd.text.answer_words import NEGATIONS, answer_words
 from robocmd.text.unable import statement
-from robocmd.text.verb_forms import ACTION_VERBS
-from robocmd.text.word_classes import ADVERBS, DETERMINERS, FILLERS, MODALS, PREPOSITIONS
+from robocmd.word_questions import take_pronoun_answer, word_questions
 
 MAX_OFFERED = 3
+FORMS = ("threshold", "reading_sets")
+REPEAT = {"reason": "repeat", "question": "Sorry, I am not sure what you want me to do. Could you say it again?",
+          "readings": [], "asked": 1}
 
 
 @dataclass(frozen=True)
@@ -46,7 +48,12 @@ class ActOrAsk:
     """params.yaml ``infer.<method>.policy``."""
 
     enabled: bool = False
-    threshold: float | None = None   # a reading is in the set when its score is at least this; None: off
+    threshold: float | None = None   # form "threshold": the answer's score to act; "reading_sets": a reading's to be
+                                     # in the set; None: off
+    form: str = "threshold"          # FORMS (module docstring); the CV ranks them (stages/_trust.py, docs/trust.md)
+    offer_min: float = 0.0           # form "threshold": the side confidence a reading needs to be offered
+    verifier: str | None = None      # form "threshold": the verifier's artefact (robocmd.verifier), whose score the
+                                     # threshold reads; None: the answer's calibrated confidence
 
     @classmethod
     def of(cls, options: dict | None) -> ActOrAsk:
@@ -55,6 +62,10 @@ class ActOrAsk:
         if unknown:
             raise ValueError(f"policy: unknown key(s) {sorted(unknown)}; the keys are {sorted(cls.__dataclass_fields__)}")
         policy = cls(**options)
+        if policy.form not in FORMS:
+            raise ValueError(f"policy.form must be one of {list(FORMS)}, got {policy.form!r}")
+        if not 0.0 <= policy.offer_min <= 1.0:
+            raise ValueError(f"policy.offer_min must be between 0 and 1, got {policy.offer_min}")
         if policy.threshold is not None and not 0.0 <= policy.threshold <= 1.0:
             raise ValueError(f"policy.threshold must be between 0 and 1 (or null: off), got {policy.threshold}")
         return policy
@@ -106,24 +117,13 @@ def readings(result: dict) -> list[dict]:
     return sorted(found.values(), key=lambda r: (-r["score"], "answer" not in r["sources"]))
 
 
-def read_share(command: dict, sentence: str) -> float:
-    """The share of the sentence's nouns that the reading's elements hold: "bring the mug slowly and carefully to
-    the kitchen" read as Theme and Manner alone leaves "kitchen" unread (1 of 2). Nouns as ``names_a_thing`` reads
-    them, less the action verbs (robocmd.text.verb_forms: "take" is a noun too) and the pronouns (the "you" of
-    "could you" names the addressee, which HuRIC annotates in some frames only); no nouns: 1."""
-    said = {w for frame in command["frames"] for value in frame["elements"].values()
-            for v in (value if isinstance(value, list) else [value]) for w in v.split()}
-    nouns = [w for w in sentence.split() if w not in NOT_READ and names_a_thing(w)]
-    return sum(w in said for w in nouns) / len(nouns) if nouns else 1.0
-
-
 def reading_set(ranked: list[dict], threshold: float) -> list[dict]:
     return [r for r in ranked if r["score"] >= threshold]
 
 
 def offered_readings(ranked: list[dict], threshold: float) -> list[dict]:
     """The readings of the set a question may offer: with frames, every thing-naming element holding a noun."""
-    return [r for r in reading_set(ranked, threshold) if r["command"]["frames"] and _offerable(r["command"])]
+    return [r for r in reading_set(ranked, threshold) if r["command"]["frames"] and offerable(r["command"])]
 
 
 def decision(result: dict, policy: ActOrAsk, ranked: list[dict] | None = None) -> str:
@@ -142,58 +142,75 @@ def decision(result: dict, policy: ActOrAsk, ranked: list[dict] | None = None) -
     return "confirm" if len(offered) == 1 else "choose"
 
 
-def _offerable(command: dict) -> bool:
-    """Whether every element that names a thing holds a word that can name one: "maybe possibly" read as an Agent
-    holds no noun, so the reading is not offered (nor asked about: "I can't see a maybe possibly here")."""
-    return all(names_a_thing(v) for frame in command["frames"] for element, value in frame["elements"].items()
-               if element in NAMING_ELEMENTS for v in (value if isinstance(value, list) else [value]))
-
-
-def names_a_thing(value: str) -> bool:
-    """A pronoun, or a word WordNet knows as a noun (robocmd.grounding.wordnet); without WordNet, a word of no
-    closed class that is no "-ly" adverb."""
-    wordnet = WordNet.default()
-    for word in value.split():
-        if word in PRONOUNS or word in SPEAKER_WORDS or word in ROBOT_WORDS:
-            return True
-        if word in CLOSED or word.endswith("ly"):
-            continue
-        if wordnet is None or wordnet.senses(word):
-            return True
-    return False
-
-
-# Words of a hedge or of politeness that no noun is ("could you maybe possibly ...", "kindly")
-HEDGES = frozenset("maybe perhaps possibly probably kindly somehow".split())
-CLOSED = DETERMINERS | FILLERS | MODALS | PREPOSITIONS | ADVERBS | HEDGES   # words of no noun
-# A sentence's words a reading need not hold: its action verbs, and the pronouns (read_share)
-NOT_READ = ACTION_VERBS | PRONOUNS | ROBOT_WORDS | SPEAKER_WORDS
-# Elements that name a person or a thing (a reading whose such element names none is not offered).
-NAMING_ELEMENTS = frozenset({"Agent", "Theme", "Goal", "Beneficiary", "Recipient", "Sought_entity", "Phenomenon",
-                             "Containing_object", "Container_portal", "Device", "Item", "Ground", "Location",
-                             "Cotheme", "Person", "Donor", "Perceiver", "Cognizer", "Inspector"})
-
-
-def apply(result: dict, policy: ActOrAsk) -> dict:
+def apply(result: dict, policy: ActOrAsk, score: float | None = None, referent: str | None = None) -> dict:
     """The result with the policy's verdict: unchanged when the policy is off or the answer has no frames; else
     ``executable`` false and a reading ``clarification`` when the robot must ask (module docstring), and the
-    referent question that was open kept under ``clarification_after``."""
+    question that was open kept under ``clarification_after``. First the questions of the reading's words
+    (robocmd.word_questions: a pronoun of no antecedent, unless the caller's dialogue gives its ``referent``). Form
+    "threshold": ``score`` is the answer's (the verifier's; None: its calibrated confidence)."""
     if not policy.active:
         return result
-    ranked = readings(result)
-    verdict = decision(result, policy, ranked)
+    result = word_questions(result, referent)
+    if policy.form == "threshold":
+        verdict, offered = threshold_decision(result, policy, score)
+        result = {**result, "score": round(float(score), 6)} if score is not None else result
+    else:
+        ranked = readings(result)
+        verdict = decision(result, policy, ranked)
+        offered = [{"command": r["command"], "score": round(r["score"], 6)}
+                   for r in offered_readings(ranked, policy.threshold)[:MAX_OFFERED]]
     if verdict in ("none", "act"):
         return {**result, "policy": verdict} if verdict == "act" else result
     sentence = result.get("stripped") or result.get("normalized")
     if verdict == "repeat":
-        asked = {"reason": "repeat", "question": "Sorry, I am not sure what you want me to do. Could you say it again?",
-                 "readings": [], "asked": 1}
-    else:
-        offered = [{"command": r["command"], "score": round(r["score"], 6)}
-                   for r in offered_readings(ranked, policy.threshold)[:MAX_OFFERED]]
-        asked = {"reason": "readings", "question": question(offered, sentence), "readings": offered, "asked": 1}
+        asked = dict(REPEAT)
+    else:  # form "threshold": "no" to a confirmation offers the next reading (take_answer), then asks again
+        shown, more = (offered[:1], offered[1:]) if verdict == "confirm" else (offered, [])
+        asked = {"reason": "readings", "question": question(shown, sentence), "readings": shown, "asked": 1,
+                 **({"more": more} if more else {})}
     return {**result, "executable": False, "clarification": asked, "policy": verdict,
             **({"clarification_after": result["clarification"]} if result.get("clarification") else {})}
+
+
+def sides(result: dict) -> list[tuple[dict, float]]:
+    """guided's two answers with their calibrated confidences, the answer first: [(command, confidence)]; the other
+    side only where its frames differ. A gated answer (the grammar's alone) or another method's: the answer alone."""
+    answer = {"frames": (result.get("command") or {}).get("frames") or []}
+    select = next((a for a in result.get("attempts", []) if a.get("kind") == "select"), None)
+    if select is None:
+        return [(answer, float(result.get("confidence") or 0.0))]
+    confidences = select.get("confidences") or {}
+    chose = select.get("chose") or "grammar_nlu"
+    other = "constrained" if chose == "grammar_nlu" else "grammar_nlu"
+    out = [(answer, float(confidences.get(chose) or 0.0))]
+    reply = next((a.get("output") for a in result.get("attempts", []) if a.get("kind") == other), None)
+    command = _frames(reply)
+    if command is not None and command["frames"] and canonical_text(command) != canonical_text(answer):
+        out.append((command, float(confidences.get(other) or 0.0)))
+    return out
+
+
+def threshold_decision(result: dict, policy: ActOrAsk, score: float | None = None) -> tuple[str, list[dict]]:
+    """(verdict, readings offered) of form "threshold": "act" when the answer's ``score`` (None: its confidence)
+    reaches the threshold and the answer leaves no content word out of every element
+    (robocmd.reading_words.left_out); else a question: guided's two sides where they differ and both reach
+    ``offer_min`` ("choose"; the one that leaves no word out first), the answer alone ("confirm"), or "repeat" when
+    none can be offered. "none": no frames, nothing to ask (a non-command, a prohibition)."""
+    answer = result.get("command") or {}
+    if not answer.get("frames"):
+        return "none", []
+    score = float(result.get("confidence") or 0.0) if score is None else float(score)
+    sentence = result.get("stripped") or result.get("normalized") or ""
+    if score >= policy.threshold and not left_out(answer, sentence):
+        return "act", []
+    candidates = sorted(((c, p) for c, p in sides(result) if offerable(c)),
+                        key=lambda c: bool(left_out(c[0], sentence)))  # stable: the answer first among equals
+    offered = [{"command": command, "score": round(confidence, 6)} for command, confidence in candidates]
+    if not offered:
+        return "repeat", []
+    passing = [o for o in offered if o["score"] >= policy.offer_min]
+    # both sides pass the lower bar: "which one?"; else the best to confirm, the other kept for a "no"
+    return ("choose", passing) if len(passing) > 1 else ("confirm", offered)
 
 
 def hold_back(result: dict) -> dict:
@@ -249,6 +266,13 @@ def take_answer(result: dict, answer, settle=None) -> dict:
         out = {**base, "command": command, "output": canonical_text(command), "clarification": None,
                "executable": True, "policy": "chosen"}
         return {**out, **settle(command)} if settle is not None else out  # a referent question may follow
+    if read["kind"] == "none" and asked.get("reason") == "readings" and len(offered) == 1 and _says_no(answer):
+        more = asked.get("more") or []  # "no": the next reading, else say it again
+        sentence = result.get("stripped") or result.get("normalized")
+        nxt = (dict(asked, readings=more[:1], more=more[1:], question=question(more[:1], sentence)) if more
+               else dict(REPEAT))
+        return {**base, "clarification": dict(nxt, asked=asked.get("asked", 1) + 1), "executable": False,
+                "policy": "confirm" if more else "repeat"}
     missed = "I did not get that." if asked.get("reason") == "unable" else "I did not get which one."
     again = dict(asked, asked=asked.get("asked", 1) + 1,
                  question=f"{missed} {asked['question'].removeprefix(missed + ' ')}" if offered else asked["question"])
@@ -268,6 +292,8 @@ def take_any_answer(result: dict, answer, semantic_map=None, reparse=None) -> di
     from robocmd.grounding.clarify import clarify, settle
     from robocmd.language.semantic_map import MapError, SemanticMap
 
+    if isinstance(result, dict) and (result.get("clarification") or {}).get("reason") == "pronoun":
+        return take_pronoun_answer(result, answer, semantic_map)
     if not isinstance(result, dict) or not is_reading_question(result):
         return clarify(result, answer, semantic_map)
     if not isinstance(answer, str) or not answer.strip():
@@ -285,7 +311,8 @@ def take_any_answer(result: dict, answer, semantic_map=None, reparse=None) -> di
         except MapError as err:
             return {**result, "error": f"clarify: semantic map: {err}"}
         sentence = result.get("normalized", "")
-        settled = lambda command: settle(command, sentence, used)  # noqa: E731 -- the chosen reading, grounded
+        # the chosen reading, grounded, with the questions of its words (robocmd.word_questions)
+        settled = lambda command: word_questions(settle(command, sentence, used), sentence=sentence)
     return take_answer(result, answer, settled)
 
 
@@ -322,13 +349,25 @@ def outcome(result: dict, gold: dict, threshold: float, exact, ranked: list[dict
     asked with the right reading offered, asked without it, asked to say it again, or nothing (no frames).
     ``ranked``: ``readings(result)``, when the caller has it."""
     ranked = readings(result) if ranked is None else ranked
-    verdict = decision(result, ActOrAsk(enabled=True, threshold=threshold), ranked)
+    verdict = decision(result, ActOrAsk(enabled=True, threshold=threshold, form="reading_sets"), ranked)
     if verdict == "act":
         return {"verdict": verdict, "acted": True, "right": bool(exact(result["command"], gold))}
     if verdict in ("choose", "confirm"):
         offered = offered_readings(ranked, threshold)[:MAX_OFFERED]
         return {"verdict": verdict, "acted": False, "right": any(exact(r["command"], gold) for r in offered)}
     return {"verdict": verdict, "acted": False, "right": False}
+
+
+def threshold_outcome(result: dict, gold: dict, threshold: float, exact, score: float | None = None,
+                      offer_min: float = 0.0) -> dict:
+    """``outcome`` under form "threshold" (``score``: the verifier's, None: the confidence): a confirmation ends
+    right when the reading it shows is right, a choice when one it offers is."""
+    policy = ActOrAsk(enabled=True, threshold=threshold, form="threshold", offer_min=offer_min)
+    verdict, offered = threshold_decision(result, policy, score)
+    if verdict == "act":
+        return {"verdict": verdict, "acted": True, "right": bool(exact(result["command"], gold))}
+    shown = offered[:1] if verdict == "confirm" else offered
+    return {"verdict": verdict, "acted": False, "right": any(exact(r["command"], gold) for r in shown)}
 
 
 def summary(outcomes: list[dict]) -> dict:

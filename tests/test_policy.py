@@ -28,7 +28,7 @@ def guided_result(answer, confidence, grammar=None, grammar_confidence=0.0, deco
             "normalized": sentence}
 
 
-POLICY = ActOrAsk(enabled=True, threshold=0.3)
+POLICY = ActOrAsk(enabled=True, threshold=0.3, form="reading_sets")
 
 
 def test_readings_merge_the_sources_on_one_scale():
