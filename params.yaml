@@ -162,13 +162,16 @@ evaluate:
   seed: 0
   calibration_bins: 10
 
-trust:  # act or ask (robocmd/policy.py, docs/trust.md): the CV calibrates the reading sets (stage cv_report)
-  epsilon: 0.05        # the target error among the commands the robot acts on (robocmd.policy.risk_threshold)
+trust:  # act or ask (robocmd/policy.py, docs/trust.md): the CV ranks the forms and calibrates them (cv_report, cv_verifier)
+  epsilon: 0.02        # the target error among the commands the robot acts on (robocmd.policy.risk_threshold)
   methods: [guided_map]  # the CV's runs whose act-or-ask figures metrics/cv.json reports (cross-fitted)
   policy:              # what CommandParser.from_params (and so the CLI) gives a method; enabled: false = act as before
     guided:
-      enabled: false   # off: on the CV the reading sets ask more than a plain threshold at the same error (docs/trust.md)
-      threshold: 0.74  # conformal risk control at epsilon on the CV's 590 train and dev commands (cv_report: shipped_threshold)
+      enabled: true
+      form: threshold  # act when the score reaches the threshold, else ask: the CV's best form (metrics/cv_verifier.json)
+      threshold: 0.74  # conformal risk control at epsilon on the CV's 590 train and dev commands (cv_verifier: shipped)
+      offer_min: 0.1   # below the threshold, both of guided's sides are offered when both reach this confidence
+      verifier: models/verifier.json  # the score: the verifier the CV trained on the 590 (null: the confidence)
 
 gpsr:  # the parser on the GPSR paraphrases' train split (stage gpsr, robocmd/evaluation/gpsr.py: the scoring rule)
   dir: ../shared/gpsr              # para_train.txt + the 2018 generator's knowledge base (its SOURCE file says whence)

@@ -61,7 +61,7 @@ stages:
   cv_verifier:  # act or ask on the CV: the verifier trained out of fold (nested), each form cross-fitted; the shipped verifier
     wdir: ..
     cmd: python stages/cv_verifier.py
-    params: [cv, trust]
+    params: [cv, trust.epsilon, trust.methods, trust.policy.guided.offer_min]
     deps: [stages/cv_verifier.py, stages/_verifier.py, stages/_cv.py, stages/_params.py, robocmd, data/cv,
            data/huric.jsonl, data/split/test.jsonl]
     outs:
@@ -74,7 +74,7 @@ stages:
   act_or_ask:  # the shipped policy on dev and test, as a robot integrator runs it (from_params("guided"), with maps)
     wdir: ..
     cmd: python stages/act_or_ask.py
-    params: [trust.policy, infer.guided, infer.grammar_nlu, infer.constrained]
+    params: [trust.policy, infer.guided, lexicon]
     deps: [stages/act_or_ask.py, stages/_params.py, robocmd, grammars, models/verifier.json, data/lexicon.json,
            data/split/dev.jsonl, data/split/test.jsonl, data/split/noncommands_dev.jsonl,
            data/split/noncommands_test.jsonl, models/base, models/adapters/smollm2-lora]

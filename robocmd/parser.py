@@ -343,8 +343,8 @@ class CommandParser:
                 # groundings (as ever), references, clarification, executable (robocmd.grounding.clarify)
                 results[i] = {**results[i], **settle(results[i]["command"], results[i].get("normalized", ""), semantic_map)}
         if self.policy.active:  # act or ask (robocmd.policy): after the grounding, whose question it may defer
-            scores = [self.verifier.score(r, m) if self.verifier is not None and (r.get("command") or {}).get("frames")
-                      else None for r, m in zip(results, parsed_maps)]
+            scores = [self.verifier.score(r) if self.verifier is not None and (r.get("command") or {}).get("frames")
+                      else None for r in results]
             results = [apply_policy(r, self.policy, score, referent)
                        for r, score, referent in zip(results, scores, referents or [None] * len(results))]
         # a part the robot cannot do holds the rest back until the person confirms it (robocmd.policy.hold_back)

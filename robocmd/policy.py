@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 from robocmd.language.command import CommandError, canonical_text, validate
 from robocmd.language.reading_answer import read_reading_answer
-from robocmd.language.realize import question, still, still_question
+from robocmd.language.realize import question, realize, still, still_question
 from robocmd.reading_words import left_out, offerable, read_share
 from robocmd.text.answer_words import NEGATIONS, answer_words
 from robocmd.text.unable import statement
@@ -205,7 +205,9 @@ def threshold_decision(result: dict, policy: ActOrAsk, score: float | None = Non
         return "act", []
     candidates = sorted(((c, p) for c, p in sides(result) if offerable(c)),
                         key=lambda c: bool(left_out(c[0], sentence)))  # stable: the answer first among equals
-    offered = [{"command": command, "score": round(confidence, 6)} for command, confidence in candidates]
+    said: set[str] = set()  # two readings the realizer says in the same words are one question ("turn right")
+    offered = [{"command": command, "score": round(confidence, 6)} for command, confidence in candidates
+               if not (realize(command) in said or said.add(realize(command)))]
     if not offered:
         return "repeat", []
     passing = [o for o in offered if o["score"] >= policy.offer_min]

@@ -4,22 +4,24 @@ guided's confidence is one number from its two sides (robocmd.guided). Some of i
 that leaves the Goal out, an Agent of no noun, a verb the lexicon never saw. The verifier reads the whole trace of a
 result (the attempts, the groundings, the words) into a fixed vector (``features``) and scores it with a logistic
 regression trained out of fold on the CV's answers (stage cv_verifier, stages/_verifier.py): the probability that
-the answer's frames are right. Its score replaces confidence in the act-or-ask threshold (robocmd.policy, form "threshold").
+the answer's frames are right. Its score replaces confidence in the act-or-ask threshold (robocmd.policy, form
+"threshold").
 
     >>> verifier = Verifier.load("models/verifier.json", lexicon="data/lexicon.json")   # doctest: +SKIP
-    >>> verifier.score(parser.predict_many(["take the mug"], [robot_map])[0], robot_map)      # doctest: +SKIP
+    >>> verifier.score(parser.predict_many(["take the mug"], [robot_map])[0])      # doctest: +SKIP
     0.93
 
 The features (``FEATURES``; each bounded, so that one odd command cannot move the score without end):
 - the two sides: whether they agree, each side's calibrated confidence, whether the decoder chose, whether the
   gate answered with the grammar alone (robocmd.decoder_gate), whether the grammar's parse was partial;
 - the decoder's least likely free token and its whole reply's probability (robocmd.llm.constrained's trace);
-- with the map: its fit to the answer (robocmd.grounding.map_fit), the share of referents grounded, how many
-  are absent or ambiguous, pronouns of no antecedent (robocmd.reading_words.unresolved_pronouns);
-- the words: the share of the sentence's nouns the reading holds (robocmd.reading_words.read_share), the content words
-  left out of every element (robocmd.reading_words.left_out), the words the lexicon has never seen;
+- with the map: how much better it fits the answer than the other side (guided's map fit, where the sides
+  disagreed), the share of referents grounded, how many are absent or ambiguous, pronouns of no antecedent
+  (robocmd.reading_words.unresolved_pronouns);
+- the words: the share of the sentence's nouns the reading holds (robocmd.reading_words.read_share), the content
+  words left out of every element (robocmd.reading_words.left_out), the words the lexicon has never seen;
 - the shape: frames, and elements against the frame's usual count in the lexicon (element_sets);
-- the other readings: how many, and the score of the best one that is not the answer.
+- the other readings: how many, and the confidence of the best one that is not the answer.
 The model is a JSON file of coefficients: scoring is a dot product, no scikit-learn at run time.
 """
 
@@ -29,9 +31,7 @@ import json
 import math
 from pathlib import Path
 
-from robocmd.grounding.map_fit import MapFit
 from robocmd.language.command import canonical_text
-from robocmd.policy import readings
 from robocmd.reading_words import left_out, read_share, unresolved_pronouns
 
 FEATURES = ("confidence", "gated", "agree", "grammar_confidence", "decoder_confidence", "chose_decoder",
@@ -71,16 +71,36 @@ def _attempt(result: dict, kind: str) -> dict | None:
     return next((a for a in result.get("attempts") or [] if a.get("kind") == kind), None)
 
 
-def _map_fit(command: dict, semantic_map) -> int:
-    if semantic_map is None or not command["frames"]:
-        return 0
-    return MapFit(semantic_map)(command)
+def _map_fit(select: dict | None) -> float:
+    """The answer's map fit as guided computed it where its two sides disagreed with a map (robocmd.guided), less the
+    other side's: how much better the map fits the answer; 0 where it did not (the sides agree, or no map)."""
+    fits = (select or {}).get("map_fit")
+    if not fits:
+        return 0.0
+    chose = select.get("chose") or "grammar_nlu"
+    other = "constrained" if chose == "grammar_nlu" else "grammar_nlu"
+    return float(fits.get(chose, 0) - fits.get(other, 0))
 
 
-def features(result: dict, semantic_map=None, vocabulary: Vocabulary | None = None) -> list[float]:
+def _other_readings(result: dict, command: dict, grammar: dict | None, select: dict | None) -> list[float]:
+    """The confidences of the readings the trace holds besides the answer: the other side where the two disagree,
+    the grammar's other readings. Read from the texts as written (no parse: the verifier must stay cheap)."""
+    answer = canonical_text(command)
+    others = []
+    if select and not select.get("agree"):
+        chose = select.get("chose") or "grammar_nlu"
+        other = "constrained" if chose == "grammar_nlu" else "grammar_nlu"
+        others.append(float((select.get("confidences") or {}).get(other) or 0.0))
+    for alternative in (grammar or {}).get("alternatives") or []:
+        if alternative.get("output") != answer:
+            others.append(float(alternative.get("confidence") or 0.0))
+    return others
+
+
+def features(result: dict, vocabulary: Vocabulary | None = None) -> list[float]:
     """The result's vector, in the order of ``FEATURES`` (module docstring). ``result``: a parser result (or a
     predictions row) of guided; another method's has no sides (their features read 0); a failed one (command
-    None) counts as no frames. ``semantic_map``: the map the result was grounded with, or None."""
+    None) counts as no frames. With a map, the result's grounding (``references``) is read."""
     vocabulary = vocabulary or Vocabulary()
     command = result.get("command") or {"frames": []}
     command = {"frames": command.get("frames") or []}
@@ -95,9 +115,7 @@ def features(result: dict, semantic_map=None, vocabulary: Vocabulary | None = No
     refs = result.get("references") or []
     grounded = sum(r.get("status") == "grounded" for r in refs)
     usual = [len(f["elements"]) - vocabulary.usual[f["frame"]] for f in command["frames"] if f["frame"] in vocabulary.usual]
-    ranked = readings({**result, "command": command})
-    answer = canonical_text(command)
-    others = [r["score"] for r in ranked if canonical_text(r["command"]) != answer]
+    others = _other_readings(result, command, grammar, select)
     values = {
         "confidence": confidence,
         "gated": float(gated),
@@ -108,7 +126,7 @@ def features(result: dict, semantic_map=None, vocabulary: Vocabulary | None = No
         "grammar_partial": float(bool(grammar and grammar.get("error"))),
         "decoder_min_token": float((decoder or {}).get("p_min_token") or 0.0),
         "decoder_sequence": float((decoder or {}).get("p_sequence") or 0.0),
-        "map_fit": float(max(-CAP, min(CAP, _map_fit(command, semantic_map)))),
+        "map_fit": max(-CAP, min(CAP, _map_fit(select))),
         "grounded_share": grounded / len(refs) if refs else 1.0,
         "absent": float(min(CAP, sum(r.get("status") == "absent" for r in refs))),
         "ambiguous": float(min(CAP, sum(r.get("status") == "ambiguous" for r in refs))),
@@ -119,7 +137,7 @@ def features(result: dict, semantic_map=None, vocabulary: Vocabulary | None = No
         "frames": float(min(CAP, len(command["frames"]))),
         "element_gap": max(-CAP, min(CAP, sum(usual))),
         "element_gap_abs": min(CAP, sum(abs(u) for u in usual)),
-        "readings": float(min(5, len(ranked))),
+        "readings": float(min(5, 1 + len(others))),
         "second_score": max(others, default=0.0),
     }
     return [float(values[name]) for name in FEATURES]
@@ -154,5 +172,5 @@ class Verifier:
         z = self.intercept + sum(c * (v - m) / s for c, v, m, s in zip(self.coef, x, self.mean, self.scale))
         return 1.0 / (1.0 + math.exp(-max(-50.0, min(50.0, z))))
 
-    def score(self, result: dict, semantic_map=None) -> float:
-        return round(self.score_vector(features(result, semantic_map, self.vocabulary)), 6)
+    def score(self, result: dict) -> float:
+        return round(self.score_vector(features(result, self.vocabulary)), 6)

@@ -26,7 +26,7 @@ from robocmd.policy import THRESHOLDS, ActOrAsk, threshold_decision
 from robocmd.reading_words import left_out
 
 CS = (0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0)  # the regularisation grid a fit chooses from
-MIN_ROWS = 20                                  # fewer rows (or one class): no model; the confidence stands in
+MIN_ROWS = 10                                  # fewer rows (or one class): no model; the confidence stands in
 
 
 def _model(c: float, seed: int):

@@ -74,7 +74,7 @@ def timing(parser: CommandParser, records: list[dict]) -> dict:
         result = parser.predict_many([record["sentence"]], [record.get("map")])[0]
         whole.append(time.perf_counter() - started)
         started = time.perf_counter()
-        parser.verifier.score(result, record.get("map"))
+        parser.verifier.score(result)
         verifier.append(time.perf_counter() - started)
     return {"commands": len(whole), "cpu": machine_info()["cpu_model"],
             "guided_p50_ms": round(1000 * statistics.median(whole), 2),

@@ -47,7 +47,7 @@ def load(method: str):
     cv = cv_params()
     records = {r["id"]: r for r in read_jsonl(ROOT / "data/huric.jsonl", required=("id", "command"))}
     test = {r["id"] for r in read_jsonl(ROOT / "data/split/test.jsonl", required=("id",))}
-    offer_min = float(section("trust").get("offer_min", 0.0))
+    offer_min = float(section("trust.policy.guided").get("offer_min", 0.0))  # the shipped lower bar
     predictions, xs, ys, learn, confidence, asked = [], [], [], [], [], []
     for i in cv.folds:
         rows = read_jsonl(ROOT / f"data/cv/{i}/predictions/{method}.jsonl")
@@ -55,7 +55,7 @@ def load(method: str):
         results = [{**r, "command": r.get("command") or {"frames": []}} for r in rows]
         golds = [records[r["id"]]["command"] for r in rows]
         grounded = [grounded_reference(records[r["id"]]) for r in rows]
-        xs.append(np.asarray([features(r, records[r["id"]].get("map"), vocabulary) for r in results], dtype=float))
+        xs.append(np.asarray([features(r, vocabulary) for r in results], dtype=float))
         ys.append(np.asarray([frames_exact(r["command"], g) for r, g in zip(results, golds)], dtype=int))
         learn.append(np.asarray([r["id"] not in test and bool(r["command"]["frames"]) for r in results]))
         confidence.append(np.asarray([float(r.get("confidence") or 0.0) for r in results]))

@@ -60,7 +60,8 @@ def main() -> None:
     runs, seconds = {}, {}
     for method in params.methods:
         started = time.perf_counter()
-        parser = CommandParser.from_params(method, PARAMS, strict=True)
+        # the readings alone: act or ask (trust.policy) changes no frame, and its verifier is the CV's (act_or_ask)
+        parser = CommandParser.from_params(method, PARAMS, strict=True, policy=None)
         print(f"gpsr {method}: loaded in {time.perf_counter() - started:.1f} s", flush=True)
         for with_map in params.maps:
             name = run_name(method, with_map)

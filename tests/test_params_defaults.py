@@ -10,12 +10,14 @@ to equal; CommandParser.from_params and `robocmd parse` read them from params.ya
 from __future__ import annotations
 
 import dataclasses
+import json
 
 import pytest
 from conftest import ROOT
 
 from robocmd import config
 from robocmd.options import llm_options, nlu_params, train_config
+from robocmd.verifier import Verifier
 
 PARAMS = config.load(ROOT / "params.yaml")
 
@@ -61,3 +63,13 @@ def test_every_method_section_sets_the_parser_options_in_range():
     for method, section in PARAMS["infer"].items():
         assert 0.0 <= section["min_confidence"] <= 1.0, method
         assert section["confidence_power"] > 0, method
+
+
+def test_the_shipped_policy_is_the_one_the_cv_chose():
+    """trust.policy.guided is metrics/cv_verifier.json's shipped form and threshold; its verifier is the artefact."""
+    shipped = json.loads((ROOT / "metrics/cv_verifier.json").read_text())["shipped"]
+    policy = PARAMS["trust"]["policy"]["guided"]
+    assert policy["enabled"] and policy["form"] == "threshold" and policy["threshold"] == shipped["threshold"]
+    assert (policy["verifier"] is not None) == (shipped["form"] == "verifier")
+    if policy["verifier"]:
+        Verifier.load(ROOT / policy["verifier"])  # loads: the features are this code's

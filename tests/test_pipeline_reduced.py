@@ -51,6 +51,8 @@ def project(tmp_path_factory):
     params["infer"]["hybrid"]["max_feedback_rounds"] = 1
     params["evaluate"]["resamples"] = 200
     params["cv"].update(folds=[0, 1], max_commands=20)
+    # 20 commands may leave a fold's verifier no wrong answer to learn from: the confidence is the score here
+    params["trust"]["policy"]["guided"]["verifier"] = None
     params["gpsr"]["dir"] = str(write_gpsr(project.parent / "gpsr"))   # the tests' GPSR folder: 4 commands
     (project / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False))
     _run(["git", "init", "-q"], project)
@@ -148,6 +150,14 @@ def test_cross_validation_reduced(reproduced):
     assert trust["commands"] == 20 and len(trust["folds"]) == 2 and 0 <= trust["help_rate"] <= 1
     assert trust["acted"] + sum(trust["asked"].values()) == 20 and 0 <= trust["shipped_threshold"] <= 1
     assert all((project / f"plots/cv_trust_{p}.png").stat().st_size > 0 for p in ("risk", "epsilon"))
+    verifier = json.loads((project / "metrics/cv_verifier.json").read_text())  # the verifier, nested out of fold
+    assert verifier["commands"] == 20 and set(verifier["forms"]) == {"confidence", "verifier"}
+    for form in verifier["forms"].values():
+        assert len(form["folds"]) == 2 and form["acted"] + sum(form["asked"].values()) == 20
+    assert verifier["shipped"]["form"] == verifier["ranking"][0]
+    assert (project / "plots/cv_verifier_risk.png").stat().st_size > 0
+    act = json.loads((project / "metrics/act_or_ask.json").read_text())  # the shipped policy, as an integrator runs it
+    assert act["test"]["commands"] == 3 and 0 <= act["noncommands_test"]["asked"] <= act["noncommands_test"]["commands"]
     assert all(0 <= cv["methods"][f"{m}_map"]["grounded_em"] <= cv["methods"][f"{m}_map"]["exact_match"]["mean"] + 1e-9
                for m in ranked)
     errors = json.loads((project / "metrics/cv_errors.json").read_text())  # the taxonomy outside the test split

@@ -5,7 +5,8 @@ parent in, Markdown out. scripts/docs_tables.py writes them into the pages betwe
 The test split's figures come from metrics/details/<method>.json (every figure unrounded; the headline files of `dvc
 metrics show` round them to 4 places), the cross-validation's from metrics/cv.json and metrics/cv_errors.json (stage
 cv_report), the seed spread from metrics/seed_spread.json (a line saying so until it exists), the standing probes'
-from metrics/probes.json (stage probes), the GPSR paraphrases' from metrics/gpsr_figures.json (stage gpsr). A column of history (a figure of an older commit) is a constant here that
+from metrics/probes.json (stage probes), the GPSR paraphrases' from metrics/gpsr_figures.json (stage gpsr), act or
+ask from metrics/cv_verifier.json and metrics/act_or_ask.json (stages cv_verifier, act_or_ask). A column of history (a figure of an older commit) is a constant here that
 names its commit.
 """
 
@@ -330,10 +331,51 @@ def realizer(root: Path) -> str:
     return table(["split", "same frames", "share"], rows)
 
 
+def act_or_ask(root: Path) -> str:
+    """Act or ask on the CV (metrics/cv_verifier.json): each form cross-fitted at the shipped epsilon, per fold of the
+    shipped form, and the confident errors left; then dev and test as an integrator runs it (metrics/act_or_ask.json)."""
+    cv = json.loads((root / "metrics/cv_verifier.json").read_text(encoding="utf-8"))
+    shipped = cv["shipped"]["form"]
+    rows = []
+    for name, f in cv["forms"].items():
+        asked = f["asked"]
+        rows.append([f"act when the {name} reaches t" + (" (shipped)" if name == shipped else ""),
+                     f"{f['acted']} of {f['commands']}", f3(f["acted_right"]), f3(f["acted_right_grounded"]),
+                     f"{f3(f['help_rate'])} ({asked['confirm']} / {asked['choose']} / {asked['repeat']})",
+                     f3(f["success"]), f"{f['holds']} of {len(f['folds'])}"])
+    out = [f"CV, {cv['commands']} commands with the map, cross-fitted, epsilon {cv['epsilon']}:", "",
+           table(["form", "acted on", "right among acted", "grounded-right among acted",
+                  "help rate (confirm / choose / say again)", "right reading acted on or offered",
+                  "bound holds (folds)"], rows), ""]
+    folds = [[str(i), f"{x['threshold']:.2f}", f"{x['acted']} of {x['commands']}", f3(x["acted_error"]),
+              f3(x["bound"]), "yes" if x["holds"] else "no"] for i, x in enumerate(cv["forms"][shipped]["folds"])]
+    out += [f"The shipped form ({shipped}) per fold, its threshold calibrated on the other folds:", "",
+            table(["fold", "threshold", "acted on", "error among acted", "epsilon + slack", "holds"], folds), ""]
+    errors = ", ".join(f"{kind} {e['errors']}" for kind, e in cv["confident_errors"].items()) or "none"
+    out.append(f"Confident errors left (acted on and wrong, by kind): {errors}.")
+    path = root / "metrics/act_or_ask.json"
+    if path.is_file():
+        run = json.loads(path.read_text(encoding="utf-8"))
+        rows = [[split, f"{run[split]['acted']} of {run[split]['commands']}", f3(run[split]["acted_right"]),
+                 f3(run[split]["acted_right_grounded"]), f3(run[split]["help_rate"]), f3(run[split]["success"]),
+                 f"{run[f'noncommands_{split}']['asked']} of {run[f'noncommands_{split}']['commands']}",
+                 f"{run[f'noncommands_{split}']['prohibitions_asked']} of {run[f'noncommands_{split}']['prohibitions']}"]
+                for split in ("dev", "test")]
+        out += ["", "`CommandParser.from_params(\"guided\")` with each command's map (stage act_or_ask):", "",
+                table(["split", "acted on", "right among acted", "grounded-right among acted", "help rate",
+                       "right reading acted on or offered", "non-commands asked about", "prohibitions asked about"],
+                      rows)]
+        if "time" in run:
+            t = run["time"]
+            out += ["", f"The verifier's p50: {t['verifier_p50_ms']} ms per command, beside guided's "
+                        f"{t['guided_p50_ms']} ms, one command at a time ({t['commands']} test commands, {t['cpu']})."]
+    return "\n".join(out)
+
+
 TABLES: dict[str, Callable[[Path], str]] = {
     "results": results, "seed_spread": seed_spread, "test_split": test_split, "trust": trust, "map_test": map_test,
     "cv_methods": cv_methods, "cv_best": cv_best, "cv_pairs": cv_pairs, "cv_errors": cv_errors,
     "clarify": clarify, "grounding_gold": grounding_gold, "determiners": determiners, "realizer": realizer,
-    "gpsr": gpsr, "gpsr_actions": gpsr_actions,
+    "gpsr": gpsr, "gpsr_actions": gpsr_actions, "act_or_ask": act_or_ask,
 }
 GROUPS = {"cv": ["cv_methods", "cv_best", "cv_pairs"]}
