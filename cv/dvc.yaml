@@ -43,12 +43,8 @@ stages:
       - metrics/cv_errors.json: {cache: false}   # the error taxonomy of the out-of-fold answers outside the test split
       - data/cv_pooled   # every method's out-of-fold predictions, one file each: `robocmd compare` reads them
       - plots/cv_reliability.csv: {cache: false}
-      - plots/cv_trust_risk.csv: {cache: false}      # act or ask: error among acted against the share acted
-      - plots/cv_trust_epsilon.csv: {cache: false}   # help rate and task success against trust.epsilon
     plots:
       - plots/cv_reliability.png: {cache: false}   # accuracy against cross-fitted confidence, per method
-      - plots/cv_trust_risk.png: {cache: false}
-      - plots/cv_trust_epsilon.png: {cache: false}
   cv_replay:  # guided replayed on the stored decoder replies: its decoder gate chosen out of fold, and the replay check
     wdir: ..
     cmd: python stages/cv_replay.py
@@ -66,11 +62,12 @@ stages:
            data/huric.jsonl, data/split/test.jsonl]
     outs:
       - models/verifier.json: {cache: false}   # git-tracked: CommandParser.from_params reads it (trust.policy.guided)
-      - plots/cv_verifier_risk.csv: {cache: false}
+      - plots/cv_verifier_risk.csv: {cache: false}   # error among acted against the share acted, per score
     metrics:
       - metrics/cv_verifier.json: {cache: false}
     plots:
       - plots/cv_verifier_risk.png: {cache: false}
+      - plots/cv_verifier_epsilon.png: {cache: false}  # help rate, success and error against trust.epsilon
   act_or_ask:  # the shipped policy on dev and test, as a robot integrator runs it (from_params("guided"), with maps)
     wdir: ..
     cmd: python stages/act_or_ask.py

@@ -11,22 +11,16 @@ commands only, then applied to fold f: so no command calibrates itself and the t
   "say it again"; its help rate;
 - the threshold all 590 train and dev commands give: the one params.yaml ships (infer.guided.policy.threshold);
 - the pool's oracle: the share of commands with a right reading among the candidates.
-Plots: plots/cv_trust_risk.{csv,png} (error among acted against the share acted, as the threshold moves, policy and
-plain threshold) and plots/cv_trust_epsilon.{csv,png} (help rate and task success against epsilon, cross-fitted).
+The forms that act above a threshold, on the confidence or on the verifier's score, and their plots: stage cv_verifier.
 """
 
 from __future__ import annotations
 
-import csv
 import math
 
 from robocmd.evaluation.metrics import exact_match, grounded_exact_match
-from robocmd.evaluation.plots import _pyplot, _save
 from robocmd.evaluation.scoring import grounded_reference
-from robocmd.files import atomic_write
 from robocmd.policy import THRESHOLDS, outcome, readings, right_score, risk_threshold, summary
-
-EPSILONS = (0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3)
 
 
 def frames_exact(command: dict | None, gold: dict) -> bool:
@@ -109,52 +103,3 @@ def trust_report(folds: list[list[dict]], records: dict[str, dict], test: set[st
     report["oracle"] = round(sum(right_score(_with_command(r), records[r["id"]]["command"], frames_exact) > 0
                                  for r in rows) / len(rows), 4)
     return report
-
-
-def write_trust_plots(folds: list[list[dict]], records: dict[str, dict], test: set[str], name: str, out) -> None:
-    """plots/cv_trust_risk.{csv,png} and plots/cv_trust_epsilon.{csv,png} of one method (module docstring)."""
-    rows = [r for fold in folds for r in fold]
-    results = [_with_command(r) for r in rows]
-    ranked = [readings(r) for r in results]
-    risk = []
-    for t in [k / 100 for k in range(0, 101, 2)]:
-        policy = summary([outcome(r, records[r["id"]]["command"], t, frames_exact, k)
-                          for r, k in zip(results, ranked)])
-        acted = [r for r in rows if r.get("command") and r["command"]["frames"] and (r.get("confidence") or 0) >= t]
-        plain = sum(frames_exact(r["command"], records[r["id"]]["command"]) for r in acted) / len(acted) if acted else 1
-        risk.append({"threshold": t, "policy_acted": policy["acted_rate"],
-                     "policy_error": round(1 - (policy["acted_right"] or 1.0), 4), "policy_help": policy["help_rate"],
-                     "plain_acted": round(len(acted) / len(rows), 4), "plain_error": round(1 - plain, 4)})
-    by_epsilon = []
-    for epsilon in EPSILONS:
-        outcomes, _ = cross_fitted(folds, records, test, epsilon)
-        s = summary([o for fold in outcomes for o in fold])
-        by_epsilon.append({"epsilon": epsilon, "help_rate": s["help_rate"], "success": s["success"],
-                           "acted_error": round(1 - (s["acted_right"] or 1.0), 4)})
-    for path, table in ((out / "cv_trust_risk.csv", risk), (out / "cv_trust_epsilon.csv", by_epsilon)):
-        with atomic_write(path) as handle:
-            writer = csv.DictWriter(handle, fieldnames=list(table[0]), lineterminator="\n")
-            writer.writeheader()
-            writer.writerows(table)
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot([r["policy_acted"] for r in risk], [r["policy_error"] for r in risk], marker=".",
-            label=f"{name}: act on a one-reading set, else ask")
-    ax.plot([r["plain_acted"] for r in risk], [r["plain_error"] for r in risk], marker=".",
-            label=f"{name}: act above a confidence, else 'say it again'")
-    ax.set(xlabel="share of commands acted on", ylabel="error among the commands acted on", xlim=(0, 1),
-           title=f"CV, {len(rows)} commands with the map: risk against coverage")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    _save(fig, out / "cv_trust_risk.png")
-    fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot([r["epsilon"] for r in by_epsilon], [r["help_rate"] for r in by_epsilon], marker="o", label="help rate")
-    ax.plot([r["epsilon"] for r in by_epsilon], [r["success"] for r in by_epsilon], marker="o",
-            label="right reading acted on or offered")
-    ax.plot([r["epsilon"] for r in by_epsilon], [r["acted_error"] for r in by_epsilon], marker="o",
-            label="error among acted")
-    ax.set(xlabel="epsilon (trust.epsilon)", ylabel="share of commands", ylim=(0, 1),
-           title=f"CV, {name}, cross-fitted: what epsilon buys")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    _save(fig, out / "cv_trust_epsilon.png")

@@ -21,7 +21,7 @@ from itertools import combinations
 
 from _cv import cv_params
 from _params import ROOT, section
-from _trust import trust_report, write_trust_plots
+from _trust import trust_report
 
 from robocmd.corpus.jsonl import read_jsonl, write_json, write_jsonl
 from robocmd.evaluation.compare import compare_scores
@@ -139,8 +139,6 @@ def main() -> None:
         print(f"cv {name} act or ask (epsilon {trust['epsilon']}): acts on {t['acted_rate']:.3f}, right "
               f"{t['acted_right']}, help rate {t['help_rate']:.3f}, success {t['success']:.3f}, shipped threshold "
               f"{t['shipped_threshold']}", flush=True)
-        if name == trust["methods"][0]:
-            write_trust_plots(folds, records, test, name, ROOT / "plots")
     report["ranking"] = sorted(report["methods"], key=lambda m: -report["methods"][m]["exact_match"]["mean"])
     report["comparisons"] = [comparison(a, b, pooled_scores[a], pooled_scores[b], ev)
                              for a, b in combinations(report["ranking"], 2)]

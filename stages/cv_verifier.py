@@ -12,7 +12,8 @@ nesting, the forms):
   successful; the confident errors left (acted on and wrong) by kind (robocmd.evaluation.taxonomy);
 - the shipped verifier, fitted on all 590 train and dev commands, with the threshold those commands' out-of-fold
   scores give: models/verifier.json (git-tracked, read by CommandParser.from_params through trust.policy).
-Outputs: metrics/cv_verifier.json, models/verifier.json, plots/cv_verifier_risk.{csv,png}.
+Outputs: metrics/cv_verifier.json, models/verifier.json, plots/cv_verifier_risk.{csv,png},
+plots/cv_verifier_epsilon.png.
 """
 
 from __future__ import annotations
@@ -123,22 +124,34 @@ def confident_errors(predictions, asked, scores, thresholds, records) -> dict:
     return {k: {"errors": len(v), "ids": v} for k, v in sorted(kinds.items(), key=lambda kv: -len(kv[1]))}
 
 
-def write_plot(curves: dict[str, list[dict]], n: int) -> None:
+def write_plots(curves: dict[str, list[dict]], by_epsilon: dict[str, list[dict]], n: int) -> None:
+    """plots/cv_verifier_risk.{csv,png}: error among acted against the share acted, per score; and
+    plots/cv_verifier_epsilon.png: help rate, success and error among acted against epsilon, cross-fitted."""
     with atomic_write(ROOT / "plots/cv_verifier_risk.csv") as handle:
         writer = csv.writer(handle, lineterminator="\n")
         writer.writerow(["score", "threshold", "acted", "error"])
         for name, points in curves.items():
             writer.writerows([name, p["threshold"], p["acted"], p["error"]] for p in points)
+    lines = {"risk": [(f"act when the {name} reaches t, else ask", ".", [p["acted"] for p in points],
+                       [p["error"] for p in points]) for name, points in curves.items()],
+             "epsilon": [(f"{name}: {what}", marker, [p["epsilon"] for p in points], [value(p) for p in points])
+                         for name, points in by_epsilon.items()
+                         for what, marker, value in (("help rate", "o", lambda p: p["help_rate"]),
+                                                     ("right reading acted on or offered", "s", lambda p: p["success"]),
+                                                     ("error among acted", "^", lambda p: 1 - (p["acted_right"] or 1.0)))]}
+    axes = {"risk": {"xlabel": "share of commands acted on", "ylabel": "error among the commands acted on", "xlim": (0, 1),
+                     "title": f"CV, guided with the map, {n} commands: risk against coverage"},
+            "epsilon": {"xlabel": "epsilon (trust.epsilon)", "ylabel": "share of commands", "ylim": (0, 1),
+                        "title": f"CV, guided with the map, {n} commands, cross-fitted"}}
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for name, points in curves.items():
-        ax.plot([p["acted"] for p in points], [p["error"] for p in points], marker=".",
-                label=f"act when the {name} reaches t, else ask")
-    ax.set(xlabel="share of commands acted on", ylabel="error among the commands acted on", xlim=(0, 1),
-           title=f"CV, guided with the map, {n} commands: risk against coverage")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    _save(fig, ROOT / "plots/cv_verifier_risk.png")
+    for name, drawn in lines.items():
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for label, marker, xs, ys in drawn:
+            ax.plot(xs, ys, marker=marker, label=label)
+        ax.set(**axes[name])
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+        _save(fig, ROOT / f"plots/cv_verifier_{name}.png")
 
 
 def main() -> None:
@@ -178,7 +191,7 @@ def main() -> None:
     write_json(ROOT / "models/verifier.json", model or {"version": None, "why": "too few train and dev rows, or one "
                                                                                "class: no verifier (a reduced run)"})
     write_json(ROOT / "metrics/cv_verifier.json", report)
-    write_plot({name: risk_coverage(asked, scores[name]) for name in FORMS}, report["commands"])
+    write_plots({name: risk_coverage(asked, scores[name]) for name in FORMS}, report["by_epsilon"], report["commands"])
     print(f"cv_verifier: shipped {best} at threshold {report['shipped']['threshold']}", flush=True)
 
 

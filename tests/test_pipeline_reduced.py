@@ -149,13 +149,12 @@ def test_cross_validation_reduced(reproduced):
     trust = cv["trust"]["guided_map"]  # act or ask, cross-fitted over the two folds (stages/_trust.py)
     assert trust["commands"] == 20 and len(trust["folds"]) == 2 and 0 <= trust["help_rate"] <= 1
     assert trust["acted"] + sum(trust["asked"].values()) == 20 and 0 <= trust["shipped_threshold"] <= 1
-    assert all((project / f"plots/cv_trust_{p}.png").stat().st_size > 0 for p in ("risk", "epsilon"))
     verifier = json.loads((project / "metrics/cv_verifier.json").read_text())  # the verifier, nested out of fold
     assert verifier["commands"] == 20 and set(verifier["forms"]) == {"confidence", "verifier"}
     for form in verifier["forms"].values():
         assert len(form["folds"]) == 2 and form["acted"] + sum(form["asked"].values()) == 20
     assert verifier["shipped"]["form"] == verifier["ranking"][0]
-    assert (project / "plots/cv_verifier_risk.png").stat().st_size > 0
+    assert all((project / f"plots/cv_verifier_{p}.png").stat().st_size > 0 for p in ("risk", "epsilon"))
     act = json.loads((project / "metrics/act_or_ask.json").read_text())  # the shipped policy, as an integrator runs it
     assert act["test"]["commands"] == 3 and 0 <= act["noncommands_test"]["asked"] <= act["noncommands_test"]["commands"]
     assert all(0 <= cv["methods"][f"{m}_map"]["grounded_em"] <= cv["methods"][f"{m}_map"]["exact_match"]["mean"] + 1e-9

@@ -336,10 +336,15 @@ def act_or_ask(root: Path) -> str:
     shipped form, and the confident errors left; then dev and test as an integrator runs it (metrics/act_or_ask.json)."""
     cv = json.loads((root / "metrics/cv_verifier.json").read_text(encoding="utf-8"))
     shipped = cv["shipped"]["form"]
+    forms = {f"act when the {name} reaches t" + (" (shipped)" if name == shipped else ""): f
+             for name, f in cv["forms"].items()}
+    sets = read_cv(root).get("trust", {}).get(cv["method"])
+    if sets:  # stage cv_report's reading sets, at the same epsilon
+        forms["act on a one-reading set"] = {**sets, "holds": sum(f["holds"] for f in sets["folds"])}
     rows = []
-    for name, f in cv["forms"].items():
+    for name, f in forms.items():
         asked = f["asked"]
-        rows.append([f"act when the {name} reaches t" + (" (shipped)" if name == shipped else ""),
+        rows.append([name,
                      f"{f['acted']} of {f['commands']}", f3(f["acted_right"]), f3(f["acted_right_grounded"]),
                      f"{f3(f['help_rate'])} ({asked['confirm']} / {asked['choose']} / {asked['repeat']})",
                      f3(f["success"]), f"{f['holds']} of {len(f['folds'])}"])
