@@ -20,7 +20,9 @@ The features (``FEATURES``; each bounded, so that one odd command cannot move th
   (robocmd.reading_words.unresolved_pronouns);
 - the words: the share of the sentence's nouns the reading holds (robocmd.reading_words.read_share), the content
   words left out of every element (robocmd.reading_words.left_out), the words the lexicon has never seen;
-- the shape: frames, and elements against the frame's usual count in the lexicon (element_sets);
+- the shape: frames, elements against the frame's usual count in the lexicon (element_sets), element sets the
+  lexicon never saw with the frame, how often the sentence's verb evoked the frame in training, the words of a
+  person ("me", "you") in no element;
 - the other readings: how many, and the confidence of the best one that is not the answer.
 The model is a JSON file of coefficients: scoring is a dot product, no scikit-learn at run time.
 """
@@ -37,19 +39,21 @@ from robocmd.reading_words import left_out, read_share, unresolved_pronouns
 FEATURES = ("confidence", "gated", "agree", "grammar_confidence", "decoder_confidence", "chose_decoder",
             "grammar_partial", "decoder_min_token", "decoder_sequence", "map_fit", "grounded_share", "absent",
             "ambiguous", "pronouns", "read_share", "left_out", "unknown_words", "frames", "element_gap",
-            "element_gap_abs", "readings", "second_score")
-VERSION = 1
+            "element_gap_abs", "set_unseen", "verb_frame_share", "person_words_out", "readings", "second_score")
+VERSION = 2
 CAP = 3  # counts are capped: "three or more" words left out is as bad as it gets
 
 
 class Vocabulary:
-    """What the lexicon knows (robocmd.nlu.lexicon): its words (verbs and the words seen in element spans) and each
-    frame's usual number of elements (the mean over its element_sets). Without a lexicon: nothing unknown."""
+    """What the lexicon knows (robocmd.nlu.lexicon): its words (verbs and the words seen in element spans), the frames
+    each verb evoked, each frame's element sets and their usual number of elements (the mean over its
+    element_sets). Without a lexicon: nothing unknown."""
 
     def __init__(self, lexicon: dict | None = None):
         lexicon = lexicon or {}
-        self.words = frozenset(w for verb in lexicon.get("verbs", {}) for w in verb.split()) \
-            | frozenset(lexicon.get("span_words", {}))
+        self.verbs = lexicon.get("verbs", {})
+        self.words = frozenset(w for verb in self.verbs for w in verb.split()) | frozenset(lexicon.get("span_words", {}))
+        self.sets = lexicon.get("element_sets") or {}
         self.usual = {}
         for frame, sets in (lexicon.get("element_sets") or {}).items():
             total = sum(sets.values())
@@ -66,6 +70,26 @@ class Vocabulary:
     def unknown(self, sentence: str) -> int:
         return sum(w not in self.words for w in sentence.split()) if self.words else 0
 
+    def set_unseen(self, command: dict) -> float:
+        """The share of the frames whose set of elements the lexicon never saw with that frame."""
+        frames = [f for f in command["frames"] if f["frame"] in self.sets]
+        return sum("|".join(sorted(f["elements"])) not in self.sets[f["frame"]] for f in frames) / len(frames) \
+            if frames else 0.0
+
+    def verb_frame_share(self, command: dict, sentence: str) -> float:
+        """Per frame, the largest share of a sentence word's training frames that are this frame (the verb that
+        evoked it, read as this frame that often); the mean over the frames; 0 where no word evoked it."""
+        words = sentence.split()
+        shares = []
+        for frame in command["frames"]:
+            best = 0.0
+            for w in words:
+                counts = self.verbs.get(w)
+                if counts and frame["frame"] in counts:
+                    best = max(best, counts[frame["frame"]] / sum(counts.values()))
+            shares.append(best)
+        return sum(shares) / len(shares) if shares else 0.0
+
 
 def _attempt(result: dict, kind: str) -> dict | None:
     return next((a for a in result.get("attempts") or [] if a.get("kind") == kind), None)
@@ -80,6 +104,17 @@ def _map_fit(select: dict | None) -> float:
     chose = select.get("chose") or "grammar_nlu"
     other = "constrained" if chose == "grammar_nlu" else "grammar_nlu"
     return float(fits.get(chose, 0) - fits.get(other, 0))
+
+
+PERSON_WORDS = frozenset({"me", "you", "us", "him", "her", "them"})
+
+
+def _person_words_out(command: dict, sentence: str) -> int:
+    """The words of a person ("me", "you") the sentence says and no element holds: HuRIC annotates them in some
+    frames only (the taxonomy's "pronoun, me/you" errors)."""
+    said = {w for f in command["frames"] for v in f["elements"].values() for x in (v if isinstance(v, list) else [v])
+            for w in x.split()}
+    return sum(w in PERSON_WORDS and w not in said for w in sentence.split())
 
 
 def _other_readings(result: dict, command: dict, grammar: dict | None, select: dict | None) -> list[float]:
@@ -137,6 +172,9 @@ def features(result: dict, vocabulary: Vocabulary | None = None) -> list[float]:
         "frames": float(min(CAP, len(command["frames"]))),
         "element_gap": max(-CAP, min(CAP, sum(usual))),
         "element_gap_abs": min(CAP, sum(abs(u) for u in usual)),
+        "set_unseen": vocabulary.set_unseen(command),
+        "verb_frame_share": vocabulary.verb_frame_share(command, sentence),
+        "person_words_out": float(min(CAP, _person_words_out(command, sentence))),
         "readings": float(min(5, 1 + len(others))),
         "second_score": max(others, default=0.0),
     }
@@ -144,7 +182,7 @@ def features(result: dict, vocabulary: Vocabulary | None = None) -> list[float]:
 
 
 class Verifier:
-    """A trained verifier (its artefact: ``save``/``load``): ``score(result, map)`` is the probability that the
+    """A trained verifier (its artefact: ``save``/``load``): ``score(result)`` is the probability that the
     answer's frames are right, in about 0.1 ms (a dot product over ``features``)."""
 
     def __init__(self, model: dict, vocabulary: Vocabulary | None = None):
