@@ -169,7 +169,7 @@ trust:  # act or ask (robocmd/policy.py, docs/trust.md): the CV ranks the forms 
     guided:
       enabled: true
       form: threshold  # act when the score reaches the threshold, else ask: the CV's best form (metrics/cv_verifier.json)
-      threshold: 0.74  # conformal risk control at epsilon on the CV's 590 train and dev commands (cv_verifier: shipped)
+      threshold: 0.96  # conformal risk control at epsilon on the CV's 590 train and dev commands (cv_verifier: shipped)
       offer_min: 0.1   # below the threshold, both of guided's sides are offered when both reach this confidence
       verifier: models/verifier.json  # the score: the verifier the CV trained on the 590 (null: the confidence)
 

@@ -159,7 +159,7 @@ def main() -> None:
     method, epsilon = trust["methods"][0], float(trust["epsilon"])
     predictions, rows, asked, records, test = load(method)
     outer, inner = nested_scores(rows, cv.seed)
-    scores = {"confidence": rows.confidence, "verifier": outer}
+    scores = {"confidence": rows.confidence, "verifier": outer}  # per fold, out of fold
     report = {"method": method, "epsilon": epsilon, "commands": sum(len(p) for p in predictions), "forms": {},
               "by_epsilon": {}}
     for form in FORMS:
@@ -167,9 +167,11 @@ def main() -> None:
         report["by_epsilon"][form] = []
         for e in EPSILONS:
             s = cross_fitted(form, predictions, rows, asked, outer, inner, test, e)
+            kinds = confident_errors(predictions, asked, scores[form], [f["threshold"] for f in s["folds"]], records)
             report["by_epsilon"][form].append({"epsilon": e, "acted_rate": s["acted_rate"], "acted_right": s["acted_right"],
                                                "help_rate": s["help_rate"], "success": s["success"],
-                                               "holds": s["holds"]})
+                                               "holds": s["holds"],
+                                               "confident_errors": {k: v["errors"] for k, v in kinds.items()}})
         f = report["forms"][form]
         print(f"cv_verifier {form} (epsilon {epsilon}): acts on {f['acted_rate']:.3f}, right {f['acted_right']}, "
               f"help {f['help_rate']:.3f}, success {f['success']:.3f}, bound holds on {f['holds']}/{len(f['folds'])}",

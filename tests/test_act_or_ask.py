@@ -95,3 +95,23 @@ def test_words_that_hold_no_noun_are_no_referent():
                                                                                                 "kitchen"}}]}
     grounded = settle(command, "could you maybe possibly bring the box in the kitchen", KITCHEN)
     assert [r["value"] for r in grounded["references"]] == ["the box in the kitchen"]
+
+
+def test_the_stage_counts_acted_right_and_asked_as_a_robot_would():
+    """stages/act_or_ask.py's figures on three made-up results: one acted right, one acted wrong, one confirmed."""
+    import sys
+
+    from conftest import ROOT
+    sys.path.insert(0, str(ROOT / "stages"))
+    from act_or_ask import command_figures, noncommand_figures
+
+    records = [{"command": BRING, "frames": []}, {"command": BRING, "frames": []}, {"command": TAKE, "frames": []}]
+    results = [{"command": BRING, "policy": "act"}, {"command": TAKE, "policy": "act"},
+               {"command": BRING, "policy": "confirm", "clarification": {"readings": [{"command": TAKE}]}}]
+    figures = command_figures(records, results)
+    assert figures["acted"] == 2 and figures["acted_right"] == 0.5 and figures["help_rate"] == round(1 / 3, 4)
+    assert figures["success"] == round(2 / 3, 4)   # the first acted right, the third offered right
+    others = noncommand_figures([{"category": "prohibition"}, {"category": "greeting_thanks"}],
+                                [{"command": NONE}, {"command": BRING, "policy": "confirm"}])
+    assert others == {"commands": 2, "acted": 0, "asked": 1, "prohibitions": 1, "prohibitions_asked": 0,
+                      "prohibitions_acted": 0}

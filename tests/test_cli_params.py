@@ -106,6 +106,7 @@ def project(tiny_llm, tmp_path_factory):
         params["infer"][method].update(base_model=str(base), max_new_tokens=20, batch_size=4, dtype="float32", threads=1)
     (folder / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False), encoding="utf-8")
     shutil.copytree(adapter, folder / config.ADAPTER_DIR)
+    shutil.copy(ROOT / "models/verifier.json", folder / "models/verifier.json")  # trust.policy.guided's
     (folder / "data").mkdir()
     shutil.copy(LEXICON, folder / config.LEXICON_FILE)
     records = [json.loads(line) for line in DEV.read_text(encoding="utf-8").splitlines()[:LLM_N]]
@@ -134,4 +135,5 @@ def test_llm_method_cli_api_and_stage_agree(method, project, capsys, monkeypatch
     paths = {"adapter": project / config.ADAPTER_DIR, "lexicon": project / config.LEXICON_FILE}
     stage = _stage(monkeypatch).build_parser(method, [f"{k}={paths[k]}" for k in STAGE_ARTEFACTS[method]], params)
     _same(rows, api)
-    assert stage.predict_many(sentences) == api
+    # the stage parses as the robot would, less act or ask (trust.policy), which a robot gets and a stage does not
+    assert stage.predict_many(sentences) == CommandParser.from_params(method, params, policy=None).predict_many(sentences)
