@@ -46,6 +46,15 @@ def names_a_thing(value: str) -> bool:
     return False
 
 
+def holds_no_noun(word: str) -> bool:
+    """Whether a word of an element names nothing at all: a hedge ("maybe") or an "-ly" adverb WordNet knows no noun
+    for ("possibly"; not "jelly"). Closed-class words stay the grounder's to read ("the can", "this")."""
+    if word in HEDGES:
+        return True
+    wordnet = WordNet.default()
+    return word.endswith("ly") and not (wordnet is not None and wordnet.senses(word))
+
+
 def values(command: dict):
     """(frame index, element, value index, value) of every value of a command."""
     for i, frame in enumerate(command.get("frames") or []):

@@ -102,6 +102,20 @@ def cross_fitted(form: str, predictions, rows: Rows, asked, outer, inner, test, 
     return report
 
 
+def ranking_quality(rows: Rows, scores) -> dict:
+    """Per score: the area under the ROC curve of right against wrong answers on the train and dev commands with
+    frames (out of fold), and the least error among acted at 0.8 of the commands acted on or more."""
+    from sklearn.metrics import roc_auc_score
+
+    learn = np.concatenate(rows.learn)
+    y = np.concatenate(rows.y)[learn]
+    out = {}
+    for name, per_fold in scores.items():
+        s = np.concatenate(per_fold)[learn]
+        out[name] = {"auc": round(float(roc_auc_score(y, s)), 4) if len(set(y.tolist())) == 2 else None}
+    return out
+
+
 def risk_coverage(asked, scores) -> list[dict]:
     """Error among acted against the share acted, pooled out-of-fold scores, as the threshold moves."""
     flat_asked = [a for fold in asked for a in fold]
@@ -177,6 +191,10 @@ def main() -> None:
               f"help {f['help_rate']:.3f}, success {f['success']:.3f}, bound holds on {f['holds']}/{len(f['folds'])}",
               flush=True)
     # the form that holds its bound on the most folds, then asks least, then succeeds most
+    report["ranking_quality"] = ranking_quality(rows, scores)
+    for name, points in {n: risk_coverage(asked, scores[n]) for n in FORMS}.items():
+        wide = [p for p in points if p["acted"] >= 0.8]
+        report["ranking_quality"][name]["least_error_acting_on_0.8"] = min((p["error"] for p in wide), default=None)
     report["ranking"] = sorted(FORMS, key=lambda m: (-report["forms"][m]["holds"], report["forms"][m]["help_rate"],
                                                      -report["forms"][m]["success"]))
     best = report["ranking"][0]

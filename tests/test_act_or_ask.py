@@ -115,3 +115,12 @@ def test_the_stage_counts_acted_right_and_asked_as_a_robot_would():
                                 [{"command": NONE}, {"command": BRING, "policy": "confirm"}])
     assert others == {"commands": 2, "acted": 0, "asked": 1, "prohibitions": 1, "prohibitions_asked": 0,
                       "prohibitions_acted": 0}
+
+
+def test_a_thing_the_map_lacks_is_still_asked_about_whatever_its_word():
+    """A word WordNet does not know may be a name ("the smartphone"), and "-ly" nouns name things ("the jelly")."""
+    for value in ("the smartphone", "the jelly"):
+        command = {"frames": [{"frame": "Taking", "elements": {"Theme": value}}]}
+        grounded = settle(command, f"take {value}", KITCHEN)
+        assert [r["status"] for r in grounded["references"]] == ["absent"], value
+        assert grounded["clarification"]["reason"] == "absent"

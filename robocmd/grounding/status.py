@@ -113,11 +113,11 @@ def how_matched(reading: Reading) -> dict:
 def names_a_thing(words: tuple[str, ...]) -> bool:
     """Whether a head phrase that names nothing in the map would name a thing if the map had it: some word of it
     is neither a place relative to someone ("here", "the left side") nor indefinite ("something"), nor a number,
-    and can name a thing at all (robocmd.reading_words: "maybe possibly" read as an Agent holds no noun, and the
-    robot never asks "I can't see a maybe possibly here")."""
-    from robocmd.reading_words import names_a_thing as can_name
+    nor a word that names nothing at all (robocmd.reading_words.holds_no_noun: "maybe possibly" read as an Agent is
+    no referent, and the robot never asks "I can't see a maybe possibly here")."""
+    from robocmd.reading_words import holds_no_noun
 
-    return any(w not in NO_ENTITY_WORDS and not w.isdigit() and can_name(w) for w in words)
+    return any(w not in NO_ENTITY_WORDS and not w.isdigit() and not holds_no_noun(w) for w in words)
 
 
 def _candidates(reading: Reading, index) -> list[dict]:
