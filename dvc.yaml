@@ -149,7 +149,8 @@ stages:
 
   probe_sets:  # the probes' sets from the splits: maps made ambiguous or incomplete, and two entities fitting a determiner
     cmd: python stages/probe_sets.py
-    deps: [stages/probe_sets.py, stages/_params.py, robocmd/evaluation/probe_sets.py, robocmd/__init__.py,
+    deps: [robocmd/reading_words.py, robocmd/text/__init__.py, robocmd/text/verb_forms.py, robocmd/text/word_classes.py,
+           stages/probe_sets.py, stages/_params.py, robocmd/evaluation/probe_sets.py, robocmd/__init__.py,
            robocmd/config.py, robocmd/files.py, robocmd/corpus/__init__.py, robocmd/corpus/huric.py,
            robocmd/corpus/jsonl.py, robocmd/evaluation/__init__.py, robocmd/grounding/__init__.py,
            robocmd/grounding/describe.py, robocmd/grounding/determiners.py, robocmd/grounding/ground.py,

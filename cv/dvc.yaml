@@ -58,7 +58,7 @@ stages:
     wdir: ..
     cmd: python stages/cv_verifier.py
     params: [cv, trust.epsilon, trust.methods, trust.policy.guided.offer_min]
-    deps: [stages/cv_verifier.py, stages/_verifier.py, stages/_cv.py, stages/_params.py, robocmd, data/cv,
+    deps: [stages/cv_verifier.py, stages/_verifier.py, stages/_cv.py, stages/_params.py, robocmd, grammars, data/cv,
            data/huric.jsonl, data/split/test.jsonl]
     outs:
       - models/verifier.json: {cache: false}   # git-tracked: CommandParser.from_params reads it (trust.policy.guided)

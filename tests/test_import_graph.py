@@ -20,13 +20,15 @@ LAYERS = [
     {"robocmd.config", "robocmd.files", "robocmd.text"},   # paths and params; atomic writes; words before any method
     {"robocmd.language"},                      # the command language, the map it names, a method's answer
     {"robocmd.corpus"},                        # HuRIC, splits, non-commands, JSONL
-    {"robocmd.grounding", "robocmd.evaluation"},   # atoms in the map; scoring predictions
+    {"robocmd.grounding", "robocmd.evaluation", "robocmd.reading_words"},  # atoms in the map; scoring predictions;
+                                               # what a reading holds of the sentence's words
     {"robocmd.nlu"},                           # grammar_nlu
     {"robocmd.decoding"},                      # the decoding loop the LLM methods share
     {"robocmd.llm", "robocmd.machine"},        # models, training, prompts, the LLM methods; the machine they run on
-    {"robocmd.guided", "robocmd.decoder_gate", "robocmd.options", "robocmd.policy"},  # grammar_nlu + constrained,
-                                               # the decoder only where it can change the answer; typed options of every
-                                               # part; act or ask (the reading sets)
+    {"robocmd.guided", "robocmd.decoder_gate", "robocmd.options", "robocmd.policy", "robocmd.verifier",
+     "robocmd.word_questions"},                # grammar_nlu + constrained, the decoder only where it can change the
+                                               # answer; typed options of every part; act or ask, its verifier, and
+                                               # the pronoun question
     {"robocmd.parser"},                        # the facade robots call
     {"robocmd.cli", "robocmd.inputs",          # the command line; the benchmarks' harness (scripts/bench.py); the GPSR
      "robocmd.benchmark", "robocmd.evaluation.gpsr"},  # scorer's command line loads a parser, so it stands here too
