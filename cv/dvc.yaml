@@ -58,7 +58,8 @@ stages:
     wdir: ..
     cmd: python stages/cv_verifier.py
     params: [cv, trust.epsilon, trust.methods, trust.policy.guided.offer_min]
-    deps: [stages/cv_verifier.py, stages/_verifier.py, stages/_cv.py, stages/_params.py, robocmd, grammars, data/cv,
+    deps: [stages/cv_verifier.py, stages/_verifier.py, stages/_cv.py, stages/_params.py, stages/_trust.py, robocmd,
+           grammars, data/cv,
            data/huric.jsonl, data/split/test.jsonl]
     outs:
       - models/verifier.json: {cache: false}   # git-tracked: CommandParser.from_params reads it (trust.policy.guided)
@@ -72,7 +73,7 @@ stages:
     wdir: ..
     cmd: python stages/act_or_ask.py
     params: [trust.policy, infer.guided, lexicon]
-    deps: [stages/act_or_ask.py, stages/_params.py, robocmd, grammars, models/verifier.json, data/lexicon.json,
+    deps: [stages/act_or_ask.py, stages/_params.py, stages/_trust.py, robocmd, grammars, models/verifier.json, data/lexicon.json,
            data/split/dev.jsonl, data/split/test.jsonl, data/split/noncommands_dev.jsonl,
            data/split/noncommands_test.jsonl, models/base, models/adapters/smollm2-lora]
     metrics:

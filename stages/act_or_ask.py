@@ -16,19 +16,16 @@ import statistics
 import time
 
 from _params import PARAMS, ROOT
+from _trust import frames_exact
 
 from robocmd.corpus.jsonl import read_jsonl, write_json
-from robocmd.evaluation.metrics import exact_match, grounded_exact_match
+from robocmd.evaluation.metrics import grounded_exact_match
 from robocmd.evaluation.scoring import grounded_reference
 from robocmd.machine import machine_info
 from robocmd.parser import CommandParser
 
 TIMED = 24
 ASKED = ("choose", "confirm", "repeat")
-
-
-def _frames_exact(command: dict, gold: dict) -> bool:
-    return exact_match({"frames": command["frames"]}, gold)
 
 
 def command_figures(records: list[dict], results: list[dict]) -> dict:
@@ -39,7 +36,7 @@ def command_figures(records: list[dict], results: list[dict]) -> dict:
         verdict = result.get("policy")
         if verdict == "act" and command["frames"]:
             acted += 1
-            ok = _frames_exact(command, gold)
+            ok = frames_exact(command, gold)
             right += ok
             success += ok
             reference = grounded_reference(record)
@@ -48,7 +45,7 @@ def command_figures(records: list[dict], results: list[dict]) -> dict:
         elif verdict in ASKED:
             helped += 1
             shown = (result.get("clarification") or {}).get("readings") or []
-            success += any(_frames_exact(r["command"], gold) for r in shown)
+            success += any(frames_exact(r["command"], gold) for r in shown)
     n = len(records)
     return {"commands": n, "acted": acted, "acted_rate": round(acted / n, 4),
             "acted_right": round(right / acted, 4) if acted else None,

@@ -23,10 +23,11 @@ import csv
 import numpy as np
 from _cv import cv_params
 from _params import ROOT, section
+from _trust import frames_exact
 from _verifier import Rows, asked_of, curve, nested_scores, outcomes, slack
 
 from robocmd.corpus.jsonl import read_jsonl, write_json
-from robocmd.evaluation.metrics import exact_match, grounded_exact_match
+from robocmd.evaluation.metrics import grounded_exact_match
 from robocmd.evaluation.plots import _pyplot, _save
 from robocmd.evaluation.scoring import grounded_reference
 from robocmd.evaluation.taxonomy import categorize
@@ -37,10 +38,6 @@ from robocmd.verifier import Vocabulary, features
 EPSILONS = (0.02, 0.03, 0.05, 0.075, 0.1)
 FORMS = ("confidence", "verifier")
 NEVER = 1.01  # the threshold where none qualifies: the robot asks before every action
-
-
-def frames_exact(command: dict | None, gold: dict) -> bool:
-    return command is not None and exact_match({"frames": command["frames"]}, gold)
 
 
 def load(method: str):
