@@ -57,13 +57,14 @@ from robocmd.grounding.map_index import use_vocabulary
 from robocmd.grounding.map_note import map_notes
 from robocmd.grounding.reattach import reattach
 from robocmd.grounding.type_vocabulary import read_type_vocabulary
+from robocmd.grounding.wordnet import WordNet
 from robocmd.language.command import EMPTY_COMMAND, canonical_text, is_valid
 from robocmd.language.confidence import calibrated
 from robocmd.language.realize import frame_verbs
 from robocmd.language.results import Result, attempt, refused, result
 from robocmd.language.semantic_map import MapError, SemanticMap
-from robocmd.nlu.lexicon import load_lexicon, load_prior_verbs
-from robocmd.nlu.rewording import LEXICAL_UNITS
+from robocmd.nlu.lexicon import head_word, load_lexicon, load_prior_verbs
+from robocmd.nlu.rewording import LEXICAL_UNITS, is_thing
 from robocmd.policy import ActOrAsk, hold_back, take_any_answer
 from robocmd.policy import apply as apply_policy
 from robocmd.text.normalize import normalize
@@ -146,6 +147,13 @@ def doable_verbs() -> frozenset[str]:
     units = load_prior_verbs(LEXICAL_UNITS)
     return ACTION_VERBS | frozenset(v.split()[0] for verbs in frame_verbs().values() for v in verbs) \
         | frozenset(v.split()[0] for v in units)
+
+
+def names_information(phrase: list[str]) -> bool:
+    """Whether a noun phrase names information, not a thing to hand over: no thing by its WordNet senses
+    (robocmd.nlu.rewording.is_thing: "the time", "an answer to a question"), and its head a word WordNet knows (a
+    word it lacks may be a product's name). Without WordNet, none does."""
+    return bool(WordNet.default() and WordNet.default().senses(head_word(phrase))) and not is_thing(phrase)
 
 
 def cannot_do(parts: list[dict]) -> Result:
@@ -307,8 +315,8 @@ class CommandParser:
                       for (_, t), (marked, _) in zip(todo, marks)]
         seen = [" ".join(t.split()[k] for k in keep) for (_, t), keep in zip(todo, kept_words)]
         # what the robot cannot do (robocmd.text.unable): said, and kept from the method; the rest goes on to it
-        found = [unable_parts(t.split(), self.doable, frozenset(new for new, old in enumerate(keep) if old in ends))
-                 if self.unable else None for t, keep, (_, ends) in zip(seen, kept_words, marks)]
+        found = [unable_parts(t.split(), self.doable, frozenset(new for new, old in enumerate(keep) if old in ends),
+                              names_information) if self.unable else None for t, keep, (_, ends) in zip(seen, kept_words, marks)]
         for (i, normalized), stripped, part in zip(todo, seen, found):
             if part is not None and not part.rest:
                 results[i] = {**cannot_do(part.parts), "normalized": normalized,

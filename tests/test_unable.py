@@ -265,6 +265,30 @@ def test_guided_never_lets_the_decoder_invent_the_action_the_grammar_read_as_unk
     assert invents({"command": shut}, {"command": hall}) == []   # no unknown action read: nothing to refuse
 
 
+# ---------------------------------------------------------------- giving what is no thing
+
+def test_a_verb_of_giving_before_information_is_a_saying():
+    news = lambda phrase: phrase[-1] in ("news", "time")   # noqa: E731 (the parser's asks WordNet)
+    found = unable_parts("walk to the porch and give grandpa the news".split(), information=news)
+    assert [p["text"] for p in found.parts] == ["give grandpa the news"] and found.rest == "walk to the porch".split()
+    assert found.parts[0]["statement"] == "I can't give grandpa the news."
+    assert unable_parts("offer her the time".split(), information=news).parts[0]["verb"] == "offer"
+    assert unable_parts("give her the teapot".split(), information=news) is None
+    assert unable_parts("give it to me".split(), information=lambda phrase: True) is None   # "it": a thing said before
+    assert unable_parts("give grandpa the news".split()) is None   # without the parser's reading of nouns
+
+
+@pytest.mark.skipif(parser_module.WordNet.default() is None, reason="needs WordNet (scripts/install.sh installs it)")
+def test_the_parser_reads_information_by_wordnet(nlu_parser):
+    assert parser_module.names_information("the latest news".split())
+    assert not parser_module.names_information("the cup".split())
+    assert not parser_module.names_information("the fizzlewhip".split())   # a word WordNet lacks may be a product
+    out = nlu_parser.predict_many(["Locate the keys in the den and give me the weather."])[0]
+    assert out["command"]["frames"] == [{"frame": "Locating", "elements": {"Sought_entity": "the keys",
+                                                                           "Ground": "in the den"}}]
+    assert out["clarification"]["question"] == "I can't give you the weather. Should I still locate the keys in the den?"
+
+
 # ---------------------------------------------------------------- the command line
 
 

@@ -37,6 +37,7 @@ Example:
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from robocmd.text.verb_forms import ACTION_VERBS
@@ -60,6 +61,10 @@ UNABLE_VERBS = frozenset("""
 # Multi-word ones: the words, then the verb that names them.
 UNABLE_PHRASES = {("let", "me", "know"): "let know", ("let", "us", "know"): "let know", ("find", "out"): "find out",
                   ("figure", "out"): "figure out", ("work", "out"): "work out"}
+# Verbs of handing over, which hand over information where their object names no thing ("give her the time",
+# "provide an answer to a question"): a saying, no frame of giving a thing. The parser says which objects name
+# information (``unable_parts``'s ``information``: WordNet's senses of the object's head).
+GIVING_VERBS = frozenset("give provide offer share supply".split())
 # Verbs of the list that are also the bare name of a thing in a list ("bring me bread and water", "the name and the
 # address"): after "and" such a verb needs a word after it that goes on a clause.
 NOUNS_TOO = frozenset("water dust iron list show play dance chat peel stir fold state name detail".split())
@@ -125,14 +130,16 @@ class Unable:
     rest: list[str]
 
 
-def unable_parts(words: list[str], doable: frozenset[str] = ACTION_VERBS,
-                 breaks: frozenset[int] = frozenset()) -> Unable | None:
+def unable_parts(words: list[str], doable: frozenset[str] = ACTION_VERBS, breaks: frozenset[int] = frozenset(),
+                 information: Callable[[list[str]], bool] | None = None) -> Unable | None:
     """The parts of ``words`` that the robot cannot do, and the rest (module docstring); None when there is none.
 
     ``doable``: the verbs of actions a frame holds (the parser passes robocmd.text.verb_forms.ACTION_VERBS and the
     verbs of grammars/frame_verbs.tsv): a part ends at "and" / "then" before one of them, or before a run-on clause
     it opens ("what is on the table bring it to me"). ``breaks``: the indices of the words a typed comma or full
-    stop follows (the normalized words hold none): a clause may open after one.
+    stop follows (the normalized words hold none): a clause may open after one. ``information``: whether a noun
+    phrase names information, not a thing ("the time", "an answer"): then a verb of GIVING_VERBS before it is a
+    saying ("find her and give her the time"); None: never.
 
     Example: unable_parts("tell me a joke and bring me a beer".split()).rest == "bring me a beer".split();
              unable_parts("check the answer machine".split()) is None
@@ -145,6 +152,8 @@ def unable_parts(words: list[str], doable: frozenset[str] = ACTION_VERBS,
     i = spans[0][2] if spans else 0
     while i < len(words):
         verb, length = _verb_at(words, i)
+        if verb is None and information is not None and _gives_information(words, i, information):
+            verb, length = words[i], 1
         if verb == "show" and _shows_the_way(words, i):
             verb = None   # guiding: a frame holds it (robocmd.nlu.rewording)
         opens = verb is not None and _opens_clause(words, i, length, verb, breaks)
@@ -228,6 +237,22 @@ def _verb_at(words: list[str], i: int) -> tuple[str | None, int]:
         if tuple(words[i:i + len(phrase)]) == phrase:
             return name, len(phrase)
     return (words[i], 1) if words[i] in UNABLE_VERBS else (None, 0)
+
+
+def _gives_information(words: list[str], i: int, information: Callable[[list[str]], bool]) -> bool:
+    """Whether ``words[i]`` is a verb of GIVING_VERBS whose object, after a person it is given to, names information:
+    "give her the time", "provide self facts", not "give me the cup"."""
+    if words[i] not in GIVING_VERBS:
+        return False
+    k = i + 1 + (i + 1 < len(words) and words[i + 1] in PERSONS)
+    end = k
+    while end < len(words) and words[end] not in PREPOSITIONS and words[end] not in JOINS and words[end] not in PERSONS:
+        end += 1
+    return end > k and words[k] not in _STANDS_FOR_A_THING and information(words[k:end])
+
+
+# Pronouns an object may be ("give it to me"): they stand for a thing said before, which the method reads
+_STANDS_FOR_A_THING = frozenset("it this that these those one ones some something anything everything".split())
 
 
 def _shows_the_way(words: list[str], i: int) -> bool:
