@@ -287,6 +287,10 @@ def test_a_mixed_command_is_held_when_its_doable_frames_wait_for_the_persons_yes
     assert gpsr.score(mixed, held, things, verbs) == Score("say", False, True, another=False, stated=True, held=True)
     acts = {"command": found, "unable": unable, "clarification": None, "executable": True}   # acts without asking
     assert gpsr.score(mixed, acts, things, verbs).held is False
+    offered = {**held, "clarification": {"reason": "readings", "question": asked["question"]}}   # act or ask's question
+    assert gpsr.score(mixed, offered, things, verbs).held is True
+    unsaid = {**held, "clarification": {"reason": "readings", "question": "Should I find ada?"}}   # no statement
+    assert gpsr.score(mixed, unsaid, things, verbs).held is False
     lost = {**held, "command": {"frames": []}}   # asks, but holds no frame of the part it can do
     assert gpsr.score(mixed, lost, things, verbs).held is False
     other = {**held, "command": {"frames": [*found["frames"], frame("Bringing", Theme="a joke")]}}   # and invents one

@@ -234,18 +234,3 @@ def test_real_wordnet_and_framenet(word, frame):
     said = reader.read(f"{word} the man to the porch".split())
     assert lexicon["verbs"][said.words[0]] == {frame: lexicon["verbs"][said.words[0]][frame]}
     assert reader.meaning.match("dance") is None and reader.meaning.match("bringing") is None
-
-
-@real_wordnet
-def test_a_first_clause_of_a_verb_the_lexicon_lacks_is_said_and_the_rest_read(nlu):
-    """ "visit" is a verb first (WordNet: 8 verb senses, 5 noun senses) that no frame's verbs link: its clause is an
-    action the robot has no frame for, said as the grammar says a last one ("... and unplug the lamp")."""
-    out = nlu.predict("visit grandma at the porch and escort me to the den")
-    assert parse(nlu, "visit grandma at the porch and escort me to the den") == [
-        ("Cotheme", {"Cotheme": "me", "Goal": "to the den"})]
-    assert out["unable"] == [{"kind": "action", "verb": "visit", "text": "visit grandma at the porch",
-                              "statement": "I can't visit grandma at the porch."}]
-    assert nlu.predict("please visit grandma , then escort me to the den")["unable"][0]["text"] == "visit grandma"
-    reader = nlu.rewording
-    assert reader.unknown_clause("table the motion and escort me".split(), 3) is None   # a noun first: no verb
-    assert reader.unknown_clause("visit grandma escort me".split(), 2) is None          # no join: no clause of its own

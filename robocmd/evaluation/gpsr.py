@@ -45,6 +45,7 @@ from pathlib import Path
 
 from robocmd.language.command import element_values
 from robocmd.text.normalize import normalize
+from robocmd.text.unable import statement
 from robocmd.text.verb_forms import IRREGULAR, regular_forms
 from robocmd.text.word_classes import PREPOSITIONS
 
@@ -479,7 +480,8 @@ def score(command: Command, output: dict, things: dict[tuple[str, ...], str],
     A frame-less command has ``stated`` when the result says what the robot cannot do. One whose words also hold a
     usual verb of a frame the framed kinds take ("go to the bedroom, find the woman and tell her a joke": the form
     holds only the say), and whose form says or counts, is mixed; it has ``held`` when the result has frames whose verbs the words hold and asks
-    before it acts on them (its clarification's reason "unable", not executable).
+    before it acts on them: not executable, its question opening with the statement of what it cannot do (the
+    reason "unable"; with act or ask on, the policy's question, after the statement: robocmd.policy.hold_back).
     """
     frames = _command(output).get("frames") or []
     acted = bool(frames)
@@ -489,9 +491,9 @@ def score(command: Command, output: dict, things: dict[tuple[str, ...], str],
         another = not all(named)
         # a pour form said with "put" ("put the cereal in the bowl") is a put, whole: nothing in it to say no to
         mixed = opens_doable_clause(command.sentence, verbs) and any(k in SAYING_KINDS for k in command.kinds)
-        asked = output.get("clarification") or {}
-        held = (acted and not another and asked.get("reason") == "unable" and output.get("executable") is False) \
-            if mixed else None
+        asked = (output.get("clarification") or {}).get("question") or ""
+        held = (acted and not another and output.get("executable") is False and bool(output.get("unable"))
+                and asked.startswith(statement(output["unable"]))) if mixed else None
         return Score(command.action, False, acted, another=another, stated=bool(output.get("unable")), held=held)
     right = right_action(command.kinds, [f.get("frame") for f in frames])
     values = [str(one).split() for f in frames for v in (f.get("elements") or {}).values() for one in element_values(v)]

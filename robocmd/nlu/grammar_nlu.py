@@ -301,14 +301,12 @@ class GrammarNLU:
             readings, first, end = found
             readings = self._rescored(shown, readings, fit)
             first, end = _cover(readings[0])
-            # a first or last clause of an action the grammar has no frame for ("meet her at the door and ...", "...
-            # and clean the mirror") is read, not missed
-            before, unknown = self.rewording.unknown_clause(words, first), self._unknown_action_after(words, end)
-            read = (len(words) if unknown else end) - (first if before is None else before[0])
+            # a last clause of an action the grammar has no frame for ("... and clean the mirror") is read, not missed
+            unknown = self._unknown_action_after(words, end)
+            read = len(words) if unknown else end
             return ((self._command(shown, readings[0][1]), "grammar",
                      f"parsed only words {first + 1}..{end} of {len(words)}: {' '.join(shown[first:end])!r}")
-                    + self._confidence(shown, readings, read / len(words))
-                    + ((unable_part(shown[before[0]:before[1]]),) if before is not None else ())
+                    + self._confidence(shown, readings, (read - first) / len(words))
                     + ((unable_part(shown[end + 1:]),) if unknown else ()))
         if verb is None:  # a statement's shape, but the grammar reads no statement in it
             return EMPTY_COMMAND, "abstain", "not a command: no action verb", self.gate.abstain_confidence(words)

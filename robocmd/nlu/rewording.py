@@ -40,7 +40,6 @@ from robocmd.language.command import GRAMMARS_DIR
 from robocmd.nlu.lexicon import LOCATIVES, PARTICLES, head_word, load_prior_verbs
 from robocmd.nlu.trust import LEADING_WORDS, STATEMENT_FRAMES
 from robocmd.nlu.verb_meaning import VerbMeaning
-from robocmd.text.verb_forms import ACTION_VERBS
 
 LEXICAL_UNITS = GRAMMARS_DIR / "frame_lexical_units.tsv"
 OPEN_CLASS = frozenset({"WORD", "NOUN"})   # the tagger's tags of a word no grammar terminal names
@@ -216,30 +215,6 @@ class Rewording:
         if not (person in PERSON_WORDS - {"me", "us"} or self.tags(person) == OPEN_CLASS and person not in self.vocabulary):
             return False
         return after[:2] == ["the", "way"] or after[0] in ("to", "where", "around")
-
-    # -- a first clause of an action no frame holds
-
-    def unknown_clause(self, words: list[str], first: int) -> tuple[int, int] | None:
-        """Where a first clause opens whose verb is an action the lexicon does not know and no rewording reads,
-        joined by "and", "then" or a comma to the words the grammar parsed from ``first`` (the join may be the first of
-        them): "meet morgan at the door and escort them" -> (0, 5), the clause's words. None when there is none. The verb is a verb first: WordNet lists it as a verb with at least
-        as many senses as it has as a noun ("meet", not "book" or "table"), or it is one of English's action verbs."""
-        k = 0
-        while k < first and words[k] in LEADING_WORDS - CLAUSE_STARTS:
-            k += 1
-        end = first + 1 if first < len(words) and words[first] in CLAUSE_STARTS else first  # the parse may hold a join
-        if not first or words[end - 1] not in CLAUSE_STARTS:
-            return None
-        while end > k and words[end - 1] in CLAUSE_STARTS:
-            end -= 1
-        return (k, end) if end > k and self._unknown_verb(words[k]) else None
-
-    def _unknown_verb(self, word: str) -> bool:
-        if word in self.known or word in self.vocabulary or self.tags(word) != OPEN_CLASS:
-            return False
-        verbs = self.meaning.wordnet.senses(word) if self.meaning.wordnet else ()
-        nouns = WordNet.default().senses(word) if verbs and WordNet.default() else ()
-        return word in ACTION_VERBS or (bool(verbs) and len(verbs) >= len(nouns))
 
     # -- a slip of the keys
 
