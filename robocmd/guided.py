@@ -17,7 +17,9 @@
 5. where the grammar read words HuRIC never had by their meaning (a verb by WordNet or FrameNet, a want, going with
    someone: ``reads_new_words``), the decoder's answer wins only with the grammar's frames: it may correct their
    elements. The decoder was trained on HuRIC too and has not seen those words.
-6. where the grammar read a clause of an action it has no frame for ("go to the hall and lock the door":
+6. where the decoder kept some of the grammar's frames and dropped another (``drops_a_frame``: "go to the fireplace,
+   find her and follow her" without its Cotheme), the grammar's answer wins: it read that clause.
+7. where the grammar read a clause of an action it has no frame for ("go to the hall and lock the door":
    ``unable``), the decoder's answer may not name a frame the grammar's reading does not have (``invents``): it
    would read those words as a frame of another action. It may still correct the elements of the grammar's frames.
    The parts no frame holds at all ("tell her a joke") never reach guided: the parser takes them out first
@@ -85,6 +87,18 @@ def invents(reply: dict, parse: dict) -> list[str]:
         return []
     extra = Counter(f["frame"] for f in reply["command"]["frames"]) - Counter(f["frame"] for f in parse["command"]["frames"])
     return sorted(extra.elements())
+
+
+def drops_a_frame(reply: dict, parse: dict) -> bool:
+    """Whether the decoder's command keeps some of the grammar's frames and drops another: its frames are fewer, and
+    each is one of the grammar's ("go to the fireplace, find her and follow her": no Cotheme). A reply of no frame at
+    all is the decoder saying "no command", which is its to say.
+
+    Example: drops_a_frame({"frames": [{"frame": "Motion"}]}, {"frames": [{"frame": "Motion"}, {"frame": "Cotheme"}]})
+             is True
+    """
+    ours, theirs = Counter(f["frame"] for f in reply["frames"]), Counter(f["frame"] for f in parse["frames"])
+    return bool(ours) and ours.total() < theirs.total() and all(ours[f] <= theirs[f] for f in ours)
 
 
 SLIP = "one slip"   # robocmd.nlu.rewording's note of a slip: the words the decoder reads are the lexicon's anyway
@@ -190,6 +204,12 @@ class GuidedMethod:
             # the grammar read words HuRIC never had by their meaning; the decoder may correct the elements of its
             # frames, not the frames (GPSR's train split: guided's right action 0.845 -> 0.879; no HuRIC command of
             # the CV's 656 is reworded, out of fold)
+            chose = "grammar_nlu"
+        if chose == "constrained" and not is_failure(parse) and not is_failure(reply) \
+                and drops_a_frame(reply["command"], parse["command"]):
+            # the decoder kept some of the grammar's frames and dropped another, whose clause the grammar read. Out of
+            # fold on the 590 train and dev commands, with and without the map: 1 won, 0 lost ("please find me the
+            # black cushion which is on the bed"); GPSR's train split: right action +2, named things kept +1
             chose = "grammar_nlu"
         if chose == "constrained" and not is_failure(parse) and not any(a.get("error") for a in parse["attempts"]) \
                 and extends(parse["command"], reply["command"]):

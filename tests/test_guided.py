@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from robocmd.guided import GuidedMethod, extends, side_confidence
+from robocmd.guided import GuidedMethod, drops_a_frame, extends, side_confidence
 from robocmd.language.command import canonical_text
 from robocmd.language.results import is_failure
 from robocmd.llm.methods import LLMOptions
@@ -175,3 +175,24 @@ def test_the_grammars_frames_stand_where_it_read_words_by_their_meaning():
     slip = result(cotheme, 0.5)
     slip["attempts"][0]["reworded"] = [{"said": "porhc", "read_as": "porch", "how": "one slip from a word the lexicon knows"}]
     assert run(slip, result(motion, 0.9, "constrained"))[0]["command"] == motion
+
+
+def test_the_grammars_parse_wins_where_the_decoder_dropped_one_of_its_frames():
+    """"walk to the kitchen and take the mug": the decoder (0.9) kept the Motion and dropped the Taking; the grammar
+    (0.5 ** 2) read both. A decoder that says "no command" at all, or reads a frame the grammar lacks, is not this."""
+    both = {"frames": [*GO["frames"], *TAKE["frames"]]}
+    out, _ = run(result(both, 0.5), result(GO, 0.9, "constrained"))
+    assert out["command"] == both and out["attempts"][-1]["chose"] == "grammar_nlu"
+    assert run(result(both, 0.5), result(NONE, 0.9, "constrained"))[0]["command"] == NONE
+    bring = {"frames": [{"frame": "Bringing", "elements": {"Theme": "the mug"}}]}
+    assert run(result(both, 0.5), result(bring, 0.9, "constrained"))[0]["command"] == bring
+
+
+@pytest.mark.parametrize("reply, parse, expected", [
+    (GO, {"frames": [*GO["frames"], *TAKE["frames"]]}, True),
+    (GO, GO, False),                                            # as many frames
+    (NONE, GO, False),                                          # no command: the decoder's to say
+    ({"frames": [*GO["frames"], *GO["frames"]]}, {"frames": [*GO["frames"], *TAKE["frames"], *TAKE["frames"]]}, False),
+])
+def test_drops_a_frame(reply, parse, expected):
+    assert drops_a_frame(reply, parse) is expected
