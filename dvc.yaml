@@ -65,9 +65,9 @@ stages:
            robocmd/language/__init__.py, robocmd/llm/__init__.py, robocmd/text/__init__.py, robocmd/config.py,
            robocmd/files.py, robocmd/text/wrappers.py, robocmd/text/word_classes.py, robocmd/text/verb_forms.py,
            robocmd/text/normalize.py, robocmd/language/command.py, robocmd/language/semantic_map.py,
-           robocmd/grounding/__init__.py, robocmd/grounding/map_note.py, robocmd/grounding/names.py,
+           robocmd/grounding/__init__.py, robocmd/grounding/map_note.py, robocmd/grounding/candidates.py,
            robocmd/grounding/map_index.py, robocmd/grounding/mention.py, robocmd/grounding/words.py,
-           robocmd/grounding/relations.py, robocmd/grounding/determiners.py, robocmd/grounding/meaning.py,
+           robocmd/grounding/relations.py, robocmd/grounding/meaning.py,
            robocmd/grounding/wordnet.py, grammars/actions.yaml, grammars/command.lark, data/split/train.jsonl, data/split/noncommands_train.jsonl,
            models/base]
     outs:
@@ -153,9 +153,9 @@ stages:
            stages/probe_sets.py, stages/_params.py, robocmd/evaluation/probe_sets.py, robocmd/__init__.py,
            robocmd/config.py, robocmd/files.py, robocmd/corpus/__init__.py, robocmd/corpus/huric.py,
            robocmd/corpus/jsonl.py, robocmd/evaluation/__init__.py, robocmd/grounding/__init__.py,
-           robocmd/grounding/describe.py, robocmd/grounding/determiners.py, robocmd/grounding/ground.py,
+           robocmd/grounding/describe.py, robocmd/grounding/determiners.py, robocmd/grounding/choice.py,
            robocmd/grounding/map_index.py, robocmd/grounding/meaning.py, robocmd/grounding/mention.py,
-           robocmd/grounding/names.py, robocmd/grounding/relations.py, robocmd/grounding/status.py,
+           robocmd/grounding/candidates.py, robocmd/grounding/relations.py, robocmd/grounding/status.py,
            robocmd/grounding/type_vocabulary.py, robocmd/grounding/wordnet.py, robocmd/grounding/words.py,
            robocmd/language/__init__.py, robocmd/language/command.py, robocmd/language/semantic_map.py,
            grammars/actions.yaml, grammars/command.lark, data/split/train.jsonl, data/split/dev.jsonl,

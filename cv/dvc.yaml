@@ -16,9 +16,9 @@ stages:
              robocmd/text/__init__.py, robocmd/config.py, robocmd/files.py, robocmd/corpus/splitting.py,
              robocmd/text/wrappers.py, robocmd/text/word_classes.py, robocmd/text/verb_forms.py,
              robocmd/text/normalize.py, robocmd/language/command.py, robocmd/language/semantic_map.py,
-             robocmd/grounding/__init__.py, robocmd/grounding/map_note.py, robocmd/grounding/names.py,
+             robocmd/grounding/__init__.py, robocmd/grounding/map_note.py, robocmd/grounding/candidates.py,
              robocmd/grounding/map_index.py, robocmd/grounding/mention.py, robocmd/grounding/words.py,
-             robocmd/grounding/relations.py, robocmd/grounding/determiners.py, robocmd/grounding/meaning.py,
+             robocmd/grounding/relations.py, robocmd/grounding/meaning.py,
              robocmd/grounding/wordnet.py,
              grammars/actions.yaml, grammars/command.lark, data/huric.jsonl, data/split/noncommands_train.jsonl,
              models/base]

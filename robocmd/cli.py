@@ -254,7 +254,7 @@ def build_parser() -> argparse.ArgumentParser:
                                                        "clarification, executable), not the command alone")
     parse.add_argument("--ask", action="store_true", help="one command: print each open question on stderr and "
                                                       "read its answer from stdin (which thing, with --map: "
-                                                      "robocmd.grounding.clarify; whether to do the rest of a "
+                                                      "robocmd.grounding.question; whether to do the rest of a "
                                                       "command the robot can do only part of: robocmd.policy)")
     parse.set_defaults(run=_parse)
 

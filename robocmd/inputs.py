@@ -5,7 +5,7 @@ its ``id`` and ``map`` keys, when present, are passed through to the output row 
 the semantic map that line is parsed and grounded with (robocmd.cli; a malformed one refuses that line). A line that cannot be read (bad UTF-8, not such an object) is not
 dropped: its entry carries an error naming the file and line, and the rest of the file is read on.
 
-A JSONL line may instead answer an earlier line's question (robocmd.grounding.clarify): ``{"reply_to": ID,
+A JSONL line may instead answer an earlier line's question (robocmd.grounding.question): ``{"reply_to": ID,
 "answer": "the one on the table"}``, ID being the ``id`` of an earlier line (a command, or another answer: a
 second answer replies to the first one's result). It may carry its own ``id`` (for a later answer to reply
 to) and ``map``; else it is grounded with the map its question was asked with.

@@ -32,7 +32,7 @@ What the parser adds to every method:
   checked command gains ``"groundings"``, the atom of each element the map names. A malformed map
   answers ``{"frames": []}`` with an attempt of kind "input" saying what is wrong. Without a map the
   result is what it always was;
-- ask, don't guess (robocmd.grounding.clarify; grammars/groundings.md, "Ask, don't guess"): with a map the
+- ask, don't guess (robocmd.grounding.question; grammars/groundings.md, "Ask, don't guess"): with a map the
   result also says, per element that names a thing, whether it is grounded, ambiguous (the candidates, and
   what tells them apart) or absent (``references``); holds the question to ask (``clarification``, or None);
   and says whether the robot may act (``executable``: frames, and no open question). ``clarify(result,
@@ -51,10 +51,10 @@ import inspect
 from collections.abc import Iterable
 from pathlib import Path
 
-from robocmd.grounding.clarify import settle
 from robocmd.grounding.map_fit import MapFit
 from robocmd.grounding.map_index import use_vocabulary
 from robocmd.grounding.map_note import map_notes
+from robocmd.grounding.question import settle
 from robocmd.grounding.reattach import reattach
 from robocmd.grounding.type_vocabulary import read_type_vocabulary
 from robocmd.language.command import EMPTY_COMMAND, canonical_text, is_valid
@@ -248,7 +248,7 @@ class CommandParser:
         return self.parse_many([text], None if semantic_map is None else [semantic_map])[0]
 
     def clarify(self, result: dict, answer: str, semantic_map: SemanticMap | dict | str) -> dict:
-        """The result after the person's ``answer`` to its ``clarification`` (robocmd.grounding.clarify):
+        """The result after the person's ``answer`` to its ``clarification`` (robocmd.grounding.question):
         grounded, asked again, or cancelled (``{"frames": []}``, no action); a malformed call gets the result
         back with ``error`` saying why. ``semantic_map``: the one the question was asked with.
 
@@ -340,7 +340,7 @@ class CommandParser:
                     results[i]["unable"] = [*cannot.get(i, []), *out.get("unable", [])]
         for i, semantic_map in enumerate(parsed_maps):
             if semantic_map is not None:  # after the check: the grounder reads a valid command's values
-                # groundings (as ever), references, clarification, executable (robocmd.grounding.clarify)
+                # groundings (as ever), references, clarification, executable (robocmd.grounding.question)
                 results[i] = {**results[i], **settle(results[i]["command"], results[i].get("normalized", ""), semantic_map)}
         if self.policy.active:  # act or ask (robocmd.policy): after the grounding, whose question it may defer
             scores = [self.verifier.score(r) if self.verifier is not None and (r.get("command") or {}).get("frames")

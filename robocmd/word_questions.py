@@ -58,7 +58,7 @@ def word_questions(result: dict, referent: str | None = None, sentence: str | No
 def take_pronoun_answer(result: dict, answer, semantic_map=None) -> dict:
     """The result after the answer to a pronoun question: the pronoun's value becomes the answer's words ("the
     mug"), grounded against the map (a referent question may follow), or the action is called off. Never raises."""
-    from robocmd.grounding.clarify import settle
+    from robocmd.grounding.question import settle
     from robocmd.language.semantic_map import MapError, SemanticMap
     from robocmd.text.answer_words import answer_words, is_cancel
     from robocmd.text.normalize import normalize

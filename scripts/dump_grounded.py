@@ -20,7 +20,7 @@ from pathlib import Path
 
 from robocmd.corpus.huric import gold_command
 from robocmd.corpus.jsonl import read_jsonl
-from robocmd.grounding.ground import ground
+from robocmd.grounding.choice import ground
 from robocmd.parser import CommandParser
 
 OLD_KEYS = ("output", "command", "confidence", "attempts", "normalized", "stripped", "raw_confidence", "speech_act")

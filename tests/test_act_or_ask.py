@@ -7,7 +7,7 @@ from __future__ import annotations
 from test_clarify import KITCHEN
 from test_policy import BRING, NONE, TAKE, guided_result
 
-from robocmd.grounding.clarify import settle
+from robocmd.grounding.question import settle
 from robocmd.policy import ActOrAsk, apply, take_any_answer, threshold_decision
 from robocmd.reading_words import left_out, unresolved_pronouns
 

@@ -1,4 +1,4 @@
-"""Ask, don't guess (issue 28): grounding statuses, the question, and the answer taken (robocmd.grounding.clarify)."""
+"""Ask, don't guess (issue 28): grounding statuses, the question, and the answer taken (robocmd.grounding.question)."""
 
 from __future__ import annotations
 
@@ -7,8 +7,7 @@ import json
 import pytest
 from fixtures.json_schema import accepts
 
-from robocmd.grounding.clarify import clarify, settle
-from robocmd.grounding.status import absent_question, which_question
+from robocmd.grounding.question import absent_question, clarify, settle, which_question
 from robocmd.language.command import GRAMMARS_DIR, is_valid
 from robocmd.language.semantic_map import SemanticMap
 

@@ -28,7 +28,7 @@ from conftest import ROOT
 
 from robocmd.corpus.huric import gold_command
 from robocmd.corpus.jsonl import read_jsonl
-from robocmd.grounding.ground import ground
+from robocmd.grounding.choice import ground
 
 FIXTURE = json.loads((ROOT / "tests/fixtures/grounded_test_split_d279f13.json").read_text(encoding="utf-8"))
 TEST = ROOT / "data/split/test.jsonl"

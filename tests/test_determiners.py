@@ -8,9 +8,9 @@ from __future__ import annotations
 import pytest
 
 from robocmd.evaluation.metrics import grounding_hits
-from robocmd.grounding.clarify import settle
 from robocmd.grounding.determiners import Quantity, quantity
 from robocmd.grounding.mention import read_mention
+from robocmd.grounding.question import settle
 from robocmd.language.command import CommandError, validate
 from robocmd.language.semantic_map import SemanticMap
 

@@ -1,6 +1,7 @@
 import pytest
 
-from robocmd.grounding.ground import ground, read_mention
+from robocmd.grounding.choice import ground
+from robocmd.grounding.mention import read_mention
 from robocmd.grounding.relations import distance, fit_near_threshold, is_far, is_near
 from robocmd.language.semantic_map import MapError, SemanticMap
 

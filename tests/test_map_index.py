@@ -9,11 +9,11 @@ import pytest
 from conftest import ROOT
 
 from robocmd.grounding import map_index
-from robocmd.grounding.ground import ground
+from robocmd.grounding.candidates import EntityNames
+from robocmd.grounding.choice import ground, resolve
 from robocmd.grounding.map_fit import MapFit
 from robocmd.grounding.map_index import index_of
 from robocmd.grounding.mention import read_mention
-from robocmd.grounding.names import EntityNames
 from robocmd.grounding.relations import NEAR_DISTANCE, distance
 from robocmd.grounding.words import entity_names, singular, written_forms
 from robocmd.language.semantic_map import MapError, SemanticMap
@@ -83,7 +83,7 @@ def test_a_big_map_grounds_what_its_words_name():
          "contain_ability": True, "support_ability": False}]})
     command = {"frames": [{"frame": "Taking", "elements": {"Theme": "the vase"}}]}
     assert ground(command, "take the vase", m) == [{"Theme": "vase_1"}]
-    assert EntityNames(m, {}).resolve(read_mention("the mug")) is None  # hundreds of mugs: never a guess
+    assert resolve(EntityNames(m, {}), read_mention("the mug")) is None  # hundreds of mugs: never a guess
 
 
 @pytest.mark.parametrize("value", [float("nan"), float("inf"), float("-inf"), 10 ** 400])

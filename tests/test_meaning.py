@@ -12,10 +12,10 @@ import warnings
 import pytest
 
 import robocmd.grounding.wordnet as wordnet_module
-from robocmd.grounding.clarify import settle
-from robocmd.grounding.ground import ground
+from robocmd.grounding.choice import ground
 from robocmd.grounding.map_fit import MapFit
 from robocmd.grounding.map_index import use_vocabulary
+from robocmd.grounding.question import settle
 from robocmd.grounding.type_vocabulary import count_type_vocabulary, read_type_vocabulary
 from robocmd.grounding.wordnet import WordNet
 from robocmd.language.semantic_map import SemanticMap

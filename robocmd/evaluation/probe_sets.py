@@ -61,12 +61,12 @@ import random
 import re
 
 from robocmd.corpus.huric import gold_command
+from robocmd.grounding.candidates import EntityNames
+from robocmd.grounding.choice import WHERE_ROLES, ground
 from robocmd.grounding.describe import spoken_name
 from robocmd.grounding.determiners import quantity
-from robocmd.grounding.ground import WHERE_ROLES, ground
 from robocmd.grounding.map_index import use_vocabulary
 from robocmd.grounding.mention import read_mention
-from robocmd.grounding.names import EntityNames
 from robocmd.grounding.relations import NEAR_DISTANCE, distance
 from robocmd.grounding.status import NOT_THINGS
 from robocmd.grounding.words import (

@@ -31,10 +31,10 @@ from collections.abc import Callable
 
 from robocmd.corpus.huric import gold_command
 from robocmd.evaluation.metrics import grounding_accuracy
-from robocmd.grounding.clarify import settle
-from robocmd.grounding.ground import ground
+from robocmd.grounding.choice import ground
 from robocmd.grounding.map_index import use_vocabulary
 from robocmd.grounding.mention import read_mention
+from robocmd.grounding.question import settle
 from robocmd.grounding.words import ROBOT_WORDS, SPEAKER_WORDS, entity_names, words
 from robocmd.language.command import element_values
 from robocmd.language.realize import realize

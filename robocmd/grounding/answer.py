@@ -1,4 +1,6 @@
-"""What a person's answer to a clarification question says: which candidate, where the thing is, or stop.
+"""The answer, read for the choice (phase 4): what a person's answer to a clarification question says: which
+candidate, where the thing is, or stop. Its entity is what robocmd.grounding.question gives the choice as
+``chosen``; it reads the answer's words with phase 2's names (robocmd.grounding.candidates) and nothing later.
 
 ``read_answer(answer, clarification, names)`` -> ``Answer(kind, entities, note)``, where kind is
 - "cancel": "never mind", "forget it", "no", "cancel that", "stop": no action;
@@ -23,10 +25,10 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from robocmd.grounding.names import EntityNames
+from robocmd.grounding.candidates import EntityNames
 from robocmd.grounding.relations import NEAR_DISTANCE, distance
 from robocmd.grounding.words import DETERMINERS, PREPOSITIONS, singular, words
-from robocmd.language.semantic_map import Entity
+from robocmd.language.semantic_map import Entity, SemanticMap
 from robocmd.text import answer_words
 
 # Whole answers (politeness and "oh", "well" set aside) that call the action off, a bare "no" among them; anywhere in
@@ -57,7 +59,10 @@ class Answer:
     note: str = ""
 
 
-def read_answer(answer: str, clarification: dict, names: EntityNames) -> Answer:
+def read_answer(answer: str, clarification: dict, names: EntityNames | SemanticMap) -> Answer:
+    """The answer's kind (module docstring). ``names``: the map's EntityNames, or the map (its names, no lemmas)."""
+    if isinstance(names, SemanticMap):
+        names = EntityNames(names, {})
     said = words(answer)
     core = " ".join(w for w in said if w not in {"please", "thanks", "thank", "oh", "well", "um", "uh", "robot"})
     core = re.sub(r"^(?:no )+(?=\S)", "", core) if core not in CANCELS else core  # "no, the other ..." corrects

@@ -46,7 +46,7 @@ def rank(candidates: list[Entity], index: MapIndex) -> list[Entity]:
 def describe_candidates(candidates: list[Entity], index: MapIndex) -> list[dict]:
     """Each candidate's names, landmark, room and description (module docstring), in the candidates' order.
     Counts, not pairs; and past the first MAX_DESCRIBED (a big map: "the chair" names hundreds), only a name or
-    the position: the question reads out the first few (robocmd.grounding.status.MAX_LISTED)."""
+    the position: the question reads out the first few (robocmd.grounding.question.MAX_LISTED)."""
     them = {id(c) for c in candidates}
     name_count = Counter(n for c in candidates for n in index.names[id(c)])
     found = []

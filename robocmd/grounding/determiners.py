@@ -1,7 +1,8 @@
-"""How many things a value's words ask for, and which: "a mug" (any one), "both mugs" (every one), "the closest mug".
+"""Phase 3 of the grounding, the determiners: how many things a value's words ask for, and which: "a mug" (any
+one), "both mugs" (every one), "the closest mug".
 
-When the words leave several entities of the map (two mugs), "the mug" asks which (robocmd.grounding.status); but
-the words may already answer that question:
+When the words leave several candidates in the map (phase 2: two mugs), "the mug" asks which (phases 5 and 6,
+robocmd.grounding.status and question); but the words may already answer that question:
 - an indefinite ("a", "an", "some", "any", "either", "one of the ..."): any one will do: the one nearest the robot
   when the map holds one robot, else the first in the map;
 - a plural or a quantifier ("the mugs", "both mugs", "all the mugs", "every mug", "the two mugs"): every one of
@@ -26,14 +27,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from robocmd.grounding.relations import distance
+from robocmd.grounding.words import NEAREST, SUPERLATIVES
 from robocmd.language.semantic_map import Entity
 
 INDEFINITES = frozenset({"a", "an", "some", "any", "either", "another"})
 EVERY = frozenset({"both", "all", "every", "each", "these", "those"})
 NUMBERS = {"two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8, "nine": 9, "ten": 10}
-NEAREST = frozenset({"closest", "nearest"})
-FARTHEST = frozenset({"farthest", "furthest"})
-SUPERLATIVES = NEAREST | FARTHEST
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ the wine glass"); the map can. In HuRIC's gold commands (issue #19, train split)
 
 ``MapFit(map)(command)`` counts, over these relations, +1 for each that the map bears out and -1 for each
 it contradicts; a relation whose words name no entity of the map counts 0 (no evidence, no penalty).
-Names are read as the grounder reads them (robocmd.grounding.ground), and an ambiguous name (two mugs)
+Names are read as the grounder reads them (robocmd.grounding.choice), and an ambiguous name (two mugs)
 counts as near when ANY of its entities is near: a reading fits when some grounding of it does.
 
 Example (a mug at (1, 1), a table at (1, 2), a kitchen far away):
@@ -30,8 +30,8 @@ Example (a mug at (1, 1), a table at (1, 2), a kitchen far away):
 
 from __future__ import annotations
 
+from robocmd.grounding.candidates import EntityNames
 from robocmd.grounding.mention import read_mention
-from robocmd.grounding.names import EntityNames
 from robocmd.grounding.words import PREPOSITIONS, ROOM_TYPES, is_person, is_room  # noqa: F401  (is_room: read from here too)
 from robocmd.grounding.words import words as _words
 from robocmd.language.command import element_values

@@ -6,7 +6,7 @@ grows with the square of the map (issue 28: 10.8 s for one parse at 5,000 entiti
 the index the first time it is asked for a map, keeps it on that SemanticMap object, and gives it back for every
 later command with the same object; so a robot parses its map once (SemanticMap.from_json) and passes the object.
 
-What is indexed (the grounder, robocmd.grounding.names, reads nothing else, so its answers are those of the
+What is indexed (the grounder, robocmd.grounding.candidates, reads nothing else, so its answers are those of the
 unindexed code, entity for entity and in the same order):
 - names: each entity's names (lexical references and type, robocmd.grounding.words.entity_names) in every
   written form, exact and with the last word singular; one-word names, for compounds ("handbag" -> "bag");

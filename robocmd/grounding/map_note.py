@@ -7,7 +7,7 @@ paid for in each training step and each generation:
 
     Map: book near table; kitchen
 
-- the items are the phrases of the command that name entities of the map (robocmd.grounding.names, as the
+- the items are the phrases of the command that name entities of the map (robocmd.grounding.candidates, as the
   grounder reads them), in the command's order, once each; the speaker and the robot are left out ("me",
   "you": always there);
 - "A near B": some entity A names lies within the near distance (robocmd.grounding.relations) of one B names;
@@ -29,8 +29,8 @@ from __future__ import annotations
 
 import random
 
+from robocmd.grounding.candidates import EntityNames
 from robocmd.grounding.map_index import index_of
-from robocmd.grounding.names import EntityNames
 from robocmd.grounding.words import is_person, is_room, words
 from robocmd.language.semantic_map import Entity, SemanticMap
 

@@ -1,7 +1,7 @@
 """Words a map does not list, matched by what they mean: a synonym, a kind of the thing, a word of its type.
 
 People do not read the map before they speak: "the sofa" is the entity whose lexical references say "couch".
-When no entity of the map lists a phrase (robocmd.grounding.names tries that first), ``Meanings(index)`` says which
+When no entity of the map lists a phrase (robocmd.grounding.candidates tries that first), ``Meanings(index)`` says which
 entities it names, level by level; the first level with any entity wins, and several entities at one level are
 ambiguous, as listed words are (the grounder asks):
 1. ``synonym``: a sense of the phrase is a sense of one of the entity's names (its lexical references and type):
@@ -30,7 +30,7 @@ from robocmd.grounding.wordnet import WordNet
 from robocmd.language.semantic_map import Entity
 
 SYNONYM, KIND_OF, TYPE_VOCABULARY, LISTED = "synonym", "kind of", "type vocabulary", "listed"
-LEVELS = (SYNONYM, KIND_OF, TYPE_VOCABULARY)  # after ``listed`` (robocmd.grounding.names), in this order
+LEVELS = (SYNONYM, KIND_OF, TYPE_VOCABULARY)  # after ``listed`` (robocmd.grounding.candidates), in this order
 # The lexicographer files of nouns that name something a robot's map can hold (WordNet's lexnames(5)); an
 # abstraction ("table" as an array of numbers, "trash" as nonsense) is never an entity of a map.
 THING_LEXNAMES = frozenset({"noun.artifact", "noun.object", "noun.person", "noun.animal", "noun.plant", "noun.food",

@@ -1,5 +1,6 @@
-"""A value's words as the grounder reads them: its head phrase, the phrases after it, or a pronoun; and the words
-around the head that say how many (its determiners, and what follows it: robocmd.grounding.determiners).
+"""Phase 1 of the grounding, the mention: a value's words as the grounder reads them: its head phrase, the phrases
+after it, or a pronoun; and the words around the head that say how many (its determiners, and what follows it,
+which phase 3, robocmd.grounding.determiners, reads).
 
     >>> read_mention("on the big table near the door")
     Mention(head=('big', 'table'), rest=(('near', ('door',)),), pronoun=False, determiners=('the',), after=('near', 'door'))
@@ -11,8 +12,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from robocmd.grounding.determiners import SUPERLATIVES
-from robocmd.grounding.words import CLAUSE_WORDS, LEADING_ADVERBS, PREPOSITIONS, PRONOUNS, strip_determiners, words
+from robocmd.grounding.words import (
+    CLAUSE_WORDS,
+    LEADING_ADVERBS,
+    PREPOSITIONS,
+    PRONOUNS,
+    SUPERLATIVES,
+    strip_determiners,
+    words,
+)
 
 
 @dataclass(frozen=True)

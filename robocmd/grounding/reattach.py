@@ -25,8 +25,8 @@ Example (a book at (1, 1), a table at (1, 2), a wine glass at (9, 9)):
 
 from __future__ import annotations
 
-from robocmd.grounding.ground import PREPOSITIONS
 from robocmd.grounding.map_fit import LOCATIVE, MapFit
+from robocmd.grounding.words import PREPOSITIONS
 from robocmd.language.command import is_valid
 
 FRAMES = ("Taking", "Bringing")

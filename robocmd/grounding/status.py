@@ -1,7 +1,7 @@
-"""Ask, don't guess: the grounding status of every element that names something, and the question to ask.
+"""Phase 5 of the grounding, the status: ask, don't guess; the grounding status of every element that names a thing.
 
-The grounder (robocmd.grounding.ground) gives an element an atom only when its words name one entity of the map.
-A robot must also tell "which one?" from "there is none". ``references(command, readings, map)`` says, per value:
+The choice (phase 4, robocmd.grounding.choice) gives an element an atom only when its words name one entity of the
+map. A robot must also tell "which one?" from "there is none". ``references(command, readings, map)`` says, per value:
 - ``grounded``: one atom, the one ``groundings`` holds;
 - ``ambiguous``: several entities fit the words equally; ``candidates`` lists them, ranked (nearest the robot
   first, when the map has one robot; else in the map's order), each with what tells it apart: a name only it has,
@@ -11,25 +11,15 @@ A pronoun that stands for an ambiguous element is ambiguous too (``same_as`` nam
 settles both. Elements that name no thing (Manner "slowly", Operational_state "on", Goal "here", "me" and "you")
 get no entry.
 
-``clarification(command, references)`` is the first open question, in sentence order, of an element the action
-needs (every entry that is ambiguous or absent, and not a pronoun), or None:
-
-    {"frame": 0, "frame_name": "Taking", "element": "Theme", "index": 0, "value": "the mug", "reason": "ambiguous",
-     "words": "mug", "question": "Which mug do you mean: the one near the sink, or the one on the table?",
-     "candidates": [...], "asked": 1, "pending": 0}
-
-The shape is grammars/clarification.schema.json (grammars/groundings.md, "Ask, don't guess").
+Phase 6 (robocmd.grounding.question) turns the first open entry into the question to ask.
 """
 
 from __future__ import annotations
 
+from robocmd.grounding.choice import Reading
 from robocmd.grounding.describe import describe_candidates, rank
-from robocmd.grounding.ground import Reading
 from robocmd.grounding.map_index import index_of
-from robocmd.grounding.words import singular
 from robocmd.language.semantic_map import SemanticMap
-
-MAX_LISTED = 5  # candidates a question reads out; the rest stay in "candidates", in rank order
 
 # Elements whose value is a state, a manner or an amount, never a thing of the map.
 NOT_THINGS = frozenset({"Operational_state", "Desired_state", "Manner", "Direction", "Angle", "Degree", "Speed",
@@ -122,38 +112,3 @@ def names_a_thing(words: tuple[str, ...]) -> bool:
 
 def _candidates(reading: Reading, index) -> list[dict]:
     return describe_candidates(rank(list(reading.choice.entities), index), index)
-
-
-def clarification(command: dict, refs: list[dict], asked: int = 1) -> dict | None:
-    """The first open question (module docstring), or None when every element the action needs is settled."""
-    open_refs = [r for r in refs if r["status"] in ("ambiguous", "absent") and "same_as" not in r]
-    if not open_refs:
-        return None
-    ref = open_refs[0]
-    frame = command["frames"][ref["frame"]]
-    question = (which_question(ref["words"], ref["candidates"]) if ref["status"] == "ambiguous"
-                else absent_question(ref["words"]))
-    return {"frame": ref["frame"], "frame_name": frame["frame"], "element": ref["element"], "index": ref["index"],
-            "value": ref["value"], "reason": ref["status"], "words": ref["words"], "question": question,
-            "candidates": ref.get("candidates", []), "asked": asked, "pending": len(open_refs) - 1}
-
-
-def which_question(words: str, candidates: list[dict]) -> str:
-    """Example: which_question("mug", [{"description": "the one near the sink"}, {"description": "the one on the
-    table"}]) == "Which mug do you mean: the one near the sink, or the one on the table?" """
-    described = [c["description"] for c in candidates]
-    if len(described) > MAX_LISTED:  # nobody weighs 40 options read aloud: the first few, and how to say another
-        return (f"Which {words} do you mean? I can see {len(described)}: {', '.join(described[:MAX_LISTED])}, "
-                "or another: say where it is.")
-    listed = described[0] if len(described) == 1 else ", ".join(described[:-1]) + ", or " + described[-1]
-    return f"Which {words} do you mean: {listed}?"
-
-
-def absent_question(words: str) -> str:
-    """Example: absent_question("mug") == "I can't see a mug here. Where is it?"; "keys": "any keys ... are they?" """
-    last = words.split()[-1] if words else ""
-    if last.endswith("s") and not last.endswith("ss") and singular(last) != last:
-        return f"I can't see any {words} here. Where are they?"
-    article = "an" if words[:1] in "aeiou" else "a"
-    return f"I can't see {article} {words} here. Where is it?"
-

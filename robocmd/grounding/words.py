@@ -1,7 +1,7 @@
 """The words the grounder reads: word classes of a mention, the names of a map's entity, singular forms.
 
-Shared by the grounder (robocmd.grounding.ground, names), the map index (map_index), map fit and the
-clarification (clarify): one reading of words for all of them.
+A resource of every phase of the grounding (robocmd.grounding's docstring draws them), of the map index
+(map_index), map fit and the map note: one reading of words for all of them.
 
     >>> words("the bath-tub's tap"), singular("batteries"), written_forms(["bed", "room"])
     (['the', 'bath', 'tub', 'tap'], 'battery', ['bed room', 'bedroom'])
@@ -37,6 +37,11 @@ LEADING_ADVERBS = frozenset([
 PRONOUNS = frozenset([
     "it", "them", "they", "that", "this", "these", "those", "one",
 ])
+# Superlatives of place ("the closest mug"): the mention reads "the one nearest to you" as a pronoun with them, the
+# determiners choose by distance with them (robocmd.grounding.determiners).
+NEAREST = frozenset({"closest", "nearest"})
+FARTHEST = frozenset({"farthest", "furthest"})
+SUPERLATIVES = NEAREST | FARTHEST
 SPEAKER_WORDS = frozenset({"me", "myself", "i"})
 ROBOT_WORDS = frozenset({"you", "yourself"})
 PEOPLE_TYPES = frozenset({"person", "robot"})

@@ -1,4 +1,4 @@
-"""The grounder: the atom, in the robot's semantic map, of each element of a command.
+"""Phase 4 of the grounding, the choice: the atom, in the robot's semantic map, of each element of a command.
 
     >>> ground({"frames": [{"frame": "Taking", "elements": {"Theme": "the mug on the table"}}]},
     ...        "take the mug on the table", semantic_map)                         # doctest: +SKIP
@@ -16,13 +16,16 @@ Any method's frames will do: only the element values are read. Per value:
    the one whose atom's stem is the phrase ("person" -> person_1, not me_2), then the one near
    (robocmd.grounding.relations) an entity the rest of the value names ("the mug on the table"),
    then the one a modifier names ("the kitchen table"), then the one near what the frame's Source or
-   Location (a Sought_entity's Ground) names ("take the box from the table"); still several: no atom, never
-   a guess (``read_values`` says which, robocmd.grounding.status says so in the result);
+   Location (a Sought_entity's Ground) names ("take the box from the table"); still several: the
+   determiners may say which or how many ("a mug", "both mugs", robocmd.grounding.determiners); else no
+   atom, never a guess (``read_values`` says which, robocmd.grounding.status says so in the result);
 4. pronouns (it, them, that, this one, ...) take the atom of the most recent earlier element of
    another frame, in sentence order, that names an object (not a person, not in a locative role such
    as Goal or Source; else the most recent earlier one of any role); when that element is ambiguous, the
    pronoun is too (no atom: it is the same unknown thing, never an older one); "me" and "you"
    name the map's speaker (an entity answering to "me") and robot (type Robot, or answering to "you").
+Steps 1, 2-3 and the determiners are phases 1-3 (robocmd.grounding.mention, candidates, determiners); this module
+puts them together per value and per command, and takes the entity a person's answer chose (``chosen``).
 
 Built on HuRIC's train split (stage probes gives the figures on gold spans: robocmd/evaluation/probes.py). The map
 is read through its index (robocmd.grounding.map_index), built once per SemanticMap object: pass the same object
@@ -35,23 +38,10 @@ import re
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from robocmd.grounding.candidates import EntityNames, Match
 from robocmd.grounding.determiners import decide, quantity
 from robocmd.grounding.mention import Mention, read_mention
-from robocmd.grounding.names import Choice, EntityNames
-from robocmd.grounding.words import (  # noqa: F401  (re-exported: scripts and map_fit read them from here)
-    CLAUSE_WORDS,
-    DETERMINERS,
-    LEADING_ADVERBS,
-    MIN_COMPOUND_PART,
-    PEOPLE_TYPES,
-    PREPOSITIONS,
-    PRONOUNS,
-    ROBOT_WORDS,
-    SPEAKER_WORDS,
-    entity_names,
-    is_person,
-    words,
-)
+from robocmd.grounding.words import is_person, words
 from robocmd.language.command import element_values
 from robocmd.language.semantic_map import Entity, SemanticMap
 
@@ -62,10 +52,46 @@ LOCATIVE_ROLES = frozenset({"Goal", "Source", "Ground", "Location", "Place", "Ar
 # (the element of a thing, the elements of the same frame that say where it is: near it), as in map_fit
 WHERE_ROLES = {"Theme": ("Source", "Location"), "Sought_entity": ("Ground",)}
 
-_entity_names = entity_names  # the names other modules have imported from here
-_words = words
-
 Key = tuple[int, str, int]  # (frame position, element, value index)
+
+
+@dataclass(frozen=True)
+class Choice:
+    """What a mention's words leave, the determiners read: ``entities`` (one: grounded; none: absent; several:
+    ambiguous), the words that named them (``words``: the head phrase read, after "of" when the head names
+    nothing), and whether the mention is "me" or "you" (``person``: the map's speaker or robot, never asked
+    about)."""
+    entities: tuple[Entity, ...]
+    words: tuple[str, ...]
+    person: bool = False
+    match: Match | None = None  # how the head's words named the entities (before any narrowing)
+    # the determiners chose among several (robocmd.grounding.determiners): why, in words, and the entities they
+    # chose among; ``entities`` then holds the one chosen, or, for a plural ("both mugs"), every one of them
+    decided: str | None = None
+    among: tuple[Entity, ...] = ()
+
+    @property
+    def every(self) -> bool:
+        """A plural's entities, all meant: grounded together, a list of atoms."""
+        return self.decided == "every one"
+
+
+def choose(names: EntityNames, mention: Mention, context: list[Entity] = ()) -> Choice:
+    """What the words leave (phase 2's candidates), then, of several, what the determiners choose (phase 3):
+    "a mug", "both mugs", "the closest mug". ``context``: as EntityNames.candidates."""
+    found = names.candidates(mention, context)
+    if len(found.entities) > 1:
+        how = quantity(mention.determiners, found.words, found.match.plural, mention.after)
+        decided = decide(how, list(found.entities), names.index.robots, names.index.speakers)
+        if decided is not None:
+            return Choice(decided[0], found.words, match=found.match, decided=decided[1], among=found.entities)
+    return Choice(found.entities, found.words, found.person, found.match)
+
+
+def resolve(names: EntityNames, mention: Mention, context: list[Entity] = ()) -> Entity | None:
+    """The one entity the mention means, or None (none, or several: never a guess)."""
+    found = choose(names, mention, context).entities
+    return found[0] if len(found) == 1 else None
 
 
 @dataclass(frozen=True)
@@ -111,20 +137,22 @@ def groundings_of(command: dict, readings: list[Reading]) -> list[dict]:
 def read_values(command: dict, sentence: str | Iterable[dict], semantic_map: SemanticMap | dict | str,
                 chosen: dict[Key, Entity] | None = None) -> list[Reading]:
     """Every value of ``command``, read against the map, in sentence order. ``chosen``: values whose entity is
-    already known (the answer to a question: robocmd.grounding.clarify); pronouns after them follow them."""
+    already known (the answer to a question: robocmd.grounding.question); pronouns after them follow them."""
     semantic_map = SemanticMap.from_json(semantic_map)
     text, lemmas = _sentence(sentence)
-    names = EntityNames(semantic_map, lemmas)
-    chosen = chosen or {}
     # every value once, in sentence order, so that a pronoun finds the element said before it
     values = [((i, element, k), value) for i, frame in enumerate(command["frames"])
               for element, raw in frame["elements"].items() for k, value in enumerate(element_values(raw))]
     values.sort(key=lambda v: _position(text, v[1]))
+    # phase 1 for every value first (a mention is its words alone), then the map's names: phase by phase
+    mentions = {key: read_mention(value) for key, value in values}
+    names = EntityNames(semantic_map, lemmas)
+    chosen = chosen or {}
     readings: list[Reading] = []
     said: list[tuple[Key, Entity | None]] = []  # values named so far (None: ambiguous, or a plural), for pronouns
     by_key: dict[Key, Reading] = {}
     for key, value in values:
-        mention = read_mention(value)
+        mention = mentions[key]
         if mention.pronoun and key not in chosen:
             antecedent = _antecedent(said, key[0])
             entity = None if antecedent is None else dict(said)[antecedent]
@@ -138,7 +166,7 @@ def read_values(command: dict, sentence: str | Iterable[dict], semantic_map: Sem
                 entity = decided[0][0] if decided is not None and len(decided[0]) == 1 else None
             readings.append(Reading(key, value, mention, entity, None, antecedent, together))
         else:
-            choice = names.choose(mention, _where(command, key, names))
+            choice = choose(names, mention, _where(command, key, names, mentions))
             entity = chosen.get(key) or (choice.entities[0] if len(choice.entities) == 1 else None)
             together = choice.entities if choice.every and key not in chosen else ()
             readings.append(Reading(key, value, mention, entity, choice, together=together))
@@ -150,12 +178,13 @@ def read_values(command: dict, sentence: str | Iterable[dict], semantic_map: Sem
     return readings
 
 
-def _where(command: dict, key: Key, names: EntityNames) -> list[Entity]:
-    """The entities the frame's other elements name as where the value's thing is (WHERE_ROLES)."""
+def _where(command: dict, key: Key, names: EntityNames, mentions: dict[Key, Mention]) -> list[Entity]:
+    """The entities the frame's other elements name as where the value's thing is (WHERE_ROLES); ``mentions``:
+    every value's, read once (phase 1)."""
     i, element, _ = key
     elements = command["frames"][i]["elements"]
-    return [e for role in WHERE_ROLES.get(element, ()) for value in element_values(elements.get(role, []))
-            for e in names.choose(read_mention(value)).entities]
+    return [e for role in WHERE_ROLES.get(element, ()) for k in range(len(element_values(elements.get(role, []))))
+            for e in choose(names, mentions[(i, role, k)]).entities]
 
 
 def _antecedent(said: list[tuple[Key, Entity | None]], frame: int) -> Key | None:

@@ -1,22 +1,23 @@
-"""Which entities of the map a mention's words name, and which of several it means.
+"""Phase 2 of the grounding, the candidates: which entities of the map a mention's words name, and which of them
+the rest of the words leave.
 
 ``EntityNames(semantic_map, lemmas)`` reads names from the map's index (robocmd.grounding.map_index, built once
-per map object) and a sentence's lemmas (surface -> lemma, for singular forms). ``choose(mention)`` gives every
-entity the words leave in the running, most telling evidence first (robocmd.grounding.ground's docstring, step
-3); ``resolve(mention)`` gives the one entity, or None when none or several are left: the grounder never guesses.
+per map object) and a sentence's lemmas (surface -> lemma, for singular forms). ``named(words)`` gives the entities
+a phrase names; ``candidates(mention)`` every entity the mention's words leave in the running, most telling
+evidence first (robocmd.grounding.choice's docstring, step 3). Several left: the determiners (phase 3) may say
+which, and the choice (phase 4) says what is grounded; this phase never guesses.
 
     >>> names = EntityNames(semantic_map, {})                                   # doctest: +SKIP
-    >>> [e.atom for e in names.choose(read_mention("the mug")).entities]        # doctest: +SKIP
-    ['mug_1', 'mug_2']                          # two mugs, no word tells them apart: ambiguous
-    >>> names.resolve(read_mention("the mug on the table")).atom                # doctest: +SKIP
-    'mug_2'                                     # the one near the table
+    >>> [e.atom for e in names.candidates(read_mention("the mug")).entities]    # doctest: +SKIP
+    ['mug_1', 'mug_2']                          # two mugs, no word tells them apart
+    >>> [e.atom for e in names.candidates(read_mention("the mug on the table")).entities]  # doctest: +SKIP
+    ['mug_2']                                   # the one near the table
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from robocmd.grounding.determiners import decide, quantity
 from robocmd.grounding.map_index import MapIndex, index_of
 from robocmd.grounding.meaning import LEVELS, LISTED, TYPE_VOCABULARY
 from robocmd.grounding.mention import Mention
@@ -34,23 +35,15 @@ from robocmd.language.semantic_map import Entity, SemanticMap
 
 
 @dataclass(frozen=True)
-class Choice:
-    """What a mention's words leave: ``entities`` (one: grounded; none: absent; several: ambiguous), the words
-    that named them (``words``: the head phrase read, after "of" when the head names nothing), and whether the
-    mention is "me" or "you" (``person``: the map's speaker or robot, never asked about)."""
+class Candidates:
+    """What a mention's words leave: ``entities`` (one: grounded; none: absent; several: the determiners may
+    choose), the words that named them (``words``: the head phrase read, after "of" when the head names nothing),
+    whether the mention is "me" or "you" (``person``: the map's speaker or robot, never asked about) and how the
+    head's words named the entities, before any narrowing (``match``)."""
     entities: tuple[Entity, ...]
     words: tuple[str, ...]
     person: bool = False
-    match: Match | None = None  # how the head's words named the entities (before any narrowing)
-    # the determiners chose among several (robocmd.grounding.determiners): why, in words, and the entities they
-    # chose among; ``entities`` then holds the one chosen, or, for a plural ("both mugs"), every one of them
-    decided: str | None = None
-    among: tuple[Entity, ...] = ()
-
-    @property
-    def every(self) -> bool:
-        """A plural's entities, all meant: grounded together, a list of atoms."""
-        return self.decided == "every one"
+    match: Match | None = None
 
 
 @dataclass(frozen=True)
@@ -68,7 +61,7 @@ class Match:
 
 
 class EntityNames:
-    """Which entities a phrase names, and which one of several a mention means."""
+    """Which entities a phrase names, and which of them a mention's words leave."""
 
     def __init__(self, semantic_map: SemanticMap | tuple[Entity, ...], lemmas: dict[str, str]):
         if not isinstance(semantic_map, SemanticMap):  # a bare tuple of entities: an index of its own
@@ -143,25 +136,20 @@ class EntityNames:
                                  tuple(named_as[id(e)] for e in found))
         return None
 
-    def resolve(self, mention: Mention, context: list[Entity] = ()) -> Entity | None:
-        """The one entity the mention means, or None (none, or several: never a guess)."""
-        found = self.choose(mention, context).entities
-        return found[0] if len(found) == 1 else None
-
-    def choose(self, mention: Mention, context: list[Entity] = ()) -> Choice:
-        """Every entity the words leave (class docstring). ``context``: what the frame's other elements say
+    def candidates(self, mention: Mention, context: list[Entity] = ()) -> Candidates:
+        """Every entity the words leave (module docstring). ``context``: what the frame's other elements say
         about where the thing is ("take the box FROM THE TABLE": the box near the table), read last."""
         head, rest = mention.head, list(mention.rest)
         if len(head) == 1 and head[0] in SPEAKER_WORDS | ROBOT_WORDS:
             person = self._person(head[0])
-            return Choice((person,) if person else (), head, True)
+            return Candidates((person,) if person else (), head, True)
         match = self.named_match(head)
         while not match.entities and rest and rest[0][0] == "of":  # "the center of the dining room"
             head, rest = rest[0][1], rest[1:]
             match = self.named_match(head)
         candidates, length = match.entities, match.length
         if len(candidates) <= 1:
-            return Choice(tuple(candidates), head, match=match)
+            return Candidates(tuple(candidates), head, match=match)
         # several entities answer to the phrase: narrow down, most telling evidence first
         phrase = "".join(head[len(head) - length:])
         # the words before the name; a compound read by meaning ("coffee cup", "mobile phone") is all name, but its
@@ -174,15 +162,10 @@ class EntityNames:
                        lambda c: self._near_landmark(c, list(context)) if context else []):
             narrowed = narrow(candidates)
             if len(narrowed) == 1:
-                return Choice(tuple(narrowed), head, match=match)
+                return Candidates(tuple(narrowed), head, match=match)
             if narrowed:
                 candidates = narrowed
-        # still several: the determiners may say which, or how many ("a mug", "both mugs", "the closest mug")
-        how = quantity(mention.determiners, head, match.plural, mention.after)
-        decided = decide(how, candidates, self.index.robots, self.index.speakers)
-        if decided is not None:
-            return Choice(decided[0], head, match=match, decided=decided[1], among=tuple(candidates))
-        return Choice(tuple(candidates), head, match=match)
+        return Candidates(tuple(candidates), head, match=match)  # still several: phase 3's to choose, if it can
 
     def _near_landmark(self, candidates: list[Entity], named: list[Entity]) -> list[Entity]:
         """The candidates near an entity of ``named`` (not one of them); of several, the nearest."""

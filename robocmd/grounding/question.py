@@ -1,8 +1,12 @@
-"""A grounded result that asks when it must, and the answer to its question, taken.
+"""Phase 6 of the grounding, the question: a grounded result that asks when it must, and the answer to its
+question, taken.
 
-``settle(command, sentence, map)`` is what the parser adds to a result when the robot gives its map:
+``settle(command, sentence, map)`` is what the parser adds to a result when the robot gives its map: phases 1-4
+(robocmd.grounding.choice) ground the command's values, phase 5 (status) says which are open, and this one asks
+the first open question, in sentence order, of an element the action needs (every entry that is ambiguous or
+absent, and not a pronoun):
 
-    {"command": {"frames": [...], "groundings": [...]},     # groundings: as robocmd.grounding.ground gives them
+    {"command": {"frames": [...], "groundings": [...]},     # groundings: as robocmd.grounding.choice gives them
      "references": [...],                                   # every element that names a thing: its status
      "clarification": {... "question": "Which mug do you mean: ...?"} or None,
      "executable": false}                                   # true only with frames and no open question
@@ -12,7 +16,13 @@ grounded with the chosen entity (pronouns that stood for it follow it), asking a
 when the answer fits several, saying so when it fits none, and ``{"frames": []}`` with ``"cancelled": true``
 on a cancel: no action. Answers already taken stay in ``chosen`` and ``located``, so that a second question
 keeps the first answer. A malformed call (no clarification, an answer that is not text, another map) gets a
-result that says why in ``error``, never an exception. The shape: grammars/clarification.schema.json.
+result that says why in ``error``, never an exception. The answer re-enters at the choice (phase 4): its entity
+is ``chosen`` for that element, and phases 1-6 run again. The shape: grammars/clarification.schema.json
+(grammars/groundings.md, "Ask, don't guess"); a clarification:
+
+    {"frame": 0, "frame_name": "Taking", "element": "Theme", "index": 0, "value": "the mug", "reason": "ambiguous",
+     "words": "mug", "question": "Which mug do you mean: the one near the sink, or the one on the table?",
+     "candidates": [...], "asked": 1, "pending": 0}
 
     >>> first = parser.predict_many(["take the mug"], [robot_map])[0]                   # doctest: +SKIP
     >>> first["clarification"]["question"]                                              # doctest: +SKIP
@@ -24,15 +34,15 @@ result that says why in ``error``, never an exception. The shape: grammars/clari
 from __future__ import annotations
 
 from robocmd.grounding.answer import read_answer
+from robocmd.grounding.choice import Key, groundings_of, read_values
 from robocmd.grounding.describe import describe_candidates
-from robocmd.grounding.ground import Key, groundings_of, read_values
 from robocmd.grounding.map_index import index_of
-from robocmd.grounding.names import EntityNames
-from robocmd.grounding.status import clarification as first_question
-from robocmd.grounding.status import references, which_question
+from robocmd.grounding.status import references
+from robocmd.grounding.words import singular
 from robocmd.language.semantic_map import MapError, SemanticMap
 
 MAX_ANSWER_CHARS = 1000  # as the parser's MAX_CHARS: an answer is one utterance
+MAX_LISTED = 5  # candidates a question reads out; the rest stay in "candidates", in rank order
 
 
 def settle(command: dict, sentence: str, semantic_map: SemanticMap, chosen: list[dict] = (),
@@ -47,7 +57,7 @@ def settle(command: dict, sentence: str, semantic_map: SemanticMap, chosen: list
     for ref in refs:
         if ref["status"] == "absent" and _key(ref) in placed:
             ref["status"], ref["near"] = "located", placed[_key(ref)]
-    question = first_question(command, refs, asked)
+    question = clarification(command, refs, asked)
     grounded = {**command, "groundings": groundings_of(command, readings)}
     return {"command": grounded, "references": refs, "clarification": question,
             "executable": bool(command["frames"]) and question is None}
@@ -80,7 +90,7 @@ def clarify(result: dict, answer, semantic_map) -> dict:
     if not command.get("frames"):
         return _error(result, "clarify: the result has no frames to ground")
     sentence = result.get("normalized", "")
-    read = read_answer(answer, question, EntityNames(semantic_map, {}))
+    read = read_answer(answer, question, semantic_map)  # the answer's EntityNames: built there (phase 2)
     taken = {"answer": answer, "kind": read.kind, **({"note": read.note} if read.note else {})}
     answers = [*result.get("answers", []), taken]
     attempts = [*result.get("attempts", []), {"kind": "clarify", "output": None, "error": None,
@@ -106,6 +116,40 @@ def clarify(result: dict, answer, semantic_map) -> dict:
             again["question"] = f"{read.note} Where is the {again['words']}?".strip()
         return {**base, "clarification": again, "executable": False}
     return {**base, **settle(command, sentence, semantic_map, chosen, located), "chosen": chosen, "located": located}
+
+
+def clarification(command: dict, refs: list[dict], asked: int = 1) -> dict | None:
+    """The first open question (module docstring), or None when every element the action needs is settled."""
+    open_refs = [r for r in refs if r["status"] in ("ambiguous", "absent") and "same_as" not in r]
+    if not open_refs:
+        return None
+    ref = open_refs[0]
+    frame = command["frames"][ref["frame"]]
+    question = (which_question(ref["words"], ref["candidates"]) if ref["status"] == "ambiguous"
+                else absent_question(ref["words"]))
+    return {"frame": ref["frame"], "frame_name": frame["frame"], "element": ref["element"], "index": ref["index"],
+            "value": ref["value"], "reason": ref["status"], "words": ref["words"], "question": question,
+            "candidates": ref.get("candidates", []), "asked": asked, "pending": len(open_refs) - 1}
+
+
+def which_question(words: str, candidates: list[dict]) -> str:
+    """Example: which_question("mug", [{"description": "the one near the sink"}, {"description": "the one on the
+    table"}]) == "Which mug do you mean: the one near the sink, or the one on the table?" """
+    described = [c["description"] for c in candidates]
+    if len(described) > MAX_LISTED:  # nobody weighs 40 options read aloud: the first few, and how to say another
+        return (f"Which {words} do you mean? I can see {len(described)}: {', '.join(described[:MAX_LISTED])}, "
+                "or another: say where it is.")
+    listed = described[0] if len(described) == 1 else ", ".join(described[:-1]) + ", or " + described[-1]
+    return f"Which {words} do you mean: {listed}?"
+
+
+def absent_question(words: str) -> str:
+    """Example: absent_question("mug") == "I can't see a mug here. Where is it?"; "keys": "any keys ... are they?" """
+    last = words.split()[-1] if words else ""
+    if last.endswith("s") and not last.endswith("ss") and singular(last) != last:
+        return f"I can't see any {words} here. Where are they?"
+    article = "an" if words[:1] in "aeiou" else "a"
+    return f"I can't see {article} {words} here. Where is it?"
 
 
 def _key(entry: dict) -> Key:
