@@ -20,8 +20,21 @@ LAYERS = [
     {"robocmd.config", "robocmd.files", "robocmd.text"},   # paths and params; atomic writes; words before any method
     {"robocmd.language"},                      # the command language, the map it names, a method's answer
     {"robocmd.corpus"},                        # HuRIC, splits, non-commands, JSONL
-    {"robocmd.grounding", "robocmd.evaluation", "robocmd.reading_words"},  # atoms in the map; scoring predictions;
-                                               # what a reading holds of the sentence's words
+    # the grounding's resources: words, relations, the map's index and meanings, how to describe an entity; what a
+    # reading holds of the sentence's words (the status reads it)
+    {"robocmd.grounding.words", "robocmd.grounding.relations", "robocmd.grounding.wordnet", "robocmd.grounding.meaning",
+     "robocmd.grounding.map_index", "robocmd.grounding.describe", "robocmd.grounding.type_vocabulary",
+     "robocmd.reading_words"},
+    # the grounding's phases, in order, each on its own layer: it imports only the phases before it (robocmd/grounding
+    # /__init__.py draws them); the answer to a question is read for the choice
+    {"robocmd.grounding.mention"},
+    {"robocmd.grounding.candidates"},
+    {"robocmd.grounding.determiners"},
+    {"robocmd.grounding.answer"},
+    {"robocmd.grounding.choice"},
+    {"robocmd.grounding.status"},
+    {"robocmd.grounding.question"},
+    {"robocmd.grounding", "robocmd.evaluation"},  # what reads the phases: map fit, map note, reattaching; scoring
     {"robocmd.nlu"},                           # grammar_nlu
     {"robocmd.decoding"},                      # the decoding loop the LLM methods share
     {"robocmd.llm", "robocmd.machine"},        # models, training, prompts, the LLM methods; the machine they run on
