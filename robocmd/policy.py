@@ -290,7 +290,7 @@ def _says_no(answer) -> bool:
 def take_any_answer(result: dict, answer, semantic_map=None, reparse=None) -> dict:
     """The result after the person's answer to whichever question it asks: a reading question here (a "repeat"
     one by ``reparse(answer)``, the parser's parse of the new words), a referent question by
-    robocmd.grounding.clarify. Never raises; a malformed call gets the result back with ``error``."""
+    robocmd.grounding.question. Never raises; a malformed call gets the result back with ``error``."""
     from robocmd.grounding.question import clarify, settle
     from robocmd.language.semantic_map import MapError, SemanticMap
 
