@@ -20,8 +20,9 @@ LAYERS = [
     {"robocmd.config", "robocmd.files", "robocmd.text"},   # paths and params; atomic writes; words before any method
     {"robocmd.language"},                      # the command language, the map it names, a method's answer
     {"robocmd.corpus"},                        # HuRIC, splits, non-commands, JSONL
-    {"robocmd.grounding", "robocmd.evaluation", "robocmd.reading_words"},  # atoms in the map; scoring predictions;
-                                               # what a reading holds of the sentence's words
+    {"robocmd.grounding", "robocmd.evaluation", "robocmd.reading_words",  # atoms in the map; scoring predictions;
+     "robocmd.evaluation.gpsr_split", "robocmd.evaluation.gpsr_knowledge"},  # what a reading holds of the sentence's
+                                               # words; the GPSR data's readers (below the GPSR scorer's command line)
     {"robocmd.nlu"},                           # grammar_nlu
     {"robocmd.decoding"},                      # the decoding loop the LLM methods share
     {"robocmd.llm", "robocmd.machine"},        # models, training, prompts, the LLM methods; the machine they run on

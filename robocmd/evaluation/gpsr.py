@@ -1,10 +1,8 @@
 """The parser scored on the GPSR paraphrases (issue 46): does it act, name the right action, keep the named things?
 
-The data (``gpsr.dir`` of params.yaml, ../shared/gpsr; its SOURCE file says where it comes from): para_train.txt
-alternates a crowd worker's paraphrase of a RoboCup@Home GPSR command and the command's lambda form
-(``( bring ( lambda $1 e ( is_a $1 " <object> " ) ) )``, entities anonymized; ``UNKNOWN`` where none was recorded),
-and the 2018 generator's knowledge base: objects.xml (objects, their categories, where they are kept), names.xml
-(people's names), locations.xml (rooms and the places in them).
+The data (``gpsr.dir`` of params.yaml, ../shared/gpsr) and its readers: the paraphrases and their lambda forms in
+robocmd/evaluation/gpsr_split.py, the knowledge base and its arena map in robocmd/evaluation/gpsr_knowledge.py; this
+module imports their names, so ``gpsr.read_split`` or ``gpsr.arena_map`` still work.
 
 HuRIC's frames and GPSR's forms are different languages, so a result is scored by what both can say:
 
@@ -34,268 +32,52 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import re
 import sys
 import time
-import xml.etree.ElementTree as ET
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from robocmd.evaluation.gpsr_knowledge import (  # noqa: F401  (gpsr.X: the names tests and stages use)
+    CONTAINERS,
+    OBJECT_STEP,
+    PLACE_RADIUS,
+    ROOM_SIZE,
+    KnowledgeBase,
+    Place,
+    arena_map,
+    names_in,
+    read_kb,
+)
+from robocmd.evaluation.gpsr_split import (  # noqa: F401
+    COMMAND_PREDICATES,
+    DIR_PARAM,
+    FRAME_KINDS,
+    FRAMELESS_KINDS,
+    KB_FILES,
+    SPLIT_FILE,
+    UNKNOWN,
+    Atom,
+    Command,
+    GpsrError,
+    is_framed,
+    kinds_of,
+    parse_form,
+    predicates,
+    read_split,
+)
 from robocmd.language.command import element_values
 from robocmd.text.normalize import normalize
 from robocmd.text.unable import statement
 from robocmd.text.verb_forms import IRREGULAR, regular_forms
 from robocmd.text.word_classes import PREPOSITIONS
 
-SPLIT_FILE = "para_train.txt"
-KB_FILES = ("objects.xml", "names.xml", "locations.xml")
-DIR_PARAM = "gpsr.dir"  # the params.yaml key that names the data folder
-
-# Each framed command predicate and the output frames that can express it (HuRIC reads "go get a book for me" as Taking).
-FRAME_KINDS: dict[str, tuple[str, ...]] = {
-    "bring": ("Bringing", "Giving", "Taking"),
-    "put": ("Placing", "Bringing"),
-    "find": ("Locating",),
-    "follow": ("Cotheme",),
-    "guide": ("Cotheme", "Bringing"),
-    "go": ("Motion", "Arriving", "Entering"),
-}
 SAYING_KINDS = ("say", "count", "answer")   # the frame-less kinds a robot can only refuse: it cannot say or count
 DOABLE_FRAMES = frozenset(f for frames in FRAME_KINDS.values() for f in frames)
-FRAMELESS_KINDS = ("say", "count", "pour", "answer")  # the command predicates no HuRIC frame expresses
-COMMAND_PREDICATES = frozenset(FRAME_KINDS) | frozenset(FRAMELESS_KINDS)
-UNKNOWN = "UNKNOWN"
 FIGURES = ("acted", "right", "kept", "both")          # framed commands
 FRAMELESS_FIGURES = ("acted", "another", "stated")    # frame-less commands
 MIXED_FIGURES = ("held",)   # frame-less commands whose words hold a framed part ("find the woman and tell her a joke")
-
-
-class GpsrError(ValueError):
-    """What is wrong with the GPSR data, where (file:line), and how to fix it."""
-
-
-# ---------------------------------------------------------------- lambda forms
-
-
-@dataclass(frozen=True)
-class Atom:
-    """A quoted argument of a form (``" <name> "`` -> Atom("<name>"))."""
-    text: str
-
-
-_TOKEN = re.compile(r'\s*(?:(\()|(\))|"([^"]*)"|([^\s()"]+))')
-
-
-def parse_form(text: str) -> list:
-    """A lambda form as nested lists: symbols are str, quoted arguments Atom; raises ValueError saying what is wrong.
-
-    Example: parse_form('( go " <room> " )') == ["go", Atom("<room>")]
-    """
-    stack: list[list] = [[]]
-    pos, text = 0, text.strip()
-    while pos < len(text):
-        match = _TOKEN.match(text, pos)
-        if not match or match.end() == pos:
-            raise ValueError(f"unreadable at character {pos + 1} ({text[pos:pos + 12]!r}: an unclosed quote?)")
-        pos = match.end()
-        opening, closing, quoted, symbol = match.groups()
-        if opening:
-            stack.append([])
-        elif closing:
-            if len(stack) == 1:
-                raise ValueError(f"')' at character {pos} closes nothing")
-            done = stack.pop()
-            stack[-1].append(done)
-        elif quoted is not None:
-            stack[-1].append(Atom(quoted.strip()))
-        else:
-            stack[-1].append(symbol)
-    if len(stack) > 1:
-        raise ValueError(f"{len(stack) - 1} '(' never closed")
-    if len(stack[0]) != 1:
-        raise ValueError(f"{len(stack[0])} expressions where one form should be" if stack[0] else "empty form")
-    return stack[0][0]
-
-
-def predicates(form) -> list[str]:
-    """The command predicates of a parsed form, in order of appearance (pre-order: outer before inner)."""
-    found: list[str] = []
-
-    def walk(node) -> None:
-        if isinstance(node, list):
-            if node and isinstance(node[0], str) and node[0] in COMMAND_PREDICATES:
-                found.append(node[0])
-            for child in node:
-                walk(child)
-
-    walk(form)
-    return found
-
-
-def kinds_of(form) -> tuple[str, ...]:
-    """The kinds a form is scored by: its command predicates in order; one that begins with follow is follow alone.
-
-    Example: kinds_of(parse_form('( sequence ( follow ( lambda $1 e ( person $1 ) ) ) ( go " <room> " ) )')) == ("follow",)
-    """
-    found = predicates(form)
-    if found and found[0] == "follow":
-        return ("follow",)
-    return tuple(found)
-
-
-def is_framed(kinds: Sequence[str]) -> bool:
-    """Whether the frames can express every action of the form (all its kinds are FRAME_KINDS)."""
-    return bool(kinds) and all(k in FRAME_KINDS for k in kinds)
-
-
-# ---------------------------------------------------------------- the split
-
-
-@dataclass(frozen=True)
-class Command:
-    line: int                    # the paraphrase's line in the file (1-based)
-    sentence: str                # the paraphrase
-    form: str                    # its lambda form, as written
-    kinds: tuple[str, ...]       # kinds_of(form)
-
-    @property
-    def framed(self) -> bool:
-        return is_framed(self.kinds)
-
-    @property
-    def action(self) -> str:
-        """The form's action: its first kind."""
-        return self.kinds[0]
-
-
-def read_split(path: str | Path) -> tuple[list[Command], int]:
-    """The scored commands of a para_train.txt and the number of UNKNOWN forms left out.
-
-    Raises GpsrError naming file:line and the fix where a line is not what it should be.
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise GpsrError(f"{path}: no such file; set {DIR_PARAM} in params.yaml (or --dir) to the folder holding "
-                        f"{SPLIT_FILE} and {', '.join(KB_FILES)}")
-    lines = path.read_text(encoding="utf-8").splitlines()
-    while lines and not lines[-1].strip():
-        lines.pop()
-    hint = "the file alternates a paraphrase line and its lambda form line (or UNKNOWN)"
-    if len(lines) % 2:
-        raise GpsrError(f"{path}:{len(lines)}: the last paraphrase has no form line; {hint}")
-    commands, unknown = [], 0
-    for i in range(0, len(lines), 2):
-        sentence, form = lines[i].strip(), lines[i + 1].strip()
-        if not sentence or sentence.startswith("(") or sentence == UNKNOWN:
-            raise GpsrError(f"{path}:{i + 1}: expected a paraphrase, found {lines[i][:60]!r}; {hint}: a line is "
-                            f"missing or doubled above it")
-        if form == UNKNOWN:
-            unknown += 1
-            continue
-        if not form.startswith("("):
-            raise GpsrError(f"{path}:{i + 2}: expected the lambda form of {sentence[:40]!r}, found {form[:60]!r}; "
-                            f"{hint}: a line is missing or doubled above it")
-        try:
-            parsed = parse_form(form)
-        except ValueError as err:
-            raise GpsrError(f"{path}:{i + 2}: malformed lambda form: {err}; write it as an s-expression, "
-                            f"e.g. ( go \" <room> \" ), or UNKNOWN") from None
-        kinds = kinds_of(parsed)
-        if not kinds:
-            raise GpsrError(f"{path}:{i + 2}: the form holds no command predicate ({', '.join(sorted(COMMAND_PREDICATES))}); "
-                            f"write UNKNOWN if it has none, or add its predicate to robocmd.evaluation.gpsr")
-        commands.append(Command(i + 1, sentence, form, kinds))
-    return commands, unknown
-
-
-# ---------------------------------------------------------------- the knowledge base
-
-
-@dataclass(frozen=True)
-class Place:
-    name: str
-    room: str
-    placement: bool
-    beacon: bool
-
-
-@dataclass(frozen=True)
-class KnowledgeBase:
-    objects: dict[str, str]                  # object -> its category
-    homes: dict[str, tuple[str, str]]        # category -> (its default place, that place's room), as the KB says
-    names: tuple[str, ...]                   # people's names, each once, in the file's order
-    rooms: tuple[str, ...]
-    places: tuple[Place, ...]                # a place in two rooms ("sink") is two
-
-    def named_things(self) -> dict[tuple[str, ...], str]:
-        """Each name's words (normalized, as the parser sees them) -> its kind (object, category, name, room, place)."""
-        found: dict[tuple[str, ...], str] = {}
-        for kind, names in (("object", self.objects), ("category", set(self.objects.values())), ("name", self.names),
-                            ("room", self.rooms), ("place", [p.name for p in self.places])):
-            for name in names:
-                found.setdefault(tuple(normalize(name).text.split()), kind)
-        found.pop((), None)
-        return found
-
-
-# the renames locations.xml's comment records ("sideboard -> side table"): objects.xml still uses some old names
-_RENAMED = {"sideboard": "side table", "night table": "nightstand", "towel rail": "towel rack", "washbasin": "sink"}
-
-
-def _xml(path: Path):
-    if not path.is_file():
-        raise GpsrError(f"{path}: no such file; set {DIR_PARAM} in params.yaml (or --dir) to the folder holding "
-                        f"{SPLIT_FILE} and {', '.join(KB_FILES)}")
-    try:
-        return ET.parse(path).getroot()
-    except ET.ParseError as err:
-        line = err.position[0] if err.position else 0
-        raise GpsrError(f"{path}:{line}: not well-formed XML ({err}); restore the file from its source (SOURCE)") from None
-
-
-def read_kb(folder: str | Path) -> KnowledgeBase:
-    """The knowledge base of a GPSR folder (objects.xml, names.xml, locations.xml)."""
-    folder = Path(folder)
-    objects: dict[str, str] = {}
-    homes: dict[str, tuple[str, str]] = {}
-    for category in _xml(folder / "objects.xml").iter("category"):
-        name = category.get("name", "").strip()
-        for obj in category.iter("object"):
-            if obj.get("name", "").strip():
-                objects.setdefault(obj.get("name").strip(), name)
-        where = category.get("defaultLocation", "").strip()
-        if name and where:
-            homes.setdefault(name, (_RENAMED.get(where, where), category.get("room", "").strip()))
-    names = tuple(dict.fromkeys(n.text.strip() for n in _xml(folder / "names.xml").iter("name") if n.text and n.text.strip()))
-    rooms, places = [], []
-    for room in _xml(folder / "locations.xml").iter("room"):
-        rname = room.get("name", "").strip()
-        rooms.append(rname)
-        for loc in room.iter("location"):
-            places.append(Place(loc.get("name", "").strip(), rname, loc.get("isPlacement") == "true",
-                                loc.get("isBeacon") == "true"))
-    return KnowledgeBase(objects, homes, names, tuple(rooms), tuple(places))
-
-
-def names_in(words: Sequence[str], things: dict[tuple[str, ...], str]) -> list[tuple[str, ...]]:
-    """The knowledge-base names in a sentence's words, longest first at each position, not overlapping.
-
-    Example: names_in("put it on the dining table".split(), {("dining", "table"): "place", ("table",): "place"})
-             == [("dining", "table")]
-    """
-    longest = max((len(t) for t in things), default=0)
-    found, i = [], 0
-    while i < len(words):
-        for n in range(min(longest, len(words) - i), 0, -1):
-            if tuple(words[i:i + n]) in things:
-                found.append(tuple(words[i:i + n]))
-                i += n
-                break
-        else:
-            i += 1
-    return found
 
 
 def _contains(words: Sequence[str], phrase: Sequence[str]) -> bool:
@@ -330,84 +112,6 @@ def opens_doable_clause(sentence: str, verbs: dict[str, set[tuple[str, ...]]]) -
                 if form[0] not in ("go", "goes", "going", "went", "come", "comes", "came") or after in GOING_WORDS:
                     return True
     return False
-
-
-# ---------------------------------------------------------------- the arena map
-
-ROOM_SIZE = 10.0      # map units: rooms are squares side by side, three to a row
-PLACE_RADIUS = 3.5    # the places of a room stand on a circle around its centre (> NEAR_DISTANCE apart)
-OBJECT_STEP = 0.1     # the objects of a place stand at it, a little apart
-# places things are put in rather than on
-CONTAINERS = frozenset({"cabinet", "cupboard", "drawer", "fridge", "freezer", "microwave", "dishwasher", "wardrobe",
-                        "dresser", "bookshelf", "washing machine", "bathroom cabinet", "cutlery drawer", "box", "bag",
-                        "bowl", "mug", "glass"})
-
-
-def _atom(name: str, used: dict[str, int]) -> str:
-    stem = re.sub(r"[^a-z0-9]+", "_", name.lower()).strip("_") or "thing"
-    used[stem] = used.get(stem, 0) + 1
-    return f"{stem}_{used[stem]}"
-
-
-def _type(name: str) -> str:
-    return "".join(w.capitalize() for w in re.split(r"[^A-Za-z0-9]+", name) if w) or "Thing"
-
-
-def arena_map(kb: KnowledgeBase) -> dict:
-    """The semantic map (grammars/semantic_map.schema.json) of the knowledge base's arena, as its robot would hold it.
-
-    Rooms side by side (ROOM_SIZE squares); each room's places on a circle inside it; each object at the place its
-    category is kept (objects.xml's defaultLocation in its room, else a place of that name in another room, else the
-    centre of its room, or of the first room when locations.xml has no such room), named by its name and its
-    category; each person standing at one of the beacons in turn; the speaker
-    ("me") and the robot ("you") at the first room's centre. Deterministic: the same files give the same map.
-    """
-    used: dict[str, int] = {}
-    entities: list[dict] = []
-
-    def add(name: str, kind: str, refs: Iterable[str], x: float, y: float, contain: bool = False, support: bool = False):
-        entities.append({"atom": _atom(name, used), "type": kind, "lexical_references": list(dict.fromkeys(refs)),
-                         "coordinates": {"x": round(x, 3), "y": round(y, 3), "z": 0.0},
-                         "contain_ability": contain, "support_ability": support})
-        return entities[-1]
-
-    centres: dict[str, tuple[float, float]] = {}
-    for i, room in enumerate(kb.rooms):
-        cx, cy = (i % 3 + 0.5) * ROOM_SIZE, (i // 3 + 0.5) * ROOM_SIZE
-        centres[room] = (cx, cy)
-        add(room, _type(room), [room.lower()], cx, cy)
-    spots: dict[tuple[str, str], tuple[float, float]] = {}
-    beacons: list[tuple[float, float]] = []
-    for room in kb.rooms:
-        here = [p for p in kb.places if p.room == room]
-        cx, cy = centres[room]
-        for k, place in enumerate(here):
-            angle = 2 * math.pi * k / max(1, len(here))
-            x, y = cx + PLACE_RADIUS * math.cos(angle), cy + PLACE_RADIUS * math.sin(angle)
-            spots[(place.name, room)] = (x, y)
-            if place.beacon:
-                beacons.append((x, y))
-            inside = place.name in CONTAINERS
-            add(place.name, _type(place.name), [place.name.lower()], x, y, contain=inside,
-                support=place.placement and not inside)
-    placed: dict[tuple[str, str], int] = {}
-    for obj, category in kb.objects.items():
-        where, room = kb.homes.get(category, ("", ""))
-        key = (where, room) if (where, room) in spots else next((k for k in spots if k[0] == where), None)
-        if key is None:
-            x, y = centres.get(room, centres[kb.rooms[0]] if kb.rooms else (0.0, 0.0))
-            key = ("", room)
-        else:
-            x, y = spots[key]
-        k = placed[key] = placed.get(key, 0) + 1
-        add(obj, _type(obj), [obj.lower(), category.lower()], x + OBJECT_STEP * k, y, contain=obj in CONTAINERS)
-    for k, person in enumerate(kb.names):
-        x, y = beacons[k % len(beacons)] if beacons else (0.0, 0.0)
-        add(person, "Person", [person.lower()], x, y - OBJECT_STEP)
-    x, y = centres[kb.rooms[0]] if kb.rooms else (0.0, 0.0)
-    add("me", "Person", ["me"], x, y + 1.0)
-    add("robot", "Robot", ["robot", "you", "yourself"], x, y - 1.0)
-    return {"entities": entities}
 
 
 # ---------------------------------------------------------------- usual verbs
