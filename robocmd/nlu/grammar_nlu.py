@@ -7,9 +7,9 @@ This module is the method: it puts the parts together, in the order one sentence
    lexicon nor the shape of a HuRIC statement ("there are ...", "this is ...") is not a
    command: an abstention, ``{"frames": []}`` as the answer, without parsing. So is one whose
    action verb is followed only by words neither the lexicon nor the grammar knows ("take care").
-1. ``tokenize`` (and ``separate_located_statement``: a "," before "it should be on the table" joined to the
-   command without "and"), then ``WordTagger`` (robocmd/nlu/tagger.py): every word carries the set of
-   grammar terminals it matches (a word may be "on" and PREP and PREP_BRINGING__GOAL), and
+1. ``tokenize`` (and ``separate_located_statement``, robocmd/nlu/being_located.py: a "," before "it should be on
+   the table" joined to the command without "and"), then ``WordTagger`` (robocmd/nlu/tagger.py): every word
+   carries the set of grammar terminals it matches (a word may be "on" and PREP and PREP_BRINGING__GOAL), and
    each base noun phrase becomes one NP token, so Earley runs over phrases.
 2. Lark Earley over those tokens (robocmd/nlu/earley.py), on the grammar of
    robocmd/nlu/grammar.py: grammars/nlu.lark plus the frame templates generated from the
@@ -41,7 +41,7 @@ from pathlib import Path
 from lark import Token, UnexpectedInput
 
 from robocmd.config import LEXICON_FILE
-from robocmd.grounding.map_fit import LOCATIVE, MapFit
+from robocmd.grounding.map_fit import MapFit
 from robocmd.language.command import (
     EMPTY_COMMAND,
     ActionList,
@@ -52,6 +52,7 @@ from robocmd.language.command import (
     validate,
 )
 from robocmd.language.results import attempt, result
+from robocmd.nlu.being_located import COPULAS, located_clauses, separate_located_statement
 from robocmd.nlu.earley import build_parser, first_terminals
 from robocmd.nlu.forest import FrameScorer, Readings
 from robocmd.nlu.grammar import grammar_text, rule_names
@@ -314,11 +315,6 @@ class GrammarNLU:
 
 
 _OPEN = frozenset({"WORD", "NOUN"})  # the tagger's tags of a word no grammar terminal names
-RELATIVES = frozenset({"that", "which"})
-COPULAS = frozenset({"is", "are", "'s"})
-SUBJECTS = frozenset({"it", "they"})
-MODALS = frozenset({"should", "must", "might", "may", "could", "will"})
-
 
 SPEAKERS = frozenset({"i", "we", "he", "she", "they"})
 
@@ -334,39 +330,6 @@ def _speaker_wish(before: list[str]) -> bool:
         return False
     subject = max((k for k, w in enumerate(before) if w in SPEAKERS), default=None)
     return subject is not None and "you" not in before[subject:]
-
-
-def separate_located_statement(words: list[str]) -> list[str]:
-    """``words`` with a "," before a trailing statement of where a thing is, which HuRIC's speakers join to the
-    command without "and" ("find the black pen it should be on the nightstand"), and without its modal, which fills
-    no element; the grammar then reads the statement as a clause of its own (a Being_located frame, as HuRIC
-    annotates 3 of 3 such statements in the 590 train and dev commands). Only the first such statement: a pronoun
-    subject, an optional modal, a copula, a locative word.
-
-    Example: separate_located_statement("search for the scissors they should be in the drawer".split())
-             == "search for the scissors , they be in the drawer".split()
-    """
-    for k in range(1, len(words) - 2):
-        if words[k] in SUBJECTS and words[k - 1] not in ("and", ",", "then"):
-            j = k + 1 + (words[k + 1] in MODALS)
-            if j + 1 < len(words) and words[j] in COPULAS | {"be"} and words[j + 1] in LOCATIVE:
-                return [*words[:k], ",", words[k], *words[j:]]
-    return words
-
-
-def located_clauses(values: dict[str, list[str]]) -> list[dict]:
-    """A Being_located frame for each relative clause that places an element's head, HuRIC's way:
-    "the mug that is on the table" -> {"Theme": "that", "Location": "on the table"}, after the frame that
-    holds it (9 of 9 such clauses in the 590 train and dev commands; the grammar's frames never read one).
-    The Location runs from the locative word to the value's end."""
-    frames = []
-    for value in (v for vs in values.values() for v in vs):
-        w = value.split()
-        for k in range(1, len(w) - 2):
-            if w[k] in RELATIVES and w[k + 1] in COPULAS and w[k + 2] in LOCATIVE:
-                frames.append({"frame": "Being_located", "elements": {"Theme": [w[k]], "Location": [" ".join(w[k + 2:])]}})
-                break
-    return frames
 
 
 def _names_there(words: list[str], items: tuple) -> bool:
