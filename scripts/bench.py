@@ -18,52 +18,24 @@ commands too well: dev is the fair input).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import itertools
 import json
 import math
 import os
 import random
 import statistics
-import subprocess
 import sys
 import time
-from collections import Counter, defaultdict
+from collections import defaultdict
 from pathlib import Path
 
 from robocmd import config
 
 # The harness is imported inside each benchmark: map-scale --baseline runs this file on another checkout's robocmd,
-# which may predate robocmd/benchmark.py, so map-scale reads only modules every checkout has.
+# which may predate robocmd/benchmark.py, so map-scale reads only modules every checkout has (side_by_side, which
+# runs in this checkout alone, uses the harness).
 
 ROOT = Path(__file__).resolve().parent.parent
-
-# Run in a fresh subprocess: the time from the interpreter's start to the first parsed command.
-COLD = """
-import json, sys, time
-t0 = time.perf_counter()
-spawned = float(sys.argv[4])
-from robocmd.parser import CommandParser
-t1 = time.perf_counter()
-parser = CommandParser(sys.argv[1], **json.loads(sys.argv[2]))
-t2 = time.perf_counter()
-command = parser.parse(sys.argv[3])
-t3 = time.perf_counter()
-print(json.dumps({"total_s": time.time() - spawned, "import_s": t1 - t0, "load_s": t2 - t1, "first_command_s": t3 - t2}))
-"""
-
-
-def cold_start(method: str, options: dict, sentence: str, runs: int) -> dict:
-    """The median of ``runs`` fresh subprocesses, from their start to the first parsed command, with its parts."""
-    results = []
-    for _ in range(runs):
-        out = subprocess.run([sys.executable, "-c", COLD, method, json.dumps(options), sentence, repr(time.time())],
-                             cwd=ROOT, capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)},
-                             check=True)
-        results.append(json.loads(out.stdout.strip().splitlines()[-1]))
-    best = sorted(results, key=lambda r: r["total_s"])[len(results) // 2]
-    return {k: round(v, 2) for k, v in best.items()}
-
 
 def latency(args) -> None:
     """What a robot waits for, per method (params.yaml's infer.<method>, then --set): cold start (a fresh python, to
@@ -72,7 +44,7 @@ def latency(args) -> None:
     in decode passes of this machine); throughput (predict_many over --batch commands, commands per second).
     constrained+lexicon drafts with grammar_nlu's parse; guided-ungated is guided with its decoder gate off. Prints
     the machine and its references, then one JSON row per method."""
-    from robocmd.benchmark import WARM_UP, commands, emit, method_options, reference, summary, timed, warm_up
+    from robocmd.benchmark import cold_start, commands, emit, method_options, one_at_a_time, reference, timed, warm_up
     from robocmd.parser import CommandParser
 
     params = config.load(args.params)
@@ -88,23 +60,17 @@ def latency(args) -> None:
             options["draft_lexicon"] = args.lexicon
         if name == "guided-ungated":  # the decoder on every command, as before the gate
             options["gate"] = {**options.get("gate", {}), "enabled": False}
-        cold = cold_start(method, options, sentences[0], args.cold) if args.cold else None
+        cold = cold_start(method, options, sentences[0], args.cold, ROOT) if args.cold else None
         parser = CommandParser(method, **options)
-        for s in WARM_UP:
-            parser.parse(s)
-        seconds = [timed(lambda: parser.parse(s, m), 1)[0][0] for s, m in zip(sentences[:args.n], maps)]
+        one_by_one = one_at_a_time(parser.parse, sentences[:args.n], maps, machine["decode_pass_s"])
         # a fresh parser for the batch: the last replies draft the command language's structure, and the timed ones
         # would draft themselves; warmed on a whole batch of 33 at the batch's shapes
         parser = CommandParser(method, **options)
         warm_up(parser.predict_many, times=11)
         batch = sentences[:args.batch]
         batched = timed(lambda: parser.predict_many(batch, maps[:args.batch] if args.map else None), 1)[0][0]
-        figures = summary(seconds)
         emit({"method": name, "map": args.map, "options": {k: v for k, v in options.items() if k != "progress"},
-              "cold_start": cold,
-              "latency": {"commands": len(seconds), "p50_s": figures["p50"], "p95_s": figures["p95"],
-                          "p50_decode_passes": round(statistics.median(seconds) / machine["decode_pass_s"], 2),
-                          "max_s": figures["max"]},
+              "cold_start": cold, "latency": one_by_one,
               "throughput": {"commands": len(batch), "seconds": round(batched, 2),
                              "commands_per_s": round(len(batch) / batched, 2)}})
 
@@ -113,7 +79,7 @@ def infer(args) -> None:
     """Batched LLM inference: predict_many over --commands of --input (repeated to fill them), --repeats times per
     batch size after a warm-up; the median seconds with min and max, commands per second, new tokens and feedback
     rounds per command. One JSON row per batch size."""
-    from robocmd.benchmark import commands, emit, timed
+    from robocmd.benchmark import commands, decoding_figures, emit, timed
     from robocmd.parser import CommandParser
 
     sentences = [r["sentence"] for r in commands(args.input)]
@@ -126,18 +92,12 @@ def infer(args) -> None:
         parser = CommandParser(args.method, **{**options, "batch_size": batch_size})
         parser.predict_many(sentences[:min(4, len(sentences))])
         seconds, results = timed(lambda: parser.predict_many(sentences), args.repeats)
-        rounds = Counter(sum(1 for a in r["attempts"] if a["kind"] == "feedback") for r in results)
-        tokens = [sum(a.get("new_tokens") or 0 for a in r["attempts"]) for r in results]
         median = statistics.median(seconds)
         emit({"method": args.method, "batch_size": batch_size, "commands": len(sentences), "threads": args.threads,
               "options": {k: v for k, v in options.items() if k != "progress"}, "seconds_median": round(median, 2),
               "seconds_min": round(min(seconds), 2), "seconds_max": round(max(seconds), 2),
               "commands_per_s": round(len(sentences) / median, 2),
-              "commands_per_s_best": round(len(sentences) / min(seconds), 2),
-              "new_tokens_per_command": round(sum(tokens) / len(tokens), 1),
-              "feedback_rounds_per_command": {str(k): v for k, v in sorted(rounds.items())},
-              "mean_feedback_rounds": round(sum(k * v for k, v in rounds.items()) / len(results), 3),
-              "fallback_empty": sum(1 for r in results if r["attempts"][-1]["kind"] in ("fallback", "guard"))})
+              "commands_per_s_best": round(len(sentences) / min(seconds), 2), **decoding_figures(results)})
 
 
 DECODE_MODES = ("fast_forward", "step_by_step", "unconstrained")
@@ -286,6 +246,7 @@ def map_scale(args) -> None:
 
 def side_by_side(args) -> None:
     """This code and the --baseline checkout's, each in its own process, alternating twice; the least of each."""
+    from robocmd.benchmark import least_of_codes
     from robocmd.machine import describe
 
     print(describe())
@@ -293,13 +254,7 @@ def side_by_side(args) -> None:
              "--repeats", str(args.repeats), "--area", str(args.area), "--params", str(args.params.resolve()),
              "--sizes", *map(str, args.sizes)]
     codes = {"baseline": str(args.baseline.resolve()), "this": str(ROOT)}
-    best: dict[str, dict[str, float]] = {name: {} for name in codes}
-    for _ in range(2):
-        for name, root in codes.items():
-            env = {**os.environ, "PYTHONPATH": root}  # its robocmd first on the path
-            out = subprocess.run(child, env=env, cwd=Path.cwd(), capture_output=True, text=True, check=True).stdout
-            for key, ms in json.loads(out.strip().splitlines()[-1]).items():
-                best[name][key] = min(ms, best[name].get(key, ms))
+    best = least_of_codes(child, codes, rounds=2)
     print(f"one grounded grammar_nlu parse, least of 2 x {args.repeats} (ms): baseline {codes['baseline']} | "
           "this code | ratio")
     for key in best["this"]:
@@ -348,9 +303,8 @@ def train_cpu(args) -> None:
 
     import torch
 
-    from robocmd.benchmark import commands, machine_line
-    from robocmd.llm.models import configure_threads
-    from robocmd.llm.training import build_trainer, epoch_plan
+    from robocmd.benchmark import commands, compare_settings, machine_line, plan_account
+    from robocmd.llm.training import build_trainer
     from robocmd.machine import matmul_reference
     from robocmd.options import train_config
 
@@ -363,75 +317,10 @@ def train_cpu(args) -> None:
     plan_config = replace(train_config(config.load(), base_model=args.base_model), precision="fp32")
     trainers = {layout: build_trainer(replace(plan_config, padding_free=layout == "free"), records(),
                                       Path("/tmp/robocmd-bench-ckpt")) for layout in args.layout}
-    rows = trainers[args.layout[0]].train_dataset
-    lengths = [len(ids) for ids in rows["input_ids"]]
-    replies = sum(sum(1 for label in labels if label != -100) for labels in rows["labels"])
-    size = plan_config.batch_size  # the plan's order is the training order: batches are consecutive examples
-    padded = sum(max(lengths[i:i + size]) * len(lengths[i:i + size]) for i in range(0, len(lengths), size))
-    plan = epoch_plan(records(), plan_config.epochs, plan_config.noncommands_per_epoch, plan_config.seed)
-    non, total = sum(n for n, r in zip(lengths, plan) if not r.get("frames")), sum(lengths)
-    print(f"plan: {len(lengths)} examples over {plan_config.epochs} epochs, {total} tokens "
-          f"({total / plan_config.epochs:.0f} an epoch); padded batches of {size} would compute {padded} "
-          f"({padded / total:.2f}x); prompt {total - replies} ({1 - replies / total:.0%}), reply {replies}; "
-          f"non-commands {non} tokens ({non / total:.0%})")
+    print(plan_account(trainers[args.layout[0]].train_dataset, records(), plan_config))
     data = {layout: list(itertools.islice(iter(t.get_train_dataloader()), args.steps + 1)) for layout, t in trainers.items()}
     settings = list(itertools.product(args.layout, args.loss, args.threads or [torch.get_num_threads()], args.precision))
-    runs: dict[tuple, list[float]] = {s: [] for s in settings}
-    tokens_per_step: dict[tuple, float] = {}
-    for round_ in range(args.rounds):
-        for setting in settings:
-            layout, loss_path, threads, precision = setting
-            configure_threads(threads)
-            tokens_s, step_s, losses = train_steps(trainers[layout], data[layout], precision, loss_path)
-            runs[setting].append(step_s)
-            tokens_per_step[setting] = tokens_s * step_s
-            print(f"round {round_ + 1} layout={layout:6} loss={loss_path:4} threads={threads} precision={precision}: "
-                  f"{step_s:6.2f} s/step  loss per step {losses}", flush=True)
-    results = {s: statistics.median(v) for s, v in runs.items()}
-    slowest = max(results.values())
-    flops_per_token = 6 * trainers[args.layout[0]].model.num_parameters(exclude_embeddings=True)
-    print("median s/step (and speed-up over the slowest), tokens/s, achieved GFLOP/s and its share of the reference:")
-    for (layout, loss_path, threads, precision), step_s in results.items():
-        configure_threads(threads)
-        ref = matmul_reference(dtype=torch.bfloat16 if precision == "bf16" else torch.float32)
-        gflops = tokens_per_step[(layout, loss_path, threads, precision)] / step_s * flops_per_token / 1e9
-        print(f"  layout={layout:6} loss={loss_path:4} threads={threads} precision={precision}: {step_s:6.2f} "
-              f"({slowest / step_s:.2f}x)  {gflops * 1e9 / flops_per_token:7.1f} tokens/s  {gflops:6.1f} GFLOP/s "
-              f"= {gflops / ref:.0%} of {ref:.1f}")
-
-
-def train_steps(trainer, data, precision, loss_path):
-    """(tokens/s, s/step, the loss of each step) of forward + backward + optimizer steps on ``data``; the first step
-    warms up kernels and allocator; the weights are put back after, so that the next setting starts from them."""
-    import torch
-    from trl import SFTTrainer
-
-    from robocmd.llm.training import completion_loss
-
-    model = trainer.model
-    model.train()
-    params = [p for p in model.parameters() if p.requires_grad]
-    saved = [p.detach().clone() for p in params]
-    opt = torch.optim.AdamW(params, lr=trainer.args.learning_rate)
-    times, losses, tokens = [], [], 0
-    for i, batch in enumerate(data):
-        autocast = torch.autocast("cpu", dtype=torch.bfloat16) if precision == "bf16" else contextlib.nullcontext()
-        start = time.perf_counter()
-        with autocast:
-            loss = (SFTTrainer.compute_loss(trainer, model, dict(batch)) if loss_path == "trl"
-                    else completion_loss(model, dict(batch)))
-        loss.backward()
-        opt.step()
-        opt.zero_grad(set_to_none=True)
-        elapsed = time.perf_counter() - start
-        if i > 0:
-            times.append(elapsed)
-            tokens += int(batch["input_ids"].numel() if "attention_mask" not in batch else batch["attention_mask"].sum())
-        losses.append(round(float(loss.detach()), 4))
-    with torch.no_grad():
-        for p, s in zip(params, saved):
-            p.copy_(s)
-    return tokens / sum(times), sum(times) / len(times), losses
+    compare_settings(trainers, data, settings, args.rounds)
 
 
 def build_parser() -> argparse.ArgumentParser:

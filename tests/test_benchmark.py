@@ -1,14 +1,26 @@
 """robocmd/benchmark.py, the harness of scripts/bench.py: each method's options as the parser takes them (grammar_nlu
-had failed on an adapter), and the timings' summary on known values."""
+had failed on an adapter), the timings' summary on known values, and the parts some benchmarks share (one command at
+a time, what LLM results spent, two checkouts side by side)."""
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import pytest
 
 from robocmd import config
-from robocmd.benchmark import commands, method_options, percentile, summary, timed
+from robocmd.benchmark import (
+    WARM_UP,
+    commands,
+    decoding_figures,
+    least_of_codes,
+    method_options,
+    one_at_a_time,
+    percentile,
+    summary,
+    timed,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -49,3 +61,24 @@ def test_timed_counts_every_call_and_keeps_the_last_result():
 def test_a_missing_input_names_the_stage_that_writes_it(tmp_path):
     with pytest.raises(SystemExit, match="stage probe_sets"):
         commands(tmp_path / "dev.jsonl", stage="probe_sets")
+
+
+def test_one_at_a_time_warms_up_untimed_then_parses_each_command_with_its_map():
+    calls = []
+    figures = one_at_a_time(lambda s, m=None: calls.append((s, m)), ["a", "b"], [None, {"entities": []}], 0.001)
+    assert calls == [(s, None) for s in WARM_UP] + [("a", None), ("b", {"entities": []})]
+    assert list(figures) == ["commands", "p50_s", "p95_s", "p50_decode_passes", "max_s"] and figures["commands"] == 2
+
+
+def test_decoding_figures_count_tokens_feedback_rounds_and_fallbacks():
+    # tokens 12 + 5, 0, 7: 24 / 3 = 8.0 a command; feedback rounds 1, 0, 0: mean 1/3; one ends in a fallback
+    results = [{"attempts": [{"kind": "generate", "new_tokens": 12}, {"kind": "feedback", "new_tokens": 5}]},
+               {"attempts": [{"kind": "generate", "new_tokens": None}, {"kind": "fallback"}]},
+               {"attempts": [{"kind": "generate", "new_tokens": 7}]}]
+    assert decoding_figures(results) == {"new_tokens_per_command": 8.0, "feedback_rounds_per_command": {"0": 2, "1": 1},
+                                         "mean_feedback_rounds": 0.333, "fallback_empty": 1}
+
+
+def test_least_of_codes_runs_each_checkout_first_on_the_path_and_reads_the_last_line():
+    child = [sys.executable, "-c", "import json, os; print('log'); print(json.dumps({'k': len(os.environ['PYTHONPATH'])}))"]
+    assert least_of_codes(child, {"one": "/x", "two": "/xyz"}, rounds=2) == {"one": {"k": 2}, "two": {"k": 4}}
