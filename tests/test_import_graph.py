@@ -34,7 +34,8 @@ LAYERS = [
     {"robocmd.grounding.choice"},
     {"robocmd.grounding.status"},
     {"robocmd.grounding.question"},
-    {"robocmd.grounding", "robocmd.evaluation"},  # what reads the phases: map fit, map note, reattaching; scoring
+    {"robocmd.grounding", "robocmd.evaluation",   # what reads the phases: map fit, map note, reattaching; scoring;
+     "robocmd.evaluation.gpsr_split", "robocmd.evaluation.gpsr_knowledge"},  # the GPSR data's readers (below its CLI)
     {"robocmd.nlu"},                           # grammar_nlu
     {"robocmd.decoding"},                      # the decoding loop the LLM methods share
     {"robocmd.llm", "robocmd.machine"},        # models, training, prompts, the LLM methods; the machine they run on
