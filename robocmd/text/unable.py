@@ -138,8 +138,7 @@ def unable_parts(words: list[str], doable: frozenset[str] = ACTION_VERBS, breaks
     verbs of grammars/frame_verbs.tsv): a part ends at "and" / "then" before one of them, or before a run-on clause
     it opens ("what is on the table bring it to me"). ``breaks``: the indices of the words a typed comma or full
     stop follows (the normalized words hold none): a clause may open after one. ``information``: whether a noun
-    phrase names information, not a thing ("the time", "an answer"): then a verb of GIVING_VERBS before it is a
-    saying ("find her and give her the time"); None: never.
+    phrase names information ("the time"), which a verb of GIVING_VERBS then says ("give her the time"); None: none.
 
     Example: unable_parts("tell me a joke and bring me a beer".split()).rest == "bring me a beer".split();
              unable_parts("check the answer machine".split()) is None
@@ -240,18 +239,13 @@ def _verb_at(words: list[str], i: int) -> tuple[str | None, int]:
 
 
 def _gives_information(words: list[str], i: int, information: Callable[[list[str]], bool]) -> bool:
-    """Whether ``words[i]`` is a verb of GIVING_VERBS whose object, after a person it is given to, names information:
-    "give her the time", "provide self facts", not "give me the cup"."""
-    if words[i] not in GIVING_VERBS:
-        return False
+    """Whether ``words[i]`` is a verb of GIVING_VERBS whose object, after whom it is given to, names information: "give
+    her the time", "provide self facts"; not "give me the cup", nor "give it to me" (a thing said before)."""
     k = i + 1 + (i + 1 < len(words) and words[i + 1] in PERSONS)
-    end = k
-    while end < len(words) and words[end] not in PREPOSITIONS and words[end] not in JOINS and words[end] not in PERSONS:
-        end += 1
-    return end > k and words[k] not in _STANDS_FOR_A_THING and information(words[k:end])
+    end = next((e for e in range(k, len(words)) if words[e] in PREPOSITIONS | JOINS | PERSONS), len(words))
+    return words[i] in GIVING_VERBS and k < end and words[k] not in _STANDS_FOR_A_THING and information(words[k:end])
 
 
-# Pronouns an object may be ("give it to me"): they stand for a thing said before, which the method reads
 _STANDS_FOR_A_THING = frozenset("it this that these those one ones some something anything everything".split())
 
 
