@@ -268,7 +268,9 @@ def test_guided_never_lets_the_decoder_invent_the_action_the_grammar_read_as_unk
 # ---------------------------------------------------------------- giving what is no thing
 
 def test_a_verb_of_giving_before_information_is_a_saying():
-    news = lambda phrase: phrase[-1] in ("news", "time")   # noqa: E731 (the parser's asks WordNet)
+    def news(phrase: list[str]) -> bool:   # the parser's asks WordNet
+        return phrase[-1] in ("news", "time")
+
     found = unable_parts("walk to the porch and give grandpa the news".split(), information=news)
     assert [p["text"] for p in found.parts] == ["give grandpa the news"] and found.rest == "walk to the porch".split()
     assert found.parts[0]["statement"] == "I can't give grandpa the news."
