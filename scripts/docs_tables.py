@@ -11,12 +11,21 @@ A page holds a table between two comments, which the rendered page does not show
     <!-- end table results -->
 
 TABLES (robocmd/evaluation/tables.py) names each table and the function that renders it from metrics/.
+
+A figure in the prose sits between two comments, the first saying how metrics/ gives it: arithmetic (+ - * /, min,
+max, abs) over [FILE:KEY.KEY...] (metrics/FILE.json; a key may hold dots), then optionally " | " and a format spec
+(default: an int as it is, else .3f) or " | p" (a p-value). Example, "3.4 points":
+<!--f 100 * ([cv:methods.guided_map.exact_match.mean] - [cv:methods.guided.exact_match.mean]) | .1f-->3.4<!--/f-->
+
 tests/test_docs_tables.py checks that every page matches the committed files.
 """
 
 from __future__ import annotations
 
 import argparse
+import ast
+import functools
+import json
 import re
 import sys
 from pathlib import Path
@@ -30,6 +39,46 @@ from robocmd.evaluation.tables import GROUPS, TABLES
 PAGES = ("README.md", "docs/*.md")
 BLOCK = re.compile(r"(<!-- table (?P<name>[\w-]+): [^\n]*-->\n)(?P<body>.*?)(<!-- end table (?P=name) -->)", re.DOTALL)
 MARKER = "<!-- table {name}: .venv/bin/python scripts/docs_tables.py writes it from metrics/ -->"
+FIGURE = re.compile(r"<!--f (?P<expr>.+?)-->(?P<text>.*?)<!--/f-->", re.DOTALL)
+REFERENCE = re.compile(r"\[(?P<file>[\w/]+):(?P<path>[^\]]+)\]")
+_ALLOWED = (ast.Expression, ast.BinOp, ast.UnaryOp, ast.Call, ast.Constant, ast.Name, ast.Load, ast.Add, ast.Sub,
+            ast.Mult, ast.Div, ast.USub)
+
+
+@functools.cache
+def _metrics(root: Path, file: str):
+    return json.loads((root / "metrics" / f"{file}.json").read_text(encoding="utf-8"))
+
+
+def lookup(root: Path, file: str, path: str):
+    """metrics/FILE.json's value at PATH: at each level the longest key that PATH goes on with ("a.b" may be one key)."""
+    value = _metrics(root, file)
+    while path:
+        keys = [k for k in (value if isinstance(value, dict) else map(str, range(len(value))))
+                if path == k or path.startswith(k + ".")]
+        if not keys:
+            raise KeyError(f"metrics/{file}.json has no key opening {path!r}")
+        key = max(keys, key=len)
+        value, path = value[key if isinstance(value, dict) else int(key)], path[len(key) + 1:]
+    return value
+
+
+def figure(expr: str, root: Path) -> str:
+    """The text of one figure: "[cv:methods.guided.n] | ,d" gives "656" (see the module docstring)."""
+    expr, _, spec = expr.partition(" | ")
+    names = {"min": min, "max": max, "abs": abs}
+
+    def name(match: re.Match) -> str:  # each reference becomes a name _0, _1, ... of the expression
+        names[f"_{len(names)}"] = lookup(root, match.group("file"), match.group("path"))
+        return f"_{len(names) - 1}"
+
+    tree = ast.parse(REFERENCE.sub(name, expr.strip()), mode="eval")
+    if any(not isinstance(n, _ALLOWED) or (isinstance(n, ast.Name) and n.id not in names) for n in ast.walk(tree)):
+        raise ValueError("only numbers, [FILE:KEY...], + - * / and min, max, abs are allowed")
+    value = eval(compile(tree, expr, "eval"), {"__builtins__": {}}, names)  # noqa: S307 (checked node by node above)
+    if spec.strip() == "p":
+        return "< 0.0001" if value < 0.0001 else f"{value:.2g}"
+    return format(value, spec.strip() or ("d" if isinstance(value, int) else ".3f"))
 
 
 def pages(root: Path) -> list[Path]:
@@ -45,11 +94,17 @@ def render_page(text: str, root: Path, where: str = "page") -> str:
             raise SystemExit(f"{where}: table {name!r} is unknown; scripts/docs_tables.py knows {sorted(TABLES)}")
         return f"{match.group(1)}{TABLES[name](root)}\n{match.group(4)}"
 
-    return BLOCK.sub(block, text)
+    def one(match: re.Match) -> str:
+        try:
+            return f"<!--f {match.group('expr')}-->{figure(match.group('expr'), root)}<!--/f-->"
+        except (KeyError, ValueError, TypeError, SyntaxError, OSError) as err:
+            raise SystemExit(f"{where}: figure {match.group('expr')!r}: {err}") from None
+
+    return FIGURE.sub(one, BLOCK.sub(block, text))
 
 
 def stale(root: Path = ROOT) -> list[str]:
-    """'page: table NAME' for each table whose text differs from what metrics/ gives."""
+    """'page: table NAME' (or 'page: figure EXPR') for each table or figure that differs from what metrics/ gives."""
     found = []
     for page in pages(root):
         text = page.read_text(encoding="utf-8")
@@ -58,6 +113,8 @@ def stale(root: Path = ROOT) -> list[str]:
             expected = TABLES[name](root) + "\n" if name in TABLES else None
             if match.group("body") != expected:
                 found.append(f"{page.relative_to(root)}: table {name}")
+        found += [f"{page.relative_to(root)}: figure {m.group('expr')}" for m in FIGURE.finditer(text)
+                  if m.group("text") != figure(m.group("expr"), root)]
     return found
 
 
