@@ -10,21 +10,19 @@ A page holds a table between two comments, which the rendered page does not show
     | method | ... |
     <!-- end table results -->
 
-TABLES (robocmd/evaluation/tables.py) names each table and the function that renders it from metrics/.
+TABLES (robocmd/evaluation/tables.py) names each table and the function that renders it from metrics/;
+tests/test_docs_tables.py checks that every page matches the committed files.
 
 A figure in the prose sits between two comments, the first saying how metrics/ gives it: arithmetic (+ - * /, min,
-max, abs) over [FILE:KEY.KEY...] (metrics/FILE.json; a key may hold dots), then optionally " | " and a format spec
-(default: an int as it is, else .3f) or " | p" (a p-value). Example, "3.4 points":
-<!--f 100 * ([cv:methods.guided_map.exact_match.mean] - [cv:methods.guided.exact_match.mean]) | .1f-->3.4<!--/f-->
-
-tests/test_docs_tables.py checks that every page matches the committed files.
+max, abs) over [FILE:PATH] (metrics/FILE.json; lookup says how PATH reads), then optionally " | " and a format spec
+(default: an int as it is, else .3f) or " | p" (a p-value). Example, "3.4 points" (the pair's diff is b - a):
+<!--f -100 * [cv:comparisons.a=guided_map&b=guided.diff] | .1f-->3.4<!--/f-->
 """
 
 from __future__ import annotations
 
 import argparse
 import ast
-import functools
 import json
 import re
 import sys
@@ -41,25 +39,26 @@ BLOCK = re.compile(r"(<!-- table (?P<name>[\w-]+): [^\n]*-->\n)(?P<body>.*?)(<!-
 MARKER = "<!-- table {name}: .venv/bin/python scripts/docs_tables.py writes it from metrics/ -->"
 FIGURE = re.compile(r"<!--f (?P<expr>.+?)-->(?P<text>.*?)<!--/f-->", re.DOTALL)
 REFERENCE = re.compile(r"\[(?P<file>[\w/]+):(?P<path>[^\]]+)\]")
-_ALLOWED = (ast.Expression, ast.BinOp, ast.UnaryOp, ast.Call, ast.Constant, ast.Name, ast.Load, ast.Add, ast.Sub,
-            ast.Mult, ast.Div, ast.USub)
-
-
-@functools.cache
-def _metrics(root: Path, file: str):
-    return json.loads((root / "metrics" / f"{file}.json").read_text(encoding="utf-8"))
+_ALLOWED = frozenset("Expression BinOp UnaryOp USub Call Constant Name Load Add Sub Mult Div".split())  # ast's nodes
 
 
 def lookup(root: Path, file: str, path: str):
-    """metrics/FILE.json's value at PATH: at each level the longest key that PATH goes on with ("a.b" may be one key)."""
-    value = _metrics(root, file)
+    """metrics/FILE.json's value at PATH. At each level: the longest key PATH goes on with ("a.b" may be one key), a
+    list's index, or the first record of a list that a segment "a=x&b=y" names ("comparisons.a=guided_map&b=guided")."""
+    value = json.loads((root / "metrics" / f"{file}.json").read_text(encoding="utf-8"))
     while path:
-        keys = [k for k in (value if isinstance(value, dict) else map(str, range(len(value))))
-                if path == k or path.startswith(k + ".")]
-        if not keys:
-            raise KeyError(f"metrics/{file}.json has no key opening {path!r}")
-        key = max(keys, key=len)
-        value, path = value[key if isinstance(value, dict) else int(key)], path[len(key) + 1:]
+        if isinstance(value, list):
+            segment, _, path = path.partition(".")
+            want = dict(pair.split("=", 1) for pair in segment.split("&") if "=" in pair)
+            found = [v for v in value if want and all(str(v.get(k)) == x for k, x in want.items())] or (
+                value[int(segment):int(segment) + 1] if segment.isdigit() else [])
+        else:
+            found = [k for k in value if path == k or path.startswith(k + ".")]
+            segment, path = (max(found, key=len), path[len(max(found, key=len)) + 1:]) if found else (path, "")
+            found = [value[segment]] if found else []
+        if not found:
+            raise KeyError(f"metrics/{file}.json has nothing at {segment!r}")
+        value = found[0]
     return value
 
 
@@ -73,9 +72,9 @@ def figure(expr: str, root: Path) -> str:
         return f"_{len(names) - 1}"
 
     tree = ast.parse(REFERENCE.sub(name, expr.strip()), mode="eval")
-    if any(not isinstance(n, _ALLOWED) or (isinstance(n, ast.Name) and n.id not in names) for n in ast.walk(tree)):
+    if any(type(n).__name__ not in _ALLOWED or (isinstance(n, ast.Name) and n.id not in names) for n in ast.walk(tree)):
         raise ValueError("only numbers, [FILE:KEY...], + - * / and min, max, abs are allowed")
-    value = eval(compile(tree, expr, "eval"), {"__builtins__": {}}, names)  # noqa: S307 (checked node by node above)
+    value = eval(compile(tree, expr, "eval"), {"__builtins__": {}}, names)  # safe: checked node by node above
     if spec.strip() == "p":
         return "< 0.0001" if value < 0.0001 else f"{value:.2g}"
     return format(value, spec.strip() or ("d" if isinstance(value, int) else ".3f"))
@@ -108,11 +107,8 @@ def stale(root: Path = ROOT) -> list[str]:
     found = []
     for page in pages(root):
         text = page.read_text(encoding="utf-8")
-        for match in BLOCK.finditer(text):
-            name = match.group("name")
-            expected = TABLES[name](root) + "\n" if name in TABLES else None
-            if match.group("body") != expected:
-                found.append(f"{page.relative_to(root)}: table {name}")
+        found += [f"{page.relative_to(root)}: table {m.group('name')}" for m in BLOCK.finditer(text)
+                  if m.group("name") not in TABLES or m.group("body") != TABLES[m.group("name")](root) + "\n"]
         found += [f"{page.relative_to(root)}: figure {m.group('expr')}" for m in FIGURE.finditer(text)
                   if m.group("text") != figure(m.group("expr"), root)]
     return found

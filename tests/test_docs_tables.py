@@ -125,3 +125,42 @@ def test_a_moved_probe_count_is_caught(project):
 def test_share_by_hand():
     assert tables.share({"right": 3953, "total": 3957}, "right", "total") == "0.999 (3953/3957)"
     assert tables.share({"total": 0}, "right", "total") == "n/a"
+
+
+@pytest.fixture
+def figures(tmp_path):
+    """metrics/x.json, a key that holds a dot and a list of records, as cv.json's comparisons are."""
+    (tmp_path / "metrics").mkdir()
+    (tmp_path / "metrics/x.json").write_text(json.dumps(
+        {"by": {"acting_on_0.8": 0.25, "n": 656, "pairs": [{"a": "p", "b": "q", "diff": -0.0335, "p": 0.00002},
+                                                           {"a": "p", "b": "r", "diff": 0.5, "p": 0.0431}]}}))
+    return tmp_path
+
+
+def test_figures_by_hand(figures):
+    """Each figure worked out by hand from metrics/x.json."""
+    def figure(expr):
+        return docs_tables.figure(expr, figures)
+
+    assert figure("[x:by.acting_on_0.8]") == "0.250"       # a key with a dot in it; floats .3f
+    assert figure("[x:by.n] | ,d") == "656" and figure("[x:by.n]") == "656"
+    assert figure("-100 * [x:by.pairs.a=p&b=q.diff] | .1f") == "3.4"   # -100 * -0.0335 = 3.35 -> 3.4
+    assert figure("[x:by.pairs.1.diff] - [x:by.pairs.0.diff]") == "0.533"  # 0.5 + 0.0335
+    assert figure("max([x:by.pairs.0.p], [x:by.pairs.1.p]) | p") == "0.043"
+    assert figure("[x:by.pairs.a=p&b=q.p] | p") == "< 0.0001"
+
+
+@pytest.mark.parametrize("expr", ["[x:by.nope]", "[x:by.pairs.a=z.diff]", "[x:by.pairs.7.diff]",
+                                  "2 ** [x:by.n]", "[x:by.n].real", "__import__('os')", "[nofile:by.n]"])
+def test_a_figure_that_cannot_be_read_fails_naming_the_page(figures, expr):
+    with pytest.raises(SystemExit, match=r"docs/x.md: figure "):
+        docs_tables.render_page(f"reads <!--f {expr}-->0.1<!--/f--> of them", figures, "docs/x.md")
+
+
+def test_a_moved_figure_in_the_prose_is_caught_and_rewritten(figures):
+    page = figures / "README.md"
+    page.write_text("reads <!--f [x:by.acting_on_0.8]-->0.250<!--/f--> of them\n")
+    assert docs_tables.stale(figures) == []
+    page.write_text("reads <!--f [x:by.acting_on_0.8]-->0.251<!--/f--> of them\n")
+    assert docs_tables.stale(figures) == ["README.md: figure [x:by.acting_on_0.8]"]
+    assert docs_tables.render_page(page.read_text(), figures) == "reads <!--f [x:by.acting_on_0.8]-->0.250<!--/f--> of them\n"
