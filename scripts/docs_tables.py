@@ -43,22 +43,24 @@ _ALLOWED = frozenset("Expression BinOp UnaryOp USub Call Constant Name Load Add 
 
 
 def lookup(root: Path, file: str, path: str):
-    """metrics/FILE.json's value at PATH. At each level: the longest key PATH goes on with ("a.b" may be one key), a
-    list's index, or the first record of a list that a segment "a=x&b=y" names ("comparisons.a=guided_map&b=guided")."""
+    """metrics/FILE.json's value at PATH. At each level, the longest segment of PATH that names something (keys and
+    values may hold dots): a key, a list's index, or "a=x&b=y", a list's first record with those fields."""
     value = json.loads((root / "metrics" / f"{file}.json").read_text(encoding="utf-8"))
     while path:
-        if isinstance(value, list):
-            segment, _, path = path.partition(".")
-            want = dict(pair.split("=", 1) for pair in segment.split("&") if "=" in pair)
-            found = [v for v in value if want and all(str(v.get(k)) == x for k, x in want.items())] or (
-                value[int(segment):int(segment) + 1] if segment.isdigit() else [])
+        for cut in reversed([i for i, ch in enumerate(path) if ch == "."] + [len(path)]):
+            segment = path[:cut]
+            if isinstance(value, dict):
+                found = [value[segment]] if segment in value else []
+            elif "=" in segment:
+                want = dict(pair.split("=", 1) for pair in segment.split("&"))
+                found = [v for v in value if all(str(v.get(k)) == x for k, x in want.items())][:1]
+            else:
+                found = value[int(segment):int(segment) + 1] if segment.isdigit() else []
+            if found:
+                value, path = found[0], path[cut + 1:]
+                break
         else:
-            found = [k for k in value if path == k or path.startswith(k + ".")]
-            segment, path = (max(found, key=len), path[len(max(found, key=len)) + 1:]) if found else (path, "")
-            found = [value[segment]] if found else []
-        if not found:
-            raise KeyError(f"metrics/{file}.json has nothing at {segment!r}")
-        value = found[0]
+            raise KeyError(f"metrics/{file}.json has nothing at {path!r}")
     return value
 
 
