@@ -14,9 +14,9 @@ TABLES (robocmd/evaluation/tables.py) names each table and the function that ren
 tests/test_docs_tables.py checks that every page matches the committed files.
 
 A figure in the prose sits between two comments, the first saying how metrics/ gives it: arithmetic (+ - * /, min,
-max, abs) over [FILE:PATH] (metrics/FILE.json; lookup says how PATH reads), then optionally " | " and a format spec
-(default: an int as it is, else .3f) or " | p" (a p-value). Example, "3.4 points" (the pair's diff is b - a):
-<!--f -100 * [cv:comparisons.a=guided_map&b=guided.diff] | .1f-->3.4<!--/f-->
+max, abs) over [FILE:PATH] (metrics/FILE.json; lookup says how PATH reads), then optionally " as " and a format spec
+(default: an int as it is, else .3f) or " as p" (a p-value); no "|", so that a figure may sit in a table's cell. Example, "3.4 points" (the pair's diff is b - a):
+<!--f -100 * [cv:comparisons.a=guided_map&b=guided.diff] as .1f-->3.4<!--/f-->
 """
 
 from __future__ import annotations
@@ -65,8 +65,9 @@ def lookup(root: Path, file: str, path: str):
 
 
 def figure(expr: str, root: Path) -> str:
-    """The text of one figure: "[cv:methods.guided.n] | ,d" gives "656" (see the module docstring)."""
-    expr, _, spec = expr.partition(" | ")
+    """The text of one figure: "[cv:methods.guided.n] as ,d" gives "656" (see the module docstring)."""
+    head, said, spec = expr.rpartition(" as ")
+    expr, spec = (head, spec) if said and "]" not in spec else (expr, "")   # " as " inside a key is no format
     names = {"min": min, "max": max, "abs": abs}
 
     def name(match: re.Match) -> str:  # each reference becomes a name _0, _1, ... of the expression

@@ -143,11 +143,13 @@ def test_figures_by_hand(figures):
         return docs_tables.figure(expr, figures)
 
     assert figure("[x:by.acting_on_0.8]") == "0.250"       # a key with a dot in it; floats .3f
-    assert figure("[x:by.n] | ,d") == "656" and figure("[x:by.n]") == "656"
-    assert figure("-100 * [x:by.pairs.a=p&b=q.diff] | .1f") == "3.4"   # -100 * -0.0335 = 3.35 -> 3.4
+    assert figure("[x:by.n] as ,d") == "656" and figure("[x:by.n]") == "656"
+    assert figure("-100 * [x:by.pairs.a=p&b=q.diff] as .1f") == "3.4"   # -100 * -0.0335 = 3.35 -> 3.4
     assert figure("[x:by.pairs.1.diff] - [x:by.pairs.0.diff]") == "0.533"  # 0.5 + 0.0335
-    assert figure("max([x:by.pairs.0.p], [x:by.pairs.1.p]) | p") == "0.043"
-    assert figure("[x:by.pairs.a=p&b=q.p] | p") == "< 0.0001"
+    assert figure("max([x:by.pairs.0.p], [x:by.pairs.1.p]) as p") == "0.043"
+    assert figure("[x:by.pairs.a=p&b=q.p] as p") == "< 0.0001"
+    row = "| a | <!--f 100 * [x:by.acting_on_0.8] as .1f-->0<!--/f--> |"   # no "|" in a figure: it may sit in a cell
+    assert docs_tables.render_page(row, figures) == "| a | <!--f 100 * [x:by.acting_on_0.8] as .1f-->25.0<!--/f--> |"
 
 
 @pytest.mark.parametrize("expr", ["[x:by.nope]", "[x:by.pairs.a=z.diff]", "[x:by.pairs.7.diff]",
