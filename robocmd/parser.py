@@ -64,12 +64,12 @@ from robocmd.language.realize import frame_verbs
 from robocmd.language.results import Result, attempt, refused, result
 from robocmd.language.semantic_map import MapError, SemanticMap
 from robocmd.nlu.lexicon import head_word, load_lexicon, load_prior_verbs
-from robocmd.nlu.rewording import LEXICAL_UNITS, is_thing
+from robocmd.nlu.rewording import LEXICAL_UNITS, is_thing, read_slips
 from robocmd.policy import ActOrAsk, hold_back, take_any_answer
 from robocmd.policy import apply as apply_policy
 from robocmd.text.normalize import normalize
 from robocmd.text.speech_act import classify, explanation
-from robocmd.text.unable import statement, unable_parts
+from robocmd.text.unable import UNABLE_VERBS, statement, unable_parts
 from robocmd.text.verb_forms import ACTION_VERBS
 from robocmd.text.wrappers import commas, kept
 from robocmd.verifier import Verifier
@@ -315,8 +315,10 @@ class CommandParser:
                       for (_, t), (marked, _) in zip(todo, marks)]
         seen = [" ".join(t.split()[k] for k in keep) for (_, t), keep in zip(todo, kept_words)]
         # what the robot cannot do (robocmd.text.unable): said, and kept from the method; the rest goes on to it
-        found = [unable_parts(t.split(), self.doable, frozenset(new for new, old in enumerate(keep) if old in ends),
-                              names_information) if self.unable else None for t, keep, (_, ends) in zip(seen, kept_words, marks)]
+        # a slip of the keys in a verb it cannot do reads as that verb ("anwer her"), as the grammar reads its lexicon's
+        found = [unable_parts(read_slips(t.split(), UNABLE_VERBS), self.doable,
+                              frozenset(new for new, old in enumerate(keep) if old in ends), names_information)
+                 if self.unable else None for t, keep, (_, ends) in zip(seen, kept_words, marks)]
         for (i, normalized), stripped, part in zip(todo, seen, found):
             if part is not None and not part.rest:
                 results[i] = {**cannot_do(part.parts), "normalized": normalized,

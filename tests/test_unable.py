@@ -291,6 +291,52 @@ def test_the_parser_reads_information_by_wordnet(nlu_parser):
     assert out["clarification"]["question"] == "I can't give you the weather. Should I still locate the keys in the den?"
 
 
+# ---------------------------------------------------------------- someone's question, an indirect one, a slip
+
+
+@pytest.mark.parametrize("words", ["robin is waiting in the garage and has a question",
+                                   "the boy by the window is asking you a question",
+                                   "the twins have got a question for you"])
+def test_someone_elses_question_is_one_the_robot_cannot_answer(words):
+    found = unable_parts(words.split())
+    assert [(p["kind"], p["text"]) for p in found.parts] == [("question", words)] and found.rest == []
+    assert statement(found.parts) == "I can't answer questions."
+
+
+def test_someone_elses_question_then_a_command():
+    found = unable_parts("sam has a question go to him".split(), breaks=frozenset({3}))   # "Sam has a question, go to him"
+    assert [p["text"] for p in found.parts] == ["sam has a question"] and found.rest == "go to him".split()
+    assert unable_parts("i have a question".split()) is None   # the speaker's: talk to the robot, for its gates
+
+
+def test_a_verb_of_giving_before_an_indirect_question_is_a_saying():
+    found = unable_parts("share with us how many chairs there are in the garage".split(), information=lambda p: False)
+    assert found.rest == [] and statement(found.parts) == "I can't share with you how many chairs there are in the garage."
+    assert unable_parts("share the cake with us".split(), information=lambda p: False) is None
+
+
+def test_a_verb_of_what_it_cannot_do_opens_a_request_before_a_clause_of_time():
+    from robocmd.text.speech_act import classify
+
+    assert classify("answer pat 's question once you have found her in the garden".split()).kind == "request"
+    assert classify("greet the man with his hat raised in the garage".split()).kind == "request"
+    assert classify("i cleaned the kitchen after you left".split()).kind == "report"   # a report stays one
+
+
+@pytest.mark.skipif(parser_module.WordNet.default() is None, reason="needs WordNet (scripts/install.sh installs it)")
+def test_a_slip_of_the_keys_in_a_verb_it_cannot_do(nlu_parser):
+    from robocmd.nlu.rewording import read_slips
+
+    assert read_slips("explian the rules of chess".split(), UNABLE_VERBS) == "explain the rules of chess".split()
+    assert read_slips("dence for me".split(), UNABLE_VERBS) == "dence for me".split()   # a changed letter: no
+    assert read_slips("explian and descibe".split(), UNABLE_VERBS) == "explian and descibe".split()   # two: no
+    out = nlu_parser.predict_many(["Walk to the hall and descibe the old lamp"])[0]
+    assert out["clarification"]["question"] == "I can't describe the old lamp. Should I still walk to the hall?"
+    out = nlu_parser.predict_many(["Answer Pat's question once you have found her in the garden."])[0]
+    assert out["command"]["frames"] == [] and [p["statement"] for p in out["unable"]] == [
+        "I can't answer pat's question once I have found her in the garden."]
+
+
 # ---------------------------------------------------------------- the command line
 
 

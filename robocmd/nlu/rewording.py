@@ -40,6 +40,7 @@ from robocmd.language.command import GRAMMARS_DIR
 from robocmd.nlu.lexicon import LOCATIVES, PARTICLES, head_word, load_prior_verbs
 from robocmd.nlu.trust import LEADING_WORDS, STATEMENT_FRAMES
 from robocmd.nlu.verb_meaning import VerbMeaning
+from robocmd.text.clause_shape import CLOSED
 
 LEXICAL_UNITS = GRAMMARS_DIR / "frame_lexical_units.tsv"
 OPEN_CLASS = frozenset({"WORD", "NOUN"})   # the tagger's tags of a word no grammar terminal names
@@ -329,12 +330,29 @@ NP_ENDS = frozenset("to into onto in on at from for with towards toward near by 
 CLOSED_WORDS = frozenset("the a an some any my your his her our their this that these those more most".split())
 
 
-def _one_slip(word: str) -> set[str]:
-    """The words one slip away from ``word``: a letter left out, added, changed, or two neighbours swapped."""
+def read_slips(words: list[str], known: frozenset[str]) -> list[str]:
+    """The words with a slip of the keys read as the one word of ``known`` it is a slip from, as the grammar reads
+    its lexicon's (Rewording._slips): a word WordNet does not know, of MIN_SLIP_LENGTH letters or more, one slip from
+    exactly one word of ``known``, and the sentence's only such word. Against a short list a changed letter reads
+    too many words as another ("what" -> "chat", "danke" -> "dance"): only a letter left out, added or swapped counts,
+    and only in a word no closed class holds. Example, with ``known`` the verbs of robocmd.text.unable: "idenify the
+    smallest things" -> "identify the smallest things"."""
+    if not _english_words(_wordnet_dir()):
+        return words  # without WordNet any unknown word may be English
+    near = {k: [w for w in _one_slip(word, changed=False) if w in known] for k, word in enumerate(words)
+            if len(word) >= MIN_SLIP_LENGTH and word.isalpha() and word not in known and word not in CLOSED
+            and not _is_english(word)}
+    slips = [(k, found[0]) for k, found in near.items() if len(found) == 1]
+    return [slips[0][1] if len(slips) == 1 and k == slips[0][0] else w for k, w in enumerate(words)]
+
+
+def _one_slip(word: str, changed: bool = True) -> set[str]:
+    """The words one slip away from ``word``: a letter left out, added, changed (unless not ``changed``), or two
+    neighbours swapped."""
     cuts = [(word[:i], word[i:]) for i in range(len(word) + 1)]
     return ({a + b[1:] for a, b in cuts if b} | {a + c + b for a, b in cuts for c in LETTERS}
-            | {a + c + b[1:] for a, b in cuts if b for c in LETTERS} | {a + b[1] + b[0] + b[2:] for a, b in cuts if len(b) > 1}
-            ) - {word}
+            | ({a + c + b[1:] for a, b in cuts if b for c in LETTERS} if changed else set())
+            | {a + b[1] + b[0] + b[2:] for a, b in cuts if len(b) > 1}) - {word}
 
 
 def _is_english(word: str) -> bool:

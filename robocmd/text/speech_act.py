@@ -43,6 +43,7 @@ from robocmd.text.clause_shape import (
     plural_noun, span, subject_kind, verbish,
 )
 from robocmd.text.prohibition import prohibition
+from robocmd.text.unable import UNABLE_VERBS
 from robocmd.text.verb_forms import ACTION_VERBS, AMBIGUOUS_PAST, ING, PAST_ONLY, THIRD_PERSON
 from robocmd.text.word_classes import (
     AUXILIARIES, BE, CLAUSE_WORDS, COORDINATORS, DETERMINERS, FAMILY, FILLERS, HABIT_ADVERBS, HAVE, MODALS, NEGATIONS,
@@ -75,7 +76,9 @@ _NEED_BEFORE_TO = frozenset("want wants wanted wanna need needs needed have has 
 _WOULD = frozenset({"would", "'d"})
 _LIKING = frozenset("like likes liked love loves loved hate hates hated enjoy enjoys enjoyed prefer prefers".split())
 # Verbs of requests that are not actions on things ("tell me what you cooked", "show me the way").
-_REQUEST_VERBS = ACTION_VERBS | frozenset("tell show remind wake call ask bring".split())
+# A verb of an action no frame holds asks for it too ("answer her question after you have found her"): the parser
+# then says it cannot (robocmd.text.unable).
+_REQUEST_VERBS = ACTION_VERBS | UNABLE_VERBS | frozenset("tell show remind wake call ask bring".split())
 # Action verbs that are adjectives too: after a noun they describe it ("the window open").
 _ADJECTIVE_VERBS = frozenset("open close clean dry empty".split())
 _NICE = frozenset("nice great good lovely cool helpful wonderful fantastic better perfect".split())

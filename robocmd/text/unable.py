@@ -1,38 +1,30 @@
 """What the robot cannot do: the parts of a command whose action no frame holds, and a question about the world.
 
 A robot that does something other than what it was told is worse than one that says no (issue 47). The command
-language has frames for moving, finding, taking, bringing, placing, opening, switching, ... (grammars/actions.yaml);
-it has none for telling, answering, counting, describing or performing, nor for cooking, cleaning or pouring. A
-method given "tell her a joke" can only answer with no frame or with a frame of another action, and a decoder that
-is sure of itself does the second. So the parser (robocmd.parser) finds those parts first, here, and says them:
+language (grammars/actions.yaml) has no frame for telling, answering, counting, describing or performing, nor for
+cooking, cleaning or pouring; a decoder given "tell her a joke" that is sure of itself answers with a frame of
+another action. So the parser (robocmd.parser) finds those parts first, here, and says them:
 
 - ``UNABLE_VERBS``: the one closed list of English verbs of actions no frame holds, chosen from English (WordNet's
   verb.communication and verb.cognition senses, and the household chores), never from a corpus; none is a verb
-  HuRIC annotates with a frame (tests/test_unable.py checks each against grammars/frame_verbs.tsv and the training
-  lexicon's verbs). ``UNABLE_PHRASES``: the few multi-word ones ("let me know", "find out").
-- ``unable_parts(words)``: where such a verb opens a clause ("tell her a joke", "... and answer her question",
-  "can you count the cups", "find someone to answer a question") or the sentence is a question about the world
-  ("what is the biggest thing on the table", "how many people are in the kitchen", "on the bar, which item is the
-  largest"), the parts the robot cannot do and the words left for a method: "find a woman in the bathroom and tell
-  her a joke" -> the part "tell her a joke", and "find a woman in the bathroom" for the method. A part runs to the
-  end of the sentence, or to the "and" / "then" (or the typed comma or full stop) before a clause of another verb
-  ("tell me a joke and bring me a beer").
-- ``statement(parts)``: what the robot says, in its own voice: "I can't tell you a joke.", "I can't introduce
-  myself.", "I can't answer questions."
+  HuRIC annotates with a frame (tests/test_unable.py checks). ``UNABLE_PHRASES``: "let me know", "find out", ...
+- ``unable_parts(words)``: where such a verb opens a clause ("tell her a joke", "... and answer her question", "can
+  you count the cups", "find someone to answer a question"), the sentence is a question about the world ("how many
+  people are in the kitchen", "on the bar, which item is the largest") or tells of someone's question ("tracy has a
+  question"), the parts the robot cannot do and the words left for a method: "find a woman in the bathroom and tell
+  her a joke" -> "tell her a joke", and "find a woman in the bathroom" for the method. A part runs to the end, or to
+  the "and" / "then" (or typed comma) before a clause of another verb ("tell me a joke and bring me a beer").
+- ``statement(parts)``: what the robot says, in its own voice: "I can't tell you a joke.", "I can't answer questions."
 
-The words are the parser's (robocmd.text.normalize: lower case, no punctuation, clitics split: "what 's"), after
-robocmd.text.speech_act: a prohibition ("do n't tell anyone"), a report or a question about an action never gets
-here. A verb counts where it opens a clause, so that a noun of the same spelling does not ("check the answer
-machine", "bread and water"): at the sentence's start, after a request ("can you", "i want you to", "please"),
-after "and" / "then" or a typed comma, as a purpose ("find someone to answer a question"), or running on with its
-person object ("... tell me the name").
+The words are the parser's (robocmd.text.normalize: lower case, clitics split), after robocmd.text.speech_act: a
+prohibition, a report or a question about an action never gets here. A verb counts where it opens a clause, so that a
+noun of the same spelling does not ("check the answer machine"): at the start, after a request ("can you"), after
+"and" / "then" or a typed comma, as a purpose, or running on with its person object.
 
 Example:
     >>> found = unable_parts("find a woman in the bathroom and tell her a joke".split())
     >>> [p["text"] for p in found.parts], " ".join(found.rest)
     (['tell her a joke'], 'find a woman in the bathroom')
-    >>> statement(unable_parts("tell me a joke".split()).parts)
-    "I can't tell you a joke."
 """
 
 from __future__ import annotations
@@ -43,24 +35,18 @@ from dataclasses import dataclass
 from robocmd.text.verb_forms import ACTION_VERBS
 from robocmd.text.word_classes import AUXILIARIES, CLAUSE_WORDS, DETERMINERS, MODALS, NEGATIONS, PREPOSITIONS, WH_WORDS
 
-# Verbs of actions that no frame of the command language holds. Saying, asking, answering, describing (WordNet
-# verb.communication), counting and working things out (verb.cognition), performing, and the household chores that
-# are no frame of moving or handling a thing (cooking, cleaning, pouring). A verb that HuRIC annotates with a frame
-# is never here: "show" and "read" are, as HuRIC holds neither; "check", "see", "watch" (Inspecting, Perception) and
-# "hand", "hold", "lift", "push", "press", "lock", "return", "serve", "set", "plug" (a frame of handling or giving a
-# thing may hold them) are not, nor the words of politeness ("thank you", "welcome back"), which ask for nothing.
+# Verbs of actions no frame holds: saying, asking, describing (WordNet verb.communication), counting, working out
+# (verb.cognition), performing, and the chores no frame of moving or handling a thing holds (cooking, pouring). None
+# is a verb HuRIC annotates with a frame ("show", "read": HuRIC holds neither); "check", "see", "watch", "hand",
+# "hold", "lift", "push", "serve", "set" are not here, nor politeness ("thank you"), which asks for nothing.
 UNABLE_VERBS = frozenset("""
-    tell say answer reply respond ask explain describe detail introduce greet speak talk chat report relay reveal disclose
-    inform
-    notify announce state name recite spell read sing whisper shout joke remind warn translate repeat list show
-    count calculate compute guess identify
-    dance perform play
-    cook bake boil fry chop slice peel stir clean wash wipe dust mop sweep vacuum scrub iron fold tidy pour fill
-    water feed fix repair
-""".split())
-# Multi-word ones: the words, then the verb that names them.
+    tell say answer reply respond ask explain describe detail introduce greet speak talk chat report relay reveal
+    disclose inform notify announce state name recite spell read sing whisper shout joke remind warn translate repeat
+    list show count calculate compute guess identify dance perform play
+    cook bake boil fry chop slice peel stir clean wash wipe dust mop sweep vacuum scrub iron fold tidy pour fill water
+    feed fix repair""".split())
 UNABLE_PHRASES = {("let", "me", "know"): "let know", ("let", "us", "know"): "let know", ("find", "out"): "find out",
-                  ("figure", "out"): "figure out", ("work", "out"): "work out"}
+                  ("figure", "out"): "figure out", ("work", "out"): "work out"}   # the words, then the verb they name
 # Verbs of handing over, which hand over information where their object names no thing ("give her the time",
 # "provide an answer to a question"): a saying, no frame of giving a thing. The parser says which objects name
 # information (``unable_parts``'s ``information``: WordNet's senses of the object's head).
@@ -73,11 +59,11 @@ _NOUN_AFTER = frozenset("is are was were 's 're has have had of can could will w
 
 # Requests before the verb: "can you tell me", "i want you to tell me", "why do n't you tell me".
 REQUESTS = tuple(tuple(r.split()) for r in (
-    "can you", "could you", "would you", "will you", "can u", "could u", "would u", "can you please", "could you please", "would you please",
-    "will you please", "please", "i want you to", "i need you to", "i 'd like you to", "i would like you to",
-    "i really need you to", "you should", "you must", "you need to", "you have to", "why do n't you", "go and", "go",
-    "come and", "now", "also", "just", "first", "then", "and", "and then", "so", "ok", "okay", "and also",
-    "robot", "hey", "and please", "then please"))
+    "can you", "could you", "would you", "will you", "can u", "could u", "would u", "can you please", "could you please",
+    "would you please", "will you please", "please", "i want you to", "i need you to", "i 'd like you to",
+    "i would like you to", "i really need you to", "you should", "you must", "you need to", "you have to",
+    "why do n't you", "go and", "go", "come and", "now", "also", "just", "first", "then", "and", "and then", "so", "ok",
+    "okay", "and also", "robot", "hey", "and please", "then please"))
 _REQUESTS_BY_LENGTH = sorted(REQUESTS, key=len, reverse=True)
 JOINS = frozenset({"and", "then", "also"})
 
@@ -139,9 +125,7 @@ def unable_parts(words: list[str], doable: frozenset[str] = ACTION_VERBS, breaks
     it opens ("what is on the table bring it to me"). ``breaks``: the indices of the words a typed comma or full
     stop follows (the normalized words hold none): a clause may open after one. ``information``: whether a noun
     phrase names information ("the time"), which a verb of GIVING_VERBS then says ("give her the time"); None: none.
-
-    Example: unable_parts("tell me a joke and bring me a beer".split()).rest == "bring me a beer".split();
-             unable_parts("check the answer machine".split()) is None
+    Example: unable_parts("check the answer machine".split()) is None
     """
     words = [str(w) for w in words]
     spans: list[tuple[int, int, int, str, str]] = []   # (start, first word said, end, kind, verb)
@@ -163,9 +147,11 @@ def unable_parts(words: list[str], doable: frozenset[str] = ACTION_VERBS, breaks
             start = cause if cause is not None else i - purpose
             spans.append((start, i if purpose else start, end, "action", verb))
             i = end
-        elif i and (i - 1) in breaks and _later_question(words, i):  # "go to the kitchen, how many cups are there"
+        elif (later := bool(i) and (i - 1) in breaks and _later_question(words, i)) or _has_a_question(words, i):
+            # "go to the kitchen, how many cups are there"; "tracy is in the hall and has a question", from its start
+            start = i if later else max([b + 1 for b in breaks if b < i] + [spans[-1][2] if spans else 0])
             end = _part_end(words, i + 1, doable, breaks)
-            spans.append((i, i, end, "question", "answer"))
+            spans.append((start, start, end, "question", "answer"))
             i = end
         else:
             i += 1
@@ -242,6 +228,9 @@ def _gives_information(words: list[str], i: int, information: Callable[[list[str
     """Whether ``words[i]`` is a verb of GIVING_VERBS whose object, after whom it is given to, names information: "give
     her the time", "provide self facts"; not "give me the cup", nor "give it to me" (a thing said before)."""
     k = i + 1 + (i + 1 < len(words) and words[i + 1] in PERSONS)
+    k += 2 * (words[k:k + 1] in (["with"], ["to"]) and k + 1 < len(words) and words[k + 1] in PERSONS)  # share with me
+    if words[i] in GIVING_VERBS and words[k:k + 1] in (["how"], ["where"], ["when"], ["why"], ["whether"]):
+        return True   # an indirect question: "share with me how many cups there are"
     end = next((e for e in range(k, len(words)) if words[e] in PREPOSITIONS | JOINS | PERSONS), len(words))
     return words[i] in GIVING_VERBS and k < end and words[k] not in _STANDS_FOR_A_THING and information(words[k:end])
 
@@ -352,6 +341,17 @@ def _after_requests(words: list[str], i: int) -> int:
 
 def _later_question(words: list[str], i: int) -> bool:
     return any(tuple(words[i:i + len(q)]) == q for q in LATER_QUESTIONS)
+
+
+def _has_a_question(words: list[str], i: int) -> bool:
+    """Someone else's question, for the robot to answer: "tracy has a question", "the woman is asking you a question"
+    (not the speaker's, "i have a question", which talks to the robot)."""
+    asks = words[i:i + 2] in (["is", "asking"], ["are", "asking"])
+    if not i or words[i - 1] in ("i", "we", "you") or not (asks or words[i] in ("has", "have")):
+        return False
+    k = i + 1 + (asks or words[i + 1:i + 2] == ["got"])
+    k += k < len(words) and words[k] in PERSONS | {"you"}
+    return words[k:k + 1] in (["a"], ["an"], ["some"]) and words[k + 1:k + 2] in (["question"], ["questions"])
 
 
 def _question_start(words: list[str], breaks: frozenset[int]) -> tuple[int | None, int]:
