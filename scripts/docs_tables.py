@@ -32,6 +32,7 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))  # this checkout's robocmd, not another installed copy
 
+from robocmd.config import parse_assignment
 from robocmd.evaluation.tables import GROUPS, TABLES
 
 PAGES = ("README.md", "docs/*.md")
@@ -52,8 +53,8 @@ def lookup(root: Path, file: str, path: str):
             if isinstance(value, dict):
                 found = [value[segment]] if segment in value else []
             elif "=" in segment:
-                want = dict(pair.split("=", 1) for pair in segment.split("&"))
-                found = [v for v in value if all(str(v.get(k)) == x for k, x in want.items())][:1]
+                want = dict(parse_assignment(pair, "a figure's record") for pair in segment.split("&"))
+                found = [v for v in value if all(v.get(k) == x for k, x in want.items())][:1]
             else:
                 found = value[int(segment):int(segment) + 1] if segment.isdigit() else []
             if found:
