@@ -14,8 +14,8 @@ TABLES (robocmd/evaluation/tables.py) names each table and the function that ren
 tests/test_docs_tables.py checks that every page matches the committed files.
 
 A figure in the prose sits between two comments, the first saying how metrics/ gives it: arithmetic (+ - * /, min,
-max, abs) over [FILE:PATH] (metrics/FILE.json; lookup says how PATH reads), then optionally " as " and a format spec
-(default: an int as it is, else .3f) or " as p" (a p-value); no "|", so that a figure may sit in a table's cell. Example, "3.4 points" (the pair's diff is b - a):
+max, abs) over [FILE:PATH] (metrics/FILE.json, or .jsonl: a benchmark's rows), then " as " and a format spec if any
+(default: an int as it is, else .3f) or " as p" (a p-value); no "|", so that it may sit in a table's cell. "3.4":
 <!--f -100 * [cv:comparisons.a=guided_map&b=guided.diff] as .1f-->3.4<!--/f-->
 """
 
@@ -46,7 +46,9 @@ _ALLOWED = frozenset("Expression BinOp UnaryOp USub Call Constant Name Load Add 
 def lookup(root: Path, file: str, path: str):
     """metrics/FILE.json's value at PATH. At each level, the longest segment of PATH that names something (keys and
     values may hold dots): a key, a list's index, or "a=x&b=y", a list's first record with those fields."""
-    value = json.loads((root / "metrics" / f"{file}.json").read_text(encoding="utf-8"))
+    source = root / "metrics" / f"{file}.json"   # else FILE.jsonl: scripts/bench.py ... > metrics/speed/FILE.jsonl
+    value = json.loads(source.read_text(encoding="utf-8")) if source.is_file() else [
+        json.loads(line) for line in source.with_suffix(".jsonl").read_text(encoding="utf-8").split("\n") if line]
     while path:
         for cut in reversed([i for i, ch in enumerate(path) if ch == "."] + [len(path)]):
             segment = path[:cut]

@@ -159,6 +159,14 @@ def test_a_figure_that_cannot_be_read_fails_naming_the_page(figures, expr):
         docs_tables.render_page(f"reads <!--f {expr}-->0.1<!--/f--> of them", figures, "docs/x.md")
 
 
+def test_a_benchmarks_rows_are_read_from_jsonl(figures):
+    """scripts/bench.py prints one JSON object a line: metrics/FILE.jsonl is read as their list."""
+    rows = [{"machine": "AMD EPYC", "decode_pass_s": 0.0477}, {"method": "guided", "latency": {"p50_s": 0.009}}]
+    (figures / "metrics/bench.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    assert docs_tables.figure("1000 * [bench:0.decode_pass_s] as .1f", figures) == "47.7"
+    assert docs_tables.figure("[bench:method=guided.latency.p50_s]", figures) == "0.009"
+
+
 def test_a_moved_figure_in_the_prose_is_caught_and_rewritten(figures):
     page = figures / "README.md"
     page.write_text("reads <!--f [x:by.acting_on_0.8]-->0.250<!--/f--> of them\n")
