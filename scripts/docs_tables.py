@@ -102,7 +102,7 @@ def render_page(text: str, root: Path, where: str = "page") -> str:
     def one(match: re.Match) -> str:
         try:
             return f"<!--f {match.group('expr')}-->{figure(match.group('expr'), root)}<!--/f-->"
-        except (KeyError, ValueError, TypeError, SyntaxError, OSError) as err:
+        except (KeyError, ValueError, TypeError, AttributeError, SyntaxError, OSError) as err:
             raise SystemExit(f"{where}: figure {match.group('expr')!r}: {err}") from None
 
     return FIGURE.sub(one, BLOCK.sub(block, text))
