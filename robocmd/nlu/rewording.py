@@ -29,7 +29,7 @@ said (with the speaker's "i" where the grammar read "me"). What was reworded is 
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Collection, Iterable
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -224,19 +224,9 @@ class Rewording:
         slip (a letter left out, added, changed, or two swapped) away from exactly one word the lexicon knows, is read,
         and shown, as that word: "the kitchen dawer" -> "the kitchen drawer". Only where it is the sentence's one
         such word: several are another language, not slips."""
-        if not _english_words(_wordnet_dir()):
-            return  # without WordNet any unknown word may be English
-        slips = []
-        for k, word in enumerate(words):
-            if (len(word) < MIN_SLIP_LENGTH or not word.isalpha() or self.tags(word) != OPEN_CLASS
-                    or word in self.vocabulary or _is_english(word)):
-                continue
-            near = [w for w in _one_slip(word) if w in self.vocabulary]
-            if len(near) == 1:
-                slips.append((k, near[0]))
-        if len(slips) != 1:
-            return  # two or more words near English ones: another language ("breng het boek naar de keuken")
-        for k, word in slips:
+        found = one_slip_in(words, self.vocabulary, lambda w: self.tags(w) == OPEN_CLASS and w not in self.vocabulary)
+        if found is not None:
+            k, word = found
             notes.append({"said": words[k], "read_as": word, "how": "one slip from a word the lexicon knows"})
             words[k] = shown[k] = word
 
@@ -330,20 +320,28 @@ NP_ENDS = frozenset("to into onto in on at from for with towards toward near by 
 CLOSED_WORDS = frozenset("the a an some any my your his her our their this that these those more most".split())
 
 
-def read_slips(words: list[str], known: frozenset[str]) -> list[str]:
-    """The words with a slip of the keys read as the one word of ``known`` it is a slip from, as the grammar reads
-    its lexicon's (Rewording._slips): a word WordNet does not know, of MIN_SLIP_LENGTH letters or more, one slip from
-    exactly one word of ``known``, and the sentence's only such word. Against a short list a changed letter reads
-    too many words as another ("what" -> "chat", "danke" -> "dance"): only a letter left out, added or swapped counts,
-    and only in a word no closed class holds. Example, with ``known`` the verbs of robocmd.text.unable: "idenify the
-    smallest things" -> "identify the smallest things"."""
+def one_slip_in(words: list[str], known: Collection[str], eligible: Callable[[str], bool],
+                changed: bool = True) -> tuple[int, str] | None:
+    """The sentence's one slip of the keys, (its index, the word of ``known`` it is read as): a word ``eligible``
+    admits, that WordNet does not know, of MIN_SLIP_LENGTH letters or more, one slip from exactly one word of
+    ``known``. None where there is none, or two or more (another language: "breng het boek naar de keuken"), or no
+    WordNet (any unknown word may be English)."""
     if not _english_words(_wordnet_dir()):
-        return words  # without WordNet any unknown word may be English
-    near = {k: [w for w in _one_slip(word, changed=False) if w in known] for k, word in enumerate(words)
-            if len(word) >= MIN_SLIP_LENGTH and word.isalpha() and word not in known and word not in CLOSED
-            and not _is_english(word)}
+        return None
+    near = {k: [w for w in _one_slip(word, changed) if w in known] for k, word in enumerate(words)
+            if len(word) >= MIN_SLIP_LENGTH and word.isalpha() and eligible(word) and not _is_english(word)}
     slips = [(k, found[0]) for k, found in near.items() if len(found) == 1]
-    return [slips[0][1] if len(slips) == 1 and k == slips[0][0] else w for k, w in enumerate(words)]
+    return slips[0] if len(slips) == 1 else None
+
+
+def read_slips(words: list[str], known: frozenset[str]) -> list[str]:
+    """The words with a slip of the keys read as the one word of ``known`` it is a slip from (``one_slip_in``), as the
+    grammar reads its lexicon's (Rewording._slips). Against a short list a changed letter reads too many words as
+    another ("what" -> "chat", "danke" -> "dance"): only a letter left out, added or swapped counts, and only in a
+    word no closed class holds. Example, with ``known`` the verbs of robocmd.text.unable: "idenify the smallest
+    things" -> "identify the smallest things"."""
+    found = one_slip_in(words, known, lambda w: w not in known and w not in CLOSED, changed=False)
+    return words if found is None else [found[1] if k == found[0] else w for k, w in enumerate(words)]
 
 
 def _one_slip(word: str, changed: bool = True) -> set[str]:

@@ -47,9 +47,8 @@ UNABLE_VERBS = frozenset("""
     feed fix repair""".split())
 UNABLE_PHRASES = {("let", "me", "know"): "let know", ("let", "us", "know"): "let know", ("find", "out"): "find out",
                   ("figure", "out"): "figure out", ("work", "out"): "work out"}   # the words, then the verb they name
-# Verbs of handing over, which hand over information where their object names no thing ("give her the time",
-# "provide an answer to a question"): a saying, no frame of giving a thing. The parser says which objects name
-# information (``unable_parts``'s ``information``: WordNet's senses of the object's head).
+# Verbs of handing over, a saying where their object names information, no thing ("give her the time", "provide an
+# answer"): the parser says which objects do (``unable_parts``'s ``information``: WordNet's senses of the head).
 GIVING_VERBS = frozenset("give provide offer share supply".split())
 # Verbs of the list that are also the bare name of a thing in a list ("bring me bread and water", "the name and the
 # address"): after "and" such a verb needs a word after it that goes on a clause.
@@ -227,12 +226,14 @@ def _verb_at(words: list[str], i: int) -> tuple[str | None, int]:
 def _gives_information(words: list[str], i: int, information: Callable[[list[str]], bool]) -> bool:
     """Whether ``words[i]`` is a verb of GIVING_VERBS whose object, after whom it is given to, names information: "give
     her the time", "provide self facts"; not "give me the cup", nor "give it to me" (a thing said before)."""
+    if words[i] not in GIVING_VERBS:
+        return False
     k = i + 1 + (i + 1 < len(words) and words[i + 1] in PERSONS)
     k += 2 * (words[k:k + 1] in (["with"], ["to"]) and k + 1 < len(words) and words[k + 1] in PERSONS)  # share with me
-    if words[i] in GIVING_VERBS and words[k:k + 1] in (["how"], ["where"], ["when"], ["why"], ["whether"]):
+    if words[k:k + 1] in (["how"], ["where"], ["when"], ["why"], ["whether"]):
         return True   # an indirect question: "share with me how many cups there are"
     end = next((e for e in range(k, len(words)) if words[e] in PREPOSITIONS | JOINS | PERSONS), len(words))
-    return words[i] in GIVING_VERBS and k < end and words[k] not in _STANDS_FOR_A_THING and information(words[k:end])
+    return k < end and words[k] not in _STANDS_FOR_A_THING and information(words[k:end])
 
 
 _STANDS_FOR_A_THING = frozenset("it this that these those one ones some something anything everything".split())
@@ -344,8 +345,7 @@ def _later_question(words: list[str], i: int) -> bool:
 
 
 def _has_a_question(words: list[str], i: int) -> bool:
-    """Someone else's question, for the robot to answer: "tracy has a question", "the woman is asking you a question"
-    (not the speaker's, "i have a question", which talks to the robot)."""
+    """Someone else's question for the robot to answer ("tracy has a question"), not the speaker's ("i have one")."""
     asks = words[i:i + 2] in (["is", "asking"], ["are", "asking"])
     if not i or words[i - 1] in ("i", "we", "you") or not (asks or words[i] in ("has", "have")):
         return False
