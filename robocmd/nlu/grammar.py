@@ -18,7 +18,7 @@ import json
 import re
 
 from robocmd.language.command import GRAMMARS_DIR, ActionList
-from robocmd.nlu.lexicon import PERSONS, PREPOSITIONS, PRONOUNS
+from robocmd.nlu.lexicon import LOCATIVES, PERSONS, PREPOSITIONS, PRONOUNS
 from robocmd.nlu.trust import STATEMENT_FRAMES
 
 # Keywords of grammars/nlu.lark that may also be nouns ("the left of", "the top"), always in NOUN.
@@ -27,6 +27,9 @@ NOUN_KEYWORDS = ["left", "right", "front", "top", "back", "side", "close"]
 # not "... on"), a person's object pronoun the others ("give me the milk" -> "give her the milk"; not "them" or "it",
 # which name things as often as people).
 SAME_SLOT = {"on": ["off"], "off": ["on"], **{p: [q for q in PERSONS if q != p] for p in PERSONS}}
+# Elements that say where something is, which any locative preposition opens, not only those training saw: HuRIC's
+# Being_located Locations open with in, on, near, next to and between; people also say "tom is at the door"
+WHERE_ELEMENTS = frozenset({("Being_located", "Location")})
 
 
 def _lit(word: str) -> str:
@@ -133,6 +136,8 @@ def lexicon_rules(lexicon: dict, actions: ActionList, min_verb_count: int = 1, m
                     continue
                 if alt not in alts:
                     alts.append(alt)
+            if (frame, element) in WHERE_ELEMENTS:  # where a thing is: any locative ("the keys are by the door")
+                el_preps += sorted(LOCATIVES - set(el_preps))
             if el_preps:  # one terminal for the prepositions that open this element (pooled: those of the
                 el_preps += sorted(pooled.get(element, set()) - set(el_preps))  # other frames too, in a fixed order)
                 term = f"PREP_{f.upper()}__{_key(element).upper()}"

@@ -42,6 +42,7 @@ from robocmd.nlu.lexicon import LOCATIVES, PARTICLES, head_word, load_prior_verb
 from robocmd.nlu.slips import one_slip_in
 from robocmd.nlu.trust import LEADING_WORDS, STATEMENT_FRAMES
 from robocmd.nlu.verb_meaning import VerbMeaning
+from robocmd.nlu.word_order import reorder
 
 LEXICAL_UNITS = GRAMMARS_DIR / "frame_lexical_units.tsv"
 OPEN_CLASS = frozenset({"WORD", "NOUN"})   # the tagger's tags of a word no grammar terminal names
@@ -97,7 +98,9 @@ class Rewording:
         return cls(lexicon["verbs"], load_prior_verbs(units), tags, is_thing, lexicon.get("span_words", ()))
 
     def read(self, words: list[str]) -> Reworded:
-        parsed, shown, notes = list(words), list(words), []
+        order = reorder(words, self)
+        words = order.apply(words) if order else words  # a word order HuRIC never has (robocmd.nlu.word_order)
+        parsed, shown, notes = list(words), list(words), [order.note] if order else []
         self._slips(parsed, shown, notes)
         if self._want(parsed, shown, notes):
             return Reworded(parsed, shown, notes)
@@ -110,7 +113,8 @@ class Rewording:
 
     def _verb_positions(self, words: list[str]) -> list[int]:
         """The positions where a clause's verb stands: the first word after the address and politeness, the word
-        after a clause separator, and the word after the "you" of "can you" / "could you please" or "you to"."""
+        after a clause separator, the word after the "you" of "can you" / "could you please" or "you to", and "go"
+        before "with" and a person."""
         positions, k = [], 0
         while k < len(words) and words[k] in LEADING_WORDS:
             k += 1
@@ -120,6 +124,9 @@ class Rewording:
                     or (w == "to" and i and words[i - 1] == "you"):   # "i need you to meet her"
                 j = i + 1 + (words[i + 1] == "please" if i + 1 < len(words) else 0)
                 positions.append(j)
+        # "go with" a person, wherever it stands: "find her at the door go with her"
+        positions += [i for i, w in enumerate(words[:-2]) if w in WITH_VERBS and words[i + 1] == "with"
+                      and self.names_a_person(words[i + 2:])]
         # a verb after "go" of "go get the cup" (the grammar's lead word): the command is the second verb's
         positions += [p + 1 for p in positions if p + 1 < len(words) and words[p] in SERIAL_VERBS
                       and self.tags(words[p + 1]) == OPEN_CLASS]
@@ -182,12 +189,18 @@ class Rewording:
         frames = self.known.get(words[k], {})
         if stand_in is None or not frames.get("Bringing") or max(sorted(frames), key=frames.get) != "Motion" \
                 or k + 2 >= len(words) \
-                or words[k + 1] not in OBJECT_DETERMINERS or not self.is_thing(_noun_phrase(words[k + 1:])):
+                or not (words[k + 1] in OBJECT_DETERMINERS or self._bare_noun(words, k + 1)) \
+                or not self.is_thing(_noun_phrase(words[k + 1:])):
             return False
         notes.append({"said": words[k], "read_as": stand_in, "how": "a verb of motion with a thing as its object: "
                                                                     "Bringing"})
         words[k] = stand_in
         return True
+
+    def _bare_noun(self, words: list[str], k: int) -> bool:
+        """ "move pringles from the shelf": a word no grammar terminal names, then where it is moved from or to."""
+        return (self.tags(words[k]) == OPEN_CLASS and words[k] not in PARTICLES and k + 1 < len(words)
+                and words[k + 1] in ("from", "to"))
 
     def _go_with(self, words: list[str], k: int, notes: list[dict]) -> bool:
         """ "go with her" -> "come with her"; "walk her to the door" -> "follow her to the door"."""
@@ -219,14 +232,14 @@ class Rewording:
             return False
         lead = 2 if words[k + 1:k + 3] == ["up", "with"] else 1 if words[k + 1:k + 2] == ["with"] else 0
         person = k + 1 + lead
-        if not self._names_a_person(words[person:]):
+        if not self.names_a_person(words[person:]):
             return False
         said = " ".join(words[k:person])
         words[k:person] = [*["please"] * lead, stand_in]
         notes.append({"said": said, "read_as": stand_in, "how": "meeting someone: finding them, Locating"})
         return True
 
-    def _names_a_person(self, words: list[str]) -> bool:
+    def names_a_person(self, words: list[str]) -> bool:
         """Whether ``words`` open with a person: a pronoun of one, a name (a word neither the grammar nor the lexicon
         knows: "robin", "zorblax"), or a noun phrase whose noun WordNet first knows as a person ("the guest")."""
         if not words:
