@@ -12,8 +12,9 @@ HuRIC's commands put the verb first and its place after: "take the mug in the ki
    goes there with them (Cotheme, the person and the place as HuRIC's "follow me to the kitchen");
 5. **"let me have X"** -> "give me X" (Giving, the speaker as Recipient).
 
-Each is an ``order``: the positions of the words to keep, in their new order, and what to read at some of them. The
-caller moves the words it parses and the words it shows alike, so every element is still written from words said.
+Each is an ``Order``: the positions of the words to keep, in their new order, and what to read at some of them. The
+caller moves the words it parses and the words it shows alike, so an element is written from words said (but for
+the "to" of "help her find [to] the exit").
 """
 
 from __future__ import annotations
