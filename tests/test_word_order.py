@@ -95,3 +95,17 @@ def test_moving_a_bare_noun_moves_the_thing(nlu):
     carried = GrammarNLU({**nlu.lexicon, "verbs": {**nlu.lexicon["verbs"], "walk": {"Motion": 3, "Bringing": 1}}})
     assert carried.rewording.read("walk crates to the garage".split()).words[0] == "carry"
     assert carried.rewording.read("walk quux".split()).notes == []   # nothing said of where to: no thing moved
+
+
+def test_the_group_said_first_is_read_after_the_command(nlu):
+    said = nlu.rewording.read("of the crates in the den carry two to the porch".split())
+    assert said.words == "carry two to the porch of the crates in the den".split()
+    assert said.notes[0]["how"] == "a group to choose from said first: read after the command, as HuRIC says it"
+    assert notes(nlu, "of course carry the crate") == []
+
+
+def test_making_ones_way_is_motion(nlu):
+    said = nlu.rewording.read("make your way to the den and grab the crate".split())
+    assert said.words == "walk to the den and grab the crate".split()
+    assert said.notes == [{"said": "make your way", "read_as": "walk", "how": "making one's way: Motion"}]
+    assert notes(nlu, "make way for the guest") == []

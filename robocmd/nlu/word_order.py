@@ -2,7 +2,8 @@
 
 HuRIC's commands put the verb first and its place after: "take the mug in the kitchen". People also say
 1. **a place first**: "in the pantry, can you hand me the flour", "at the porch take the umbrella" -> "can you hand
-   me the flour in the pantry": a locative phrase before the command is read after it, where HuRIC has it;
+   me the flour in the pantry": a locative phrase before the command is read after it, where HuRIC has it; so is
+   the group a command chooses from ("of the cups on the shelf, bring me two" -> "bring me two of the cups ...");
 2. **what is done first, said after**: "accompany the guest after meeting her" -> "meet her and accompany the
    guest" (the gerund's verb by WordNet's base form);
 3. **"go to X with someone"**: "go to the porch with her" -> "go with her to the porch" (Cotheme, as "come with me
@@ -10,7 +11,7 @@ HuRIC's commands put the verb first and its place after: "take the mug in the ki
 4. **help someone find or reach a place**: "help the lady find the exit", "help him find his way to the garden",
    "help tom get to the garden" -> "follow the lady to the exit": to help a person find or reach a place the robot
    goes there with them (Cotheme, the person and the place as HuRIC's "follow me to the kitchen");
-5. **"let me have X"** -> "give me X" (Giving, the speaker as Recipient).
+5. **"let me have X"** -> "give me X" (Giving, the speaker as Recipient), and **"make your way to X"** -> "go to X".
 
 Each is an ``Order``: the positions of the words to keep, in their new order, and what to read at some of them. The
 caller moves the words it parses and the words it shows alike, so an element is written from words said (but for
@@ -51,7 +52,7 @@ class Order:
 
 
 def reorder(words: list[str], reader) -> Order | None:
-    """The first of the five orders (module docstring) that ``words`` have, or None. ``reader``: the
+    """The first of the orders (module docstring) that ``words`` have, or None. ``reader``: the
     robocmd.nlu.rewording.Rewording, for the lexicon's verbs (``known``, ``action_verbs``), each frame's verb
     (``stand_in``), ``names_a_person`` and ``is_thing``."""
     start = 0
@@ -59,13 +60,14 @@ def reorder(words: list[str], reader) -> Order | None:
         start += 1
     return (_place_first(words, start, reader.action_verbs) or _after_doing(words, start, reader.meaning.wordnet)
             or _go_to_with(words, reader.names_a_person, reader.known)
-            or _help_find(words, reader.names_a_person, reader.stand_in) or _let_me_have(words, reader.stand_in, reader.is_thing))
+            or _help_find(words, reader.names_a_person, reader.stand_in) or _make_way(words, reader.stand_in)
+            or _let_me_have(words, reader.stand_in, reader.is_thing))
 
 
 def _place_first(words: list[str], start: int, action_verbs) -> Order | None:
     """ "in the pantry , can you hand me the flour": the place (a locative, then a determiner: "in french you say"
     is no place), up to "," or the command's first word, goes after the command's first clause."""
-    if start + 1 >= len(words) or words[start] not in LOCATIVES or words[start + 1] not in PLACE_OPENERS:
+    if start + 1 >= len(words) or words[start] not in LOCATIVES | {"of"} or words[start + 1] not in PLACE_OPENERS:
         return None
     for end in range(start + 2, min(len(words), start + MAX_FRONTED + 2)):
         comma = words[end] == ","
@@ -75,7 +77,8 @@ def _place_first(words: list[str], start: int, action_verbs) -> Order | None:
             last = next((i for i in range(after + 1, len(words)) if words[i] in CLAUSE_ENDS), len(words))
             return Order([*range(start), *range(after, last), *range(start, end), *range(last, len(words))],
                          note={"said": " ".join(words[start:end]), "read_as": "after the command",
-                               "how": "a place said first: read after the command, as HuRIC says it"})
+                               "how": f"{'a group to choose from' if words[start] == 'of' else 'a place'} said first: "
+                                      "read after the command, as HuRIC says it"})
         if comma or words[end] in NO_PLACE:
             return None   # "in the experiment the robot had to find ...": a clause, not a place
     return None
@@ -136,6 +139,17 @@ def _help_find(words: list[str], names_a_person, stand_in: dict[str, str]) -> Or
     return Order(kept, read={k: follow, verb: "to"},
                  note={"said": " ".join(words[k:rest]), "read_as": f"{follow} ... to",
                        "how": "helping someone find or reach a place: going there with them, Cotheme"})
+
+
+def _make_way(words: list[str], stand_in: dict[str, str]) -> Order | None:
+    """ "make your way to the hall" -> "go to the hall" (Motion); "make way for her" is no going."""
+    go = stand_in.get("Motion")
+    for k in range(len(words) - 3):
+        if go and words[k] == "make" and words[k + 1] in POSSESSIVES and words[k + 2] == "way" \
+                and words[k + 3] in ("to", "into", "towards", "back", "over", "down", "up"):
+            return Order([i for i in range(len(words)) if i not in (k + 1, k + 2)], read={k: go},
+                         note={"said": " ".join(words[k:k + 3]), "read_as": go, "how": "making one's way: Motion"})
+    return None
 
 
 def _let_me_have(words: list[str], stand_in: dict[str, str], is_thing) -> Order | None:
