@@ -50,7 +50,8 @@ def test_going_to_a_place_with_someone_is_cotheme(nlu):
 
 
 def test_helping_someone_find_a_place_is_going_there_with_them(nlu):
-    assert parse(nlu, "help the guest find the porch") == [("Cotheme", {"Cotheme": "the guest", "Goal": "to the porch"})]
+    assert parse(nlu, "help the guest find the porch") == [
+        ("Cotheme", {"Cotheme": "the guest", "Goal": "to the porch"})]
     said = nlu.rewording.read("help zorblax to get to the porch".split())
     assert said.words == "escort zorblax to the porch".split()
     assert said.notes == [{"said": "help zorblax to get", "read_as": "escort ... to",

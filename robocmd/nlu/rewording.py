@@ -18,11 +18,15 @@ said (with the speaker's "i" where the grammar read "me"). What was reworded is 
    the speaker as Beneficiary, as HuRIC annotates "get me some". Only when no action verb follows: "i need some
    toilet paper can you get me some" is its request, as HuRIC reads it; "i need some sleep" and "i want to go" are
    no want of a thing.
-3. **Going with someone**: "go with X" and "stay with X" read as HuRIC's "come with X" (Cotheme "with X"), and
+3. **Going with someone**: "go with X" and "stay with X" ("go with" a person wherever it stands) read as HuRIC's
+   "come with X" (Cotheme "with X"), and
    "walk" right before a person as Cotheme's verb ("walk her to the door"), as "show" is before a person and a way
    or a place ("show her the way to the door": to guide her).
 4. **Meeting someone**: "meet X" and "join X", X a person, read as "find X": to meet someone the robot first finds
    them where they are (Locating, the person its Sought_entity).
+
+First of all, a word order HuRIC never has is put in the order it has (robocmd.nlu.word_order: "in the pantry, hand
+me the flour", "help her find the exit").
 
     >>> reader = Rewording.from_lexicon(lexicon, tags)                 # doctest: +SKIP
     >>> reader.read("please hand me the cup".split()).words             # doctest: +SKIP
@@ -182,9 +186,10 @@ class Rewording:
 
     def _moves_a_thing(self, words: list[str], k: int, notes: list[dict]) -> bool:
         """ "move the bag to the shelf": a verb the lexicon reads as Motion, and as Bringing at least once (training
-        saw it with a thing to carry: no "go the bathroom", a slip for "go to"), with a thing as its object, moves
-        that thing: Bringing, as HuRIC annotates "move the trash bin from the kitchen to the studio". Motion's Theme
-        is the one who moves (HuRIC's every one is "you"), said before the verb."""
+        saw it with a thing to carry: no "go the bathroom", a slip for "go to"), with a thing as its object (after a
+        determiner, or a bare noun before "from" or "to": "move pringles to the shelf"), moves that thing: Bringing,
+        as HuRIC annotates "move the trash bin from the kitchen to the studio". Motion's Theme is the one who moves
+        (HuRIC's every one is "you"), said before the verb."""
         stand_in = self.stand_in.get("Bringing")
         frames = self.known.get(words[k], {})
         if stand_in is None or not frames.get("Bringing") or max(sorted(frames), key=frames.get) != "Motion" \

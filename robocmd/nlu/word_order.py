@@ -156,7 +156,8 @@ def _let_me_have(words: list[str], stand_in: dict[str, str], is_thing) -> Order 
     """ "let me have it" -> "give me it"; a thing only: "let me have a look" is the speaker's."""
     give = stand_in.get("Giving")
     for k in range(len(words) - 3):
-        if give and words[k:k + 3] == ["let", "me", "have"] and (words[k + 3] in THING_PRONOUNS or is_thing(words[k + 3:])):
+        if give and words[k:k + 3] == ["let", "me", "have"] \
+                and (words[k + 3] in THING_PRONOUNS or is_thing(words[k + 3:])):
             return Order([i for i in range(len(words)) if i != k + 2], read={k: give},
                          note={"said": "let me have", "read_as": f"{give} me", "how": "a speaker's want: Giving"})
     return None
