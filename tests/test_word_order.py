@@ -1,5 +1,7 @@
-"""Word orders HuRIC never has (issue 46, robocmd.nlu.word_order): a place said first, going somewhere with someone,
-helping someone find a place, "let me have"; and a Being_located Location opened by any locative.
+"""Word orders HuRIC never has (issue 46, robocmd.nlu.word_order): a place or a group said first, what is done first
+said after, going somewhere with someone, helping someone find a place, "let me have", "make your way"; and "go
+with" a person mid-sentence, a bare noun moved, a Being_located Location opened by any locative (robocmd.nlu.rewording,
+robocmd.nlu.grammar).
 
 Every sentence here is written for the test: neither HuRIC nor the GPSR paraphrases hold it. The lexicon is
 test_rewording's, counted from hand-written records (its Cotheme verb is "escort", its Giving verb "hand").
@@ -50,15 +52,14 @@ def test_going_to_a_place_with_someone_is_cotheme(nlu):
 
 
 def test_helping_someone_find_a_place_is_going_there_with_them(nlu):
-    assert parse(nlu, "help the guest find the porch") == [
-        ("Cotheme", {"Cotheme": "the guest", "Goal": "to the porch"})]
+    assert parse(nlu, "help zorblax find the porch") == [("Cotheme", {"Cotheme": "zorblax", "Goal": "to the porch"})]
     said = nlu.rewording.read("help zorblax to get to the porch".split())
     assert said.words == "escort zorblax to the porch".split()
     assert said.notes == [{"said": "help zorblax to get", "read_as": "escort ... to",
                            "how": "helping someone find or reach a place: going there with them, Cotheme"}]
     assert nlu.rewording.read("help her find her way to the porch".split()).words == "escort her to the porch".split()
     assert parse(nlu, "help me find the keys") == [("Locating", {"Sought_entity": "the keys"})]   # the speaker's
-    assert notes(nlu, "help the guest") == []
+    assert notes(nlu, "help zorblax") == []
 
 
 def test_let_me_have_is_giving_to_the_speaker(nlu):
