@@ -1,7 +1,7 @@
-"""Word orders HuRIC never has (issue 46, robocmd.nlu.word_order): a place or a group said first, what is done first
-said after, going somewhere with someone, helping someone find a place, "let me have", "make your way"; and "go
-with" a person mid-sentence, a bare noun moved, a Being_located Location opened by any locative (robocmd.nlu.rewording,
-robocmd.nlu.grammar).
+"""Word orders HuRIC never has (issue 46, robocmd.nlu.word_order): a place, a group or a thing said first, what is
+done first said after, going somewhere with someone, helping someone find a place, "let me have", "make your way";
+and "go with" a person mid-sentence, a bare noun moved, a Being_located Location opened by any locative
+(robocmd.nlu.rewording, robocmd.nlu.grammar).
 
 Every sentence here is written for the test: neither HuRIC nor the GPSR paraphrases hold it. The lexicon is
 test_rewording's, counted from hand-written records (its Cotheme verb is "escort", its Giving verb "hand").
@@ -111,3 +111,14 @@ def test_making_ones_way_is_motion(nlu):
     assert said.words == "walk to the den and grab the crate".split()
     assert said.notes == [{"said": "make your way", "read_as": "walk", "how": "making one's way: Motion"}]
     assert notes(nlu, "make way for the guest") == []
+
+
+def test_a_thing_said_first_is_read_where_its_pronoun_stands(nlu):
+    said = nlu.rewording.read("the red crate , could you carry it to the porch".split())
+    assert said.words == "could you carry the red crate to the porch".split()
+    assert said.notes == [{"said": "the red crate", "read_as": "for 'it'",
+                           "how": "a thing said first, then its pronoun: read where the pronoun stands"}]
+    assert parse(nlu, "the crates in the den carry them to the porch") == [
+        ("Bringing", {"Theme": "the crates in the den", "Goal": "to the porch"})]
+    assert notes(nlu, "the crate needs to go out could you carry it to the porch") == []   # a clause, no thing
+    assert notes(nlu, "the crate , carry the box to the porch") == []                      # no pronoun of it

@@ -3,7 +3,10 @@
 HuRIC's commands put the verb first and its place after: "take the mug in the kitchen". People also say
 1. **a place first**: "in the pantry, can you hand me the flour", "at the porch take the umbrella" -> "can you hand
    me the flour in the pantry": a locative phrase before the command is read after it, where HuRIC has it; so is
-   the group a command chooses from ("of the cups on the shelf, bring me two" -> "bring me two of the cups ...");
+   the group a command chooses from ("of the cups on the shelf, bring me two" -> "bring me two of the cups ..."),
+   and so is a thing said first, then its pronoun: "the red cup, could you bring it to me" -> "could you bring the
+   red cup to me" (a noun phrase alone, and "it" or "them": HuRIC reads "i need my watch find it" with "it", and
+   "one" or "some" name part of the thing);
 2. **what is done first, said after**: "accompany the guest after meeting her" -> "meet her and accompany the
    guest" (the gerund's verb by WordNet's base form);
 3. **"go to X with someone"**: "go to the porch with her" -> "go with her to the porch" (Cotheme, as "come with me
@@ -34,6 +37,7 @@ HELPED = frozenset({"find", "get", "go", "navigate", "walk", "move", "reach", "m
 POSSESSIVES = frozenset("his her their my your our the".split())
 CLAUSE_ENDS = frozenset({",", "and", "then"})
 THING_PRONOUNS = frozenset({"it", "them", "one", "some"})
+THING_OPENERS = frozenset("the a an this that these those my your his her our their".split())
 PLACE_OPENERS = frozenset("the a an this that my your his her our their to front top".split())  # "next to the sink"
 # Words no place holds: a subject, an auxiliary, a modal ("in the box you can find ...")
 NO_PLACE = frozenset("i you we he she they it is are was were be been had has have do does did to".split()) | MODALS
@@ -58,7 +62,8 @@ def reorder(words: list[str], reader) -> Order | None:
     start = 0
     while start < len(words) and words[start] in LEADING_WORDS:
         start += 1
-    return (_place_first(words, start, reader.action_verbs) or _after_doing(words, start, reader.meaning.wordnet)
+    return (_place_first(words, start, reader.action_verbs) or _thing_first(words, start, reader.action_verbs)
+            or _after_doing(words, start, reader.meaning.wordnet)
             or _go_to_with(words, reader.names_a_person, reader.known)
             or _help_find(words, reader.names_a_person, reader.stand_in) or _make_way(words, reader.stand_in)
             or _let_me_have(words, reader.stand_in, reader.is_thing))
@@ -81,6 +86,27 @@ def _place_first(words: list[str], start: int, action_verbs) -> Order | None:
                                       "read after the command, as HuRIC says it"})
         if comma or words[end] in NO_PLACE:
             return None   # "in the experiment the robot had to find ...": a clause, not a place
+    return None
+
+
+def _thing_first(words: list[str], start: int, action_verbs) -> Order | None:
+    """ "the red cup , could you bring it to me" -> "could you bring the red cup to me": a noun phrase said first
+    (a determiner, then no verb, subject or auxiliary), then a command whose object is "it" or "them"."""
+    if start >= len(words) or words[start] not in THING_OPENERS:
+        return None
+    for end in range(start + 2, min(len(words), start + MAX_FRONTED + 2)):
+        comma = words[end] == ","
+        after = end + comma
+        if after < len(words) and (words[after] in MODALS | {"please"} or words[after] in action_verbs):
+            last = next((i for i in range(after + 1, len(words)) if words[i] in CLAUSE_ENDS), len(words))
+            it = next((i for i in range(after + 1, last) if words[i] in ("it", "them")), None)
+            if it is None:
+                return None
+            return Order([*range(start), *range(after, it), *range(start, end), *range(it + 1, len(words))],
+                         note={"said": " ".join(words[start:end]), "read_as": f"for {words[it]!r}",
+                               "how": "a thing said first, then its pronoun: read where the pronoun stands"})
+        if comma or words[end] in NO_PLACE:
+            return None
     return None
 
 
