@@ -30,6 +30,8 @@ from robocmd.nlu.trust import LEADING_WORDS
 
 # What opens a command after a place said first: a modal ("can you ..."), "please", or the lexicon's action verb
 MODALS = frozenset("can could would will may".split())
+COMMAND_OPENERS = MODALS | {"please"}
+FRONT_WORDS = LOCATIVES | {"of"}   # a place, or the group a command chooses from ("of the cups, bring me two")
 MAX_FRONTED = 8          # words of a place said first ("at the right side of the big table")
 GOING = frozenset({"go", "come", "walk"})
 # The verbs of "help X find the door", "help X get to the garden"; "his way" after them is no place
@@ -71,40 +73,45 @@ def reorder(words: list[str], reader) -> Order | None:
 
 def _place_first(words: list[str], start: int, action_verbs) -> Order | None:
     """ "in the pantry , can you hand me the flour": the place (a locative, then a determiner: "in french you say"
-    is no place), up to "," or the command's first word, goes after the command's first clause."""
-    if start + 1 >= len(words) or words[start] not in LOCATIVES | {"of"} or words[start + 1] not in PLACE_OPENERS:
+    is no place) goes after the command's first clause."""
+    if start + 1 >= len(words) or words[start] not in FRONT_WORDS or words[start + 1] not in PLACE_OPENERS:
         return None
-    for end in range(start + 2, min(len(words), start + MAX_FRONTED + 2)):
-        comma = words[end] == ","
-        after = end + comma
-        if after < len(words) and (words[after] in MODALS | {"please"} or words[after] in action_verbs):
-            # the place goes to the end of the command's first clause
-            last = next((i for i in range(after + 1, len(words)) if words[i] in CLAUSE_ENDS), len(words))
-            return Order([*range(start), *range(after, last), *range(start, end), *range(last, len(words))],
-                         note={"said": " ".join(words[start:end]), "read_as": "after the command",
-                               "how": f"{'a group to choose from' if words[start] == 'of' else 'a place'} said first: "
-                                      "read after the command, as HuRIC says it"})
-        if comma or words[end] in NO_PLACE:
-            return None   # "in the experiment the robot had to find ...": a clause, not a place
-    return None
+    found = _said_first(words, start, action_verbs)
+    if found is None:
+        return None
+    end, after, last = found
+    return Order([*range(start), *range(after, last), *range(start, end), *range(last, len(words))],
+                 note={"said": " ".join(words[start:end]), "read_as": "after the command",
+                       "how": f"{'a group to choose from' if words[start] == 'of' else 'a place'} said first: "
+                              "read after the command, as HuRIC says it"})
 
 
 def _thing_first(words: list[str], start: int, action_verbs) -> Order | None:
     """ "the red cup , could you bring it to me" -> "could you bring the red cup to me": a noun phrase said first
     (a determiner, then no verb, subject or auxiliary), then a command whose object is "it" or "them"."""
-    if start >= len(words) or words[start] not in THING_OPENERS:
+    found = _said_first(words, start, action_verbs) if start < len(words) and words[start] in THING_OPENERS else None
+    if found is None:
         return None
+    end, after, last = found
+    it = next((i for i in range(after + 1, last) if words[i] in ("it", "them")), None)
+    if it is None:
+        return None
+    return Order([*range(start), *range(after, it), *range(start, end), *range(it + 1, len(words))],
+                 note={"said": " ".join(words[start:end]), "read_as": f"for {words[it]!r}",
+                       "how": "a thing said first, then its pronoun: read where the pronoun stands"})
+
+
+def _said_first(words: list[str], start: int, action_verbs) -> tuple[int, int, int] | None:
+    """(end, after, last) of a phrase said before the command, ``words[start:end]``: it runs up to "," or the
+    command's first word (a modal, "please" or an action verb), at ``after``; the command's first clause ends at
+    ``last``. None where a subject, an auxiliary or a modal comes first ("in the experiment the robot had to find
+    ..."): a clause, not a phrase."""
     for end in range(start + 2, min(len(words), start + MAX_FRONTED + 2)):
         comma = words[end] == ","
         after = end + comma
-        if after < len(words) and (words[after] in MODALS | {"please"} or words[after] in action_verbs):
+        if after < len(words) and (words[after] in COMMAND_OPENERS or words[after] in action_verbs):
             last = next((i for i in range(after + 1, len(words)) if words[i] in CLAUSE_ENDS), len(words))
-            it = next((i for i in range(after + 1, last) if words[i] in ("it", "them")), None)
-            if it is None:
-                return None
-            return Order([*range(start), *range(after, it), *range(start, end), *range(it + 1, len(words))],
-                         note={"said": " ".join(words[start:end]), "read_as": f"for {words[it]!r}",
-                               "how": "a thing said first, then its pronoun: read where the pronoun stands"})
+            return end, after, last
         if comma or words[end] in NO_PLACE:
             return None
     return None
